@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(wildfire_swarm VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(WILDFIRE_WERROR "Treat warnings as errors in project code" ON)
+option(WILDFIRE_WITH_DDS "Build the DDS processes (needs Fast DDS 2.9)" ON)
+
+# Warnings for project targets only (generated IDL code is kept out).
+function(wildfire_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(WILDFIRE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+enable_testing()
+add_subdirectory(common)
+if(WILDFIRE_WITH_DDS)
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps 2.9 REQUIRED)
+  add_subdirectory(idl)
+  add_subdirectory(fire_server)
+  add_subdirectory(uav_agent)
+  add_subdirectory(ground_station)
+endif()
+add_subdirectory(tests)

@@ -1,0 +1,391 @@
+#include "config/load_scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <vector>
+
+namespace wildfire {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A numeric rule: lo < v < hi with open or closed ends.
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  bool Holds(double v) const {
+    if (!std::isfinite(v)) return false;
+    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+  }
+  std::string Describe() const {
+    auto num = [](double x) {
+      if (x == kInf) return std::string("inf");
+      if (x == -kInf) return std::string("-inf");
+      std::ostringstream o;
+      o << x;
+      return o.str();
+    };
+    if (lo == -kInf && hi == kInf) return "must be a finite number";
+    if (hi == kInf) return std::string("must be ") + (lo_open ? "> " : ">= ") + num(lo);
+    if (lo == -kInf) return std::string("must be ") + (hi_open ? "< " : "<= ") + num(hi);
+    return "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+           (hi_open ? ")" : "]");
+  }
+};
+Range Positive() { return {0, kInf, true, false}; }
+Range NonNegative() { return {0, kInf, false, false}; }
+Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range Open(double lo, double hi) { return {lo, hi, true, true}; }
+Range AtLeast(double lo) { return {lo, kInf, false, false}; }
+Range Any() { return {}; }
+
+std::string FormatDouble(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  // Keep a decimal point or exponent so YAML readers see a float.
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+// Visits every field of a scenario with its key path and rule. Load, validate
+// and dump all go through this one list, so they cannot disagree.
+template <class V>
+void VisitScenario(Scenario& s, V& v) {
+  v.Uint("seed", s.seed);
+  v.Int("steps", s.steps, AtLeast(1));
+  v.Double("dt_s", s.dt_s, Open(0, 10));
+  v.Double("field.size_x_m", s.field.size_x_m, Open(0, 1e5));
+  v.Double("field.size_y_m", s.field.size_y_m, Open(0, 1e5));
+  v.Double("field.cell_m", s.field.cell_m, Open(0, 1e3));
+  v.Int("field.tile_cells", s.field.tile_cells, Closed(4, 256));
+  v.Double("fire.ros_mps", s.fire.ros_mps, NonNegative());
+  v.String("fire.ros_raster", s.fire.ros_raster);
+  v.Double("fire.wind_speed_mean", s.fire.wind_speed_mean, NonNegative());
+  v.Double("fire.wind_speed_sd", s.fire.wind_speed_sd, NonNegative());
+  v.Double("fire.wind_dir_mean_rad", s.fire.wind_dir_mean_rad, Closed(-2 * M_PI, 2 * M_PI));
+  v.Double("fire.wind_dir_sd_rad", s.fire.wind_dir_sd_rad, NonNegative());
+  v.Double("fire.decay_per_s", s.fire.decay_per_s, NonNegative());
+  v.Double("fire.sigma_x_m", s.fire.sigma_x_m, Positive());
+  v.Double("fire.sigma_y_m", s.fire.sigma_y_m, Positive());
+  v.Double("fire.amplitude", s.fire.amplitude, Positive());
+  v.Double("fire.truncate_sigmas", s.fire.truncate_sigmas, Closed(1, 6));
+  v.Int("fire.publish_every", s.fire.publish_every, AtLeast(1));
+  v.Double("fire.ignition.x_m", s.fire.ignition.x_m, Any());
+  v.Double("fire.ignition.y_m", s.fire.ignition.y_m, Any());
+  v.Int("fire.ignition.points", s.fire.ignition.points, Closed(1, 10000));
+  v.Double("fire.ignition.radius_m", s.fire.ignition.radius_m, NonNegative());
+  v.Double("camera.focal_b", s.camera.focal_b, Positive());
+  v.Double("camera.pixel_area_s1", s.camera.pixel_area_s1, Positive());
+  v.Double("camera.theta1_deg", s.camera.theta1_deg, Open(0, 90));
+  v.Double("camera.theta2_deg", s.camera.theta2_deg, Open(0, 90));
+  v.Double("camera.i_min", s.camera.i_min, Positive());
+  v.Double("camera.i_max", s.camera.i_max, Positive());
+  v.Double("camera.kappa", s.camera.kappa, Positive());
+  v.Double("camera.w", s.camera.w, Positive());
+  v.Int("team.uavs", s.team.uavs, Closed(1, 1000));
+  v.Double("team.start_x_m", s.team.start_x_m, Any());
+  v.Double("team.start_y_m", s.team.start_y_m, Any());
+  v.Double("team.start_radius_m", s.team.start_radius_m, NonNegative());
+  v.Double("team.start_min_spacing_m", s.team.start_min_spacing_m, NonNegative());
+  v.Double("control.rendezvous.x_m", s.control.rendezvous.x, Any());
+  v.Double("control.rendezvous.y_m", s.control.rendezvous.y, Any());
+  v.Double("control.rendezvous.z_m", s.control.rendezvous.z, Any());
+  v.Double("control.safe_distance_m", s.control.safe_distance_m, Positive());
+  v.Double("control.k_s", s.control.k_s, NonNegative());
+  v.Double("control.k_r", s.control.k_r, NonNegative());
+  v.Double("control.k_d", s.control.k_d, NonNegative());
+  v.Double("control.nu", s.control.nu, NonNegative());
+  v.Double("control.max_speed_mps", s.control.max_speed_mps, Positive());
+  v.Double("control.z_min_m", s.control.z_min_m, Positive());
+  v.Double("control.z_max_m", s.control.z_max_m, Positive());
+  v.Double("control.max_pd_step_m", s.control.max_pd_step_m, Positive());
+  v.Double("control.max_pd_lead_m", s.control.max_pd_lead_m, Positive());
+  v.Double("comm.range_m", s.comm.range_m, Positive());
+  v.Double("comm.loss", s.comm.loss, Closed(0, 1));
+  v.Int("comm.delay_steps", s.comm.delay_steps, Closed(0, 1000));
+  v.Int("output.metrics_every", s.output.metrics_every, AtLeast(1));
+  v.Int("output.fire_every", s.output.fire_every, AtLeast(0));
+  v.Bool("output.progress", s.output.progress);
+  v.Bool("output.plots", s.output.plots);
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Reads overrides from a flattened YAML map.
+class Loader {
+ public:
+  Loader(std::map<std::string, YAML::Node> flat, std::string source)
+      : flat_(std::move(flat)), source_(std::move(source)) {}
+
+  void Double(const std::string& key, double& field, const Range& rule) {
+    const YAML::Node* n = Take(key);
+    if (!n) return;
+    double v;
+    if (!YAML::convert<double>::decode(*n, v) || IsBool(*n))
+      Fail(key, *n, "must be a number");
+    if (!rule.Holds(v)) Fail(key, *n, rule.Describe());
+    field = v;
+  }
+  void Int(const std::string& key, int& field, const Range& rule) {
+    const YAML::Node* n = Take(key);
+    if (!n) return;
+    long long v;
+    if (!YAML::convert<long long>::decode(*n, v) || IsBool(*n))
+      Fail(key, *n, "must be an integer");
+    if (!rule.Holds(static_cast<double>(v)) || v > std::numeric_limits<int>::max() ||
+        v < std::numeric_limits<int>::min())
+      Fail(key, *n, rule.Describe());
+    field = static_cast<int>(v);
+  }
+  void Uint(const std::string& key, uint64_t& field) {
+    const YAML::Node* n = Take(key);
+    if (!n) return;
+    uint64_t v;
+    const std::string text = n->Scalar();
+    if (text.empty() || text[0] == '-' || !YAML::convert<uint64_t>::decode(*n, v))
+      Fail(key, *n, "must be an integer in [0, 2^64)");
+    field = v;
+  }
+  void Bool(const std::string& key, bool& field) {
+    const YAML::Node* n = Take(key);
+    if (!n) return;
+    bool v;
+    if (!IsBool(*n) || !YAML::convert<bool>::decode(*n, v)) Fail(key, *n, "must be true or false");
+    field = v;
+  }
+  void String(const std::string& key, std::string& field) {
+    const YAML::Node* n = Take(key);
+    if (!n) return;
+    field = n->Scalar();
+  }
+  void CheckAllUsed() const {
+    for (const auto& [key, node] : flat_) {
+      if (!used_.count(key)) {
+        throw ConfigError(source_ + ": unknown key '" + key + "'" + Suggest(key));
+      }
+    }
+  }
+  void Known(const std::string& key) { known_.insert(key); }
+
+ private:
+  static bool IsBool(const YAML::Node& n) {
+    const std::string& s = n.Scalar();
+    return s == "true" || s == "false" || s == "True" || s == "False" || s == "TRUE" ||
+           s == "FALSE";
+  }
+  const YAML::Node* Take(const std::string& key) {
+    known_.insert(key);
+    auto it = flat_.find(key);
+    if (it == flat_.end()) return nullptr;
+    used_.insert(key);
+    return &it->second;
+  }
+  [[noreturn]] void Fail(const std::string& key, const YAML::Node& n, const std::string& rule) const {
+    throw ConfigError(source_ + ": " + key + " = " + (n.IsScalar() ? n.Scalar() : "<non-scalar>") +
+                      ": " + rule);
+  }
+  // Names the known key with the same last component, or the same parent, to help typos.
+  std::string Suggest(const std::string& key) const {
+    const std::string parent = key.substr(0, key.rfind('.') + 1);
+    std::vector<std::string> siblings;
+    for (const auto& k : known_) {
+      if (k.compare(0, parent.size(), parent) == 0 && k.find('.', parent.size()) == std::string::npos)
+        siblings.push_back(k.substr(parent.size()));
+    }
+    if (siblings.empty()) return " (not a scenario key)";
+    std::string out = " (known keys" + std::string(parent.empty() ? "" : " under '" +
+                      parent.substr(0, parent.size() - 1) + "'") + ": ";
+    for (size_t i = 0; i < siblings.size(); ++i) out += (i ? ", " : "") + siblings[i];
+    return out + ")";
+  }
+
+  std::map<std::string, YAML::Node> flat_;
+  std::string source_;
+  std::set<std::string> used_;
+  std::set<std::string> known_;
+};
+
+// Collects (key, rule) pairs for validation of a resolved scenario.
+class Validator {
+ public:
+  explicit Validator(std::string source) : source_(std::move(source)) {}
+  void Double(const std::string& key, double& v, const Range& rule) {
+    if (!rule.Holds(v)) Fail(key, FormatDouble(v), rule.Describe());
+  }
+  void Int(const std::string& key, int& v, const Range& rule) {
+    if (!rule.Holds(v)) Fail(key, std::to_string(v), rule.Describe());
+  }
+  void Uint(const std::string&, uint64_t&) {}
+  void Bool(const std::string&, bool&) {}
+  void String(const std::string&, std::string&) {}
+  [[noreturn]] void Fail(const std::string& key, const std::string& value,
+                         const std::string& rule) const {
+    throw ConfigError(source_ + ": " + key + " = " + value + ": " + rule);
+  }
+
+ private:
+  std::string source_;
+};
+
+// Emits "key: value" lines in visiting order, nested by key path.
+class Dumper {
+ public:
+  void Double(const std::string& key, double& v, const Range&) { Emit(key, FormatDouble(v)); }
+  void Int(const std::string& key, int& v, const Range&) { Emit(key, std::to_string(v)); }
+  void Uint(const std::string& key, uint64_t& v) { Emit(key, std::to_string(v)); }
+  void Bool(const std::string& key, bool& v) { Emit(key, v ? "true" : "false"); }
+  void String(const std::string& key, std::string& v) { Emit(key, Quote(v)); }
+  std::string Text() const { return out_.str(); }
+
+ private:
+  void Emit(const std::string& key, const std::string& value) {
+    std::vector<std::string> parts;
+    std::stringstream ss(key);
+    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+    // Open the maps that differ from the previous key's.
+    size_t common = 0;
+    while (common < open_.size() && common + 1 < parts.size() && open_[common] == parts[common])
+      ++common;
+    open_.resize(common);
+    for (size_t i = common; i + 1 < parts.size(); ++i) {
+      out_ << std::string(2 * i, ' ') << parts[i] << ":\n";
+      open_.push_back(parts[i]);
+    }
+    out_ << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << value << "\n";
+  }
+  std::vector<std::string> open_;
+  std::ostringstream out_;
+};
+
+void Flatten(const YAML::Node& node, const std::string& prefix, const std::string& source,
+             std::map<std::string, YAML::Node>* flat) {
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.Scalar();
+    const YAML::Node& value = kv.second;
+    if (value.IsMap()) {
+      Flatten(value, key + ".", source, flat);
+    } else if (value.IsScalar()) {
+      (*flat)[key] = value;
+    } else if (value.IsNull()) {
+      throw ConfigError(source + ": " + key + " has no value");
+    } else {
+      throw ConfigError(source + ": " + key + " = <sequence>: must be a scalar or a map");
+    }
+  }
+}
+
+}  // namespace
+
+Scenario DefaultScenario() { return Scenario{}; }
+
+void ValidateScenario(const Scenario& scenario, const std::string& source) {
+  Scenario s = scenario;
+  Validator v(source);
+  VisitScenario(s, v);
+  const double cells_x = s.field.size_x_m / s.field.cell_m;
+  const double cells_y = s.field.size_y_m / s.field.cell_m;
+  if (std::fabs(cells_x - std::round(cells_x)) > 1e-9 || std::fabs(cells_y - std::round(cells_y)) > 1e-9)
+    v.Fail("field.cell_m", FormatDouble(s.field.cell_m), "must divide field.size_x_m and field.size_y_m");
+  if (cells_x * cells_y > 1e8)
+    v.Fail("field.cell_m", FormatDouble(s.field.cell_m), "gives more than 1e8 cells");
+  if (s.camera.i_min >= s.camera.i_max)
+    v.Fail("camera.i_min", FormatDouble(s.camera.i_min), "must be < camera.i_max");
+  if (s.control.z_min_m <= s.camera.focal_b)
+    v.Fail("control.z_min_m", FormatDouble(s.control.z_min_m),
+           "must be > camera.focal_b (f = a (b - z)^2 must not vanish)");
+  if (s.control.z_max_m <= s.control.z_min_m)
+    v.Fail("control.z_max_m", FormatDouble(s.control.z_max_m), "must be > control.z_min_m");
+  const double a = s.camera.pixel_area_s1 / (s.camera.focal_b * s.camera.focal_b);
+  const double f_top = a * (s.camera.focal_b - s.control.z_max_m) * (s.camera.focal_b - s.control.z_max_m);
+  if (s.camera.w <= f_top)
+    v.Fail("camera.w", FormatDouble(s.camera.w),
+           "must be > f(z_max) = " + FormatDouble(f_top) + " so that covering a point always helps");
+  auto inside = [&](double x, double y) {
+    return x >= 0 && x <= s.field.size_x_m && y >= 0 && y <= s.field.size_y_m;
+  };
+  if (!inside(s.fire.ignition.x_m, s.fire.ignition.y_m))
+    v.Fail("fire.ignition.x_m", FormatDouble(s.fire.ignition.x_m), "ignition must lie inside the field");
+  if (!inside(s.control.rendezvous.x, s.control.rendezvous.y))
+    v.Fail("control.rendezvous.x_m", FormatDouble(s.control.rendezvous.x),
+           "rendezvous must lie over the field");
+  if (s.control.rendezvous.z < s.control.z_min_m || s.control.rendezvous.z > s.control.z_max_m)
+    v.Fail("control.rendezvous.z_m", FormatDouble(s.control.rendezvous.z),
+           "must be in [control.z_min_m, control.z_max_m]");
+  if (!inside(s.team.start_x_m, s.team.start_y_m))
+    v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m), "team start must lie inside the field");
+  // A disc of radius R holds about (R/s)^2 points at spacing s; ask for twice the room.
+  const double room = s.team.start_radius_m + s.team.start_min_spacing_m;
+  if (s.team.start_min_spacing_m > 0 &&
+      room * room < 2.0 * s.team.uavs * s.team.start_min_spacing_m * s.team.start_min_spacing_m)
+    v.Fail("team.start_radius_m", FormatDouble(s.team.start_radius_m),
+           "is too small to place team.uavs = " + std::to_string(s.team.uavs) +
+               " UAVs team.start_min_spacing_m apart");
+}
+
+std::string ScenarioWarnings(const Scenario& s) {
+  std::ostringstream out;
+  const double t1 = std::tan(s.camera.theta1_deg * M_PI / 180);
+  const double t2 = std::tan(s.camera.theta2_deg * M_PI / 180);
+  const double zsum = s.comm.range_m / std::sqrt(t1 * t1 + t2 * t2);
+  if (2 * s.control.z_max_m > zsum)
+    out << "warning: comm.range_m = " << s.comm.range_m
+        << " cannot guarantee that UAVs with overlapping FOVs hear each other above z_i + z_j = "
+        << zsum << " m (eq. 15); control.z_max_m = " << s.control.z_max_m << "\n";
+  return out.str();
+}
+
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ": not valid YAML: " + e.what());
+  }
+  Scenario s = DefaultScenario();
+  if (root.IsNull()) {
+    ValidateScenario(s, source);
+    return s;
+  }
+  if (!root.IsMap()) throw ConfigError(source + ": the top level must be a map of scenario keys");
+  std::map<std::string, YAML::Node> flat;
+  Flatten(root, "", source, &flat);
+  Loader loader(std::move(flat), source);
+  VisitScenario(s, loader);
+  loader.CheckAllUsed();
+  ValidateScenario(s, source);
+  return s;
+}
+
+Scenario LoadScenarioFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open scenario file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return LoadScenarioFromString(buf.str(), path);
+}
+
+std::string DumpScenario(const Scenario& scenario) {
+  Scenario s = scenario;
+  Dumper d;
+  VisitScenario(s, d);
+  return d.Text();
+}
+
+}  // namespace wildfire

@@ -1,0 +1,104 @@
+// The scenario: every parameter of a run, as plain structs. The embedded
+// default is the paper's scenario (MODEL.md section 3); a YAML file overrides
+// any subset (see load_scenario.h). Units are SI unless the suffix says so.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace wildfire {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+struct FieldConfig {
+  double size_x_m = 1000.0;
+  double size_y_m = 1000.0;
+  double cell_m = 1.0;
+  int tile_cells = 64;  // tiles of tile_cells x tile_cells cells (the DDS unit)
+};
+
+struct IgnitionConfig {
+  double x_m = 500.0;
+  double y_m = 500.0;
+  int points = 5;
+  double radius_m = 5.0;  // front points drawn uniformly in this disc
+};
+
+struct FireConfig {
+  double ros_mps = 2.0;         // uniform steady-state rate of spread R
+  std::string ros_raster;       // optional .npy (float, shape ny x nx, row = y) of R in m/s
+  double wind_speed_mean = 5.0;  // mu_U
+  double wind_speed_sd = 2.0;    // sd_U
+  double wind_dir_mean_rad = 0.39269908169872414;  // mu_Theta = pi/8, clockwise from +y
+  double wind_dir_sd_rad = 1.0;
+  double decay_per_s = 0.01;    // lambda
+  double sigma_x_m = 8.0;
+  double sigma_y_m = 8.0;
+  double amplitude = 1000.0;    // A, heat release per source
+  double truncate_sigmas = 3.0;  // Gaussian stamp cut at this many sigma
+  int publish_every = 10;       // steps between published fire views (camera frames)
+  IgnitionConfig ignition;
+};
+
+struct CameraConfig {
+  double focal_b = 10.0;          // b
+  double pixel_area_s1 = 1e-4;    // S1
+  double theta1_deg = 30.0;       // half-angle along x
+  double theta2_deg = 45.0;       // half-angle along y
+  double i_min = 5.0;
+  double i_max = 100.0;
+  double kappa = 1e-3;
+  double w = 0.05;                // prior of uncovered points, > f(z_max)
+};
+
+struct TeamConfig {
+  int uavs = 10;
+  double start_x_m = 300.0;
+  double start_y_m = 300.0;
+  double start_radius_m = 60.0;  // start positions drawn in this disc, on the ground
+  double start_min_spacing_m = 12.0;
+};
+
+struct ControlConfig {
+  Vec3 rendezvous{500.0, 500.0, 60.0};  // p_r
+  double safe_distance_m = 30.0;        // d
+  double k_s = 2000.0;
+  double k_r = 0.5;
+  double k_d = 0.5;
+  double nu = 6e5;
+  double max_speed_mps = 10.0;
+  double z_min_m = 15.0;
+  double z_max_m = 150.0;
+  double max_pd_step_m = 0.5;  // |p_d(k+1) - p_d(k)| saturation per step
+  double max_pd_lead_m = 5.0;  // |p_d - p| saturation (p_d stays reachable)
+};
+
+struct CommConfig {
+  double range_m = 100.0;  // r
+  double loss = 0.0;
+  int delay_steps = 0;
+};
+
+struct OutputConfig {
+  int metrics_every = 1;
+  int fire_every = 1000;
+  bool progress = true;
+  bool plots = true;
+};
+
+struct Scenario {
+  uint64_t seed = 1;
+  int steps = 6000;
+  double dt_s = 0.1;
+  FieldConfig field;
+  FireConfig fire;
+  CameraConfig camera;
+  TeamConfig team;
+  ControlConfig control;
+  CommConfig comm;
+  OutputConfig output;
+};
+
+}  // namespace wildfire

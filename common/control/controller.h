@@ -1,0 +1,38 @@
+// One UAV's control step (paper section IV, eqs. 16-24).
+//
+// Upper level (eq. 19): p_d(k+1) = p_d(k) - k_s dO/dp_i, p_d starting at the
+//   UAV's position when it first sees fire. The per-step change of p_d is
+//   saturated at max_pd_step_m and p_d is kept within max_pd_lead_m of p_i
+//   (a leash the paper leaves implicit: the lower level must be able to follow).
+// Lower level (eqs. 20-24):
+//   u_i = sum_{j: |p_j - p_i| < d} nu (1/|p_j - p_i| - 1/d) / |p_j - p_i|^3 (p_i - p_j)
+//         - (1 - zeta_i) k_r (p_i - p_r) - zeta_i k_d (p_i - p_d),
+//   zeta_i = 1 while Q(t) cap B_i is non-empty.
+// Dynamics (eq. 16, saturated): p(k+1) = p(k) + dt u, |u| <= max_speed_mps,
+//   z kept in [z_min_m, z_max_m] once airborne (z >= z_min_m reached), x, y in the field.
+//   The camera works once airborne (below z_min the objective is undefined at z = b).
+#pragma once
+
+#include <vector>
+
+#include "config/scenario.h"
+#include "control/uav_state.h"
+#include "model/coverage.h"
+#include "model/fire_view.h"
+
+namespace wildfire {
+
+// The repulsive velocity from neighbours closer than d (eq. 22).
+Vec3 Repulsion(const Vec3& p, const std::vector<NeighborPose>& neighbors, double d, double nu,
+               int self_id);
+
+// Saturates u to max_speed and integrates one step; applies altitude and field limits.
+void Integrate(const Scenario& s, const Vec3& u, UavState* state);
+
+// The whole step k -> k+1 of one UAV: its inputs are its own state at k, the
+// neighbour poses that passed the link model for step k, and the published
+// fire view at step k (read only under its FOV). Returns its state at k+1.
+UavState StepUav(const Scenario& s, const Camera& cam, const UavState& self,
+                 const std::vector<NeighborPose>& neighbors, const FireView& view);
+
+}  // namespace wildfire

@@ -1,0 +1,43 @@
+#include "io/run_recorder.h"
+
+namespace wildfire {
+
+RunRecorder::RunRecorder(const std::string& dir, const Scenario& s)
+    : s_(s), cam_(Camera::FromConfig(s.camera)), grid_(GridSpec::FromConfig(s.field)), writer_(dir, s) {}
+
+TeamMetrics RunRecorder::Record(int step, const FireView& view, const std::vector<UavState>& alive) {
+  if (view.revision() != stats_revision_ || view.epoch() != stats_epoch_) {
+    stats_ = FireStats(cam_, view);  // once per published revision
+    stats_revision_ = view.revision();
+    stats_epoch_ = view.epoch();
+  }
+  std::vector<Vec3> poses;
+  poses.reserve(alive.size());
+  for (const auto& u : alive) poses.push_back(u.p);
+  TeamMetrics m = ComputeTeamMetrics(s_, cam_, grid_, stats_, poses);
+  for (const auto& u : alive) {
+    m.msgs_delivered += u.msgs_delivered;
+    m.msgs_dropped += u.msgs_dropped;
+  }
+  summary_.AddStep(step, m, alive);
+  if (step % s_.output.metrics_every == 0 || step == s_.steps)
+    writer_.WriteMetrics(step, step * s_.dt_s, m);
+  writer_.WriteUavs(alive);
+  if (s_.output.fire_every > 0 && (step % s_.output.fire_every == 0 || step == s_.steps))
+    writer_.WriteFire(step, view);
+  writer_.Flush();
+  return m;
+}
+
+void RunRecorder::Event(int step, const std::string& kind, int uav_id, const std::string& detail) {
+  writer_.Event(step, kind, uav_id, detail);
+}
+
+void RunRecorder::Lost(int step, int uav_id, const std::string& detail) {
+  summary_.AddLostAgent(step, uav_id);
+  writer_.Event(step, "agent_lost", uav_id, detail);
+}
+
+void RunRecorder::Finish(const std::string& extra_json) { writer_.WriteSummary(summary_, s_, extra_json); }
+
+}  // namespace wildfire

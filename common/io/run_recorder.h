@@ -1,0 +1,42 @@
+// Turns one step of the world (the published fire view and the alive UAVs'
+// states) into the run directory's rows. Shared by wildfire_sim and the ground
+// station, so both write the same numbers from the same inputs.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/scenario.h"
+#include "io/run_writer.h"
+#include "metrics/run_summary.h"
+#include "metrics/team_metrics.h"
+
+namespace wildfire {
+
+class RunRecorder {
+ public:
+  RunRecorder(const std::string& dir, const Scenario& s);
+
+  // Records step k: metrics (every output.metrics_every steps and the last),
+  // UAV rows, and a fire snapshot every output.fire_every steps.
+  TeamMetrics Record(int step, const FireView& view, const std::vector<UavState>& alive);
+  void Event(int step, const std::string& kind, int uav_id, const std::string& detail);
+  void Lost(int step, int uav_id, const std::string& detail);
+  // Writes summary.json; `extra_json` is merged in.
+  void Finish(const std::string& extra_json);
+
+  const RunSummary& summary() const { return summary_; }
+  const std::string& dir() const { return writer_.dir(); }
+
+ private:
+  Scenario s_;
+  Camera cam_;
+  GridSpec grid_;
+  RunWriter writer_;
+  RunSummary summary_;
+  FireStats stats_;
+  int stats_revision_ = -2, stats_epoch_ = -1;
+};
+
+}  // namespace wildfire

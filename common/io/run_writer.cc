@@ -1,0 +1,142 @@
+#include "io/run_writer.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "config/load_scenario.h"
+#include "io/npy.h"
+
+namespace wildfire {
+
+const char* const kMetricsHeader =
+    "step,t_s,cost,cost_uncovered,fire_cells,border_cells,fire_covered_frac,border_covered_frac,"
+    "phi_covered_frac,min_sep_m,pairs_below_d,agents_alive,comm_components,mean_alt_m,"
+    "msgs_delivered,msgs_dropped";
+const char* const kUavsHeader =
+    "step,uav_id,x_m,y_m,z_m,zeta,pd_x_m,pd_y_m,pd_z_m,neighbors,sensing_neighbors,vx_mps,vy_mps,"
+    "vz_mps,local_cost";
+
+namespace {
+
+void MakeDirs(const std::string& path) {
+  std::string cur;
+  for (size_t i = 0; i <= path.size(); ++i) {
+    if (i == path.size() || path[i] == '/') {
+      if (!cur.empty() && mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST)
+        throw std::runtime_error(cur + ": cannot create directory: " + std::strerror(errno));
+    }
+    if (i < path.size()) cur += path[i];
+  }
+}
+
+FILE* Open(const std::string& path, const char* header) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  std::fprintf(f, "%s\n", header);
+  std::fflush(f);
+  return f;
+}
+
+}  // namespace
+
+RunWriter::RunWriter(const std::string& dir, const Scenario& s) : dir_(dir) {
+  MakeDirs(dir_ + "/fire");
+  {
+    std::ofstream cfg(dir_ + "/config.yaml");
+    cfg << "# resolved scenario of this run (loads back with --config)\n" << DumpScenario(s);
+    if (!cfg) throw std::runtime_error(dir_ + "/config.yaml: cannot write");
+  }
+  metrics_ = Open(dir_ + "/metrics.csv", kMetricsHeader);
+  uavs_ = Open(dir_ + "/uavs.csv", kUavsHeader);
+  events_ = Open(dir_ + "/events.csv", "step,kind,uav_id,detail");
+}
+
+RunWriter::~RunWriter() {
+  for (FILE* f : {metrics_, uavs_, events_})
+    if (f) std::fclose(f);
+}
+
+void RunWriter::WriteMetrics(int step, double t_s, const TeamMetrics& m) {
+  std::fprintf(metrics_, "%d,%.6g,%.10g,%.10g,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%.6f,%ld,%ld\n",
+               step, t_s, m.cost, m.cost_uncovered, m.fire_cells, m.border_cells,
+               m.fire_covered_frac, m.border_covered_frac, m.phi_covered_frac, m.min_sep_m,
+               m.pairs_below_d, m.agents_alive, m.comm_components, m.mean_alt_m, m.msgs_delivered,
+               m.msgs_dropped);
+}
+
+void RunWriter::WriteUavs(const std::vector<UavState>& uavs) {
+  for (const auto& u : uavs) {
+    const double nan = std::nan("");
+    const Vec3 pd = u.has_pd ? u.pd : Vec3{nan, nan, nan};
+    std::fprintf(uavs_, "%d,%d,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%d,%d,%.6g,%.6g,%.6g,%.6g\n",
+                 u.step, u.id, u.p.x, u.p.y, u.p.z, u.zeta, pd.x, pd.y, pd.z, u.neighbors,
+                 u.sensing_neighbors, u.v.x, u.v.y, u.v.z, u.local_cost);
+  }
+}
+
+void RunWriter::WriteFire(int step, const FireView& view) {
+  const GridSpec& g = view.grid();
+  frame_.resize(g.cells());
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) frame_[g.Index(i, j)] = static_cast<float>(view.Intensity(i, j));
+  WriteNpyFloat32(dir_ + "/fire/" + std::to_string(step) + ".npy", frame_.data(), g.ny, g.nx);
+}
+
+void RunWriter::Event(int step, const std::string& kind, int uav_id, const std::string& detail) {
+  std::string clean = detail;
+  for (char& c : clean)
+    if (c == ',' || c == '\n') c = ';';
+  std::fprintf(events_, "%d,%s,%d,%s\n", step, kind.c_str(), uav_id, clean.c_str());
+  std::fflush(events_);
+}
+
+void RunWriter::Flush() {
+  std::fflush(metrics_);
+  std::fflush(uavs_);
+}
+
+std::string SummaryJson(const RunSummary& sum, const Scenario& s) {
+  nlohmann::ordered_json j;
+  j["seed"] = s.seed;
+  j["uavs"] = s.team.uavs;
+  j["steps"] = sum.last_step;
+  j["dt_s"] = s.dt_s;
+  j["final_cost"] = sum.final_cost;
+  j["mean_cost"] = sum.rows ? sum.cost_sum / sum.rows : 0.0;
+  j["mean_border_covered_frac"] = sum.rows ? sum.border_sum / sum.rows : 0.0;
+  j["mean_border_covered_frac_from_1500"] =
+      sum.rows_from ? nlohmann::ordered_json(sum.border_sum_from / sum.rows_from) : nlohmann::ordered_json();
+  j["min_sep_m"] = sum.min_sep_m;
+  j["min_sep_after_500_m"] = sum.min_sep_after_m;
+  j["safe_distance_m"] = s.control.safe_distance_m;
+  j["all_see_fire_step"] = sum.all_see_fire_step;
+  j["msgs_delivered"] = sum.msgs_delivered;
+  j["msgs_dropped"] = sum.msgs_dropped;
+  nlohmann::ordered_json alt = nlohmann::ordered_json::object();
+  for (const auto& [step, r] : sum.altitude_at) alt[std::to_string(step)] = {r.min_m, r.max_m};
+  j["altitude_range_m"] = alt;
+  nlohmann::ordered_json lost = nlohmann::ordered_json::array();
+  for (const auto& [step, id] : sum.lost_) lost.push_back({{"step", step}, {"uav_id", id}});
+  j["agents_lost"] = lost;
+  return j.dump(2);
+}
+
+void RunWriter::WriteSummary(const RunSummary& sum, const Scenario& s, const std::string& extra) {
+  auto j = nlohmann::ordered_json::parse(SummaryJson(sum, s));
+  if (!extra.empty()) j.update(nlohmann::ordered_json::parse(extra));
+  const std::string tmp = dir_ + "/summary.json.part";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error(tmp + ": cannot write");
+  }
+  std::rename(tmp.c_str(), (dir_ + "/summary.json").c_str());
+}
+
+}  // namespace wildfire

@@ -1,0 +1,59 @@
+// The run directory (DESIGN.md "What a run leaves behind"):
+//   config.yaml      the resolved scenario
+//   metrics.csv      step,t_s,cost,cost_uncovered,fire_cells,border_cells,fire_covered_frac,
+//                    border_covered_frac,phi_covered_frac,min_sep_m,pairs_below_d,agents_alive,
+//                    comm_components,mean_alt_m,msgs_delivered,msgs_dropped
+//   uavs.csv         step,uav_id,x_m,y_m,z_m,zeta,pd_x_m,pd_y_m,pd_z_m,neighbors,
+//                    sensing_neighbors,vx_mps,vy_mps,vz_mps,local_cost
+//   fire/<step>.npy  float32 intensity (row = y) of the view the step's metrics used
+//   events.csv       step,kind,uav_id,detail
+//   summary.json     the run's headline figures
+// Every row is flushed when written: a killed run keeps each completed step.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "config/scenario.h"
+#include "control/uav_state.h"
+#include "metrics/run_summary.h"
+#include "metrics/team_metrics.h"
+#include "model/fire_view.h"
+
+namespace wildfire {
+
+class RunWriter {
+ public:
+  // Creates `dir` (and fire/), writes config.yaml and the CSV headers.
+  RunWriter(const std::string& dir, const Scenario& s);
+  ~RunWriter();
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  void WriteMetrics(int step, double t_s, const TeamMetrics& m);
+  void WriteUavs(const std::vector<UavState>& uavs);
+  void WriteFire(int step, const FireView& view);
+  void Event(int step, const std::string& kind, int uav_id, const std::string& detail);
+  // `extra` is a JSON object text merged into summary.json (e.g. wall time, dropped samples).
+  void WriteSummary(const RunSummary& sum, const Scenario& s, const std::string& extra_json);
+  // Flushes every file (once per step).
+  void Flush();
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  FILE* metrics_ = nullptr;
+  FILE* uavs_ = nullptr;
+  FILE* events_ = nullptr;
+  std::vector<float> frame_;
+};
+
+// "step,t_s,..." header lines, exposed for tests and the README.
+extern const char* const kMetricsHeader;
+extern const char* const kUavsHeader;
+
+// The summary's JSON object (without extras).
+std::string SummaryJson(const RunSummary& sum, const Scenario& s);
+
+}  // namespace wildfire

@@ -1,0 +1,57 @@
+// Global coverage cost and team metrics (the ground station's view), computed
+// from the published fire view and the alive UAVs' positions at one step.
+//
+// Cells are counted by their centres: a cell is in Q when I >= I_min, on the
+// border when I_min <= I < I_max, covered when its centre lies in some FOV.
+//   cost           = sum_{Q} h_N(q) phi(q) cell^2         (eq. 10)
+//   cost_uncovered = sum_{Q} w phi(q) cell^2              (no UAV anywhere)
+// FireStats holds per-revision row prefix sums, so a step's metrics cost a
+// sweep over the FOVs' row segments, not over the grid.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "config/scenario.h"
+#include "model/coverage.h"
+#include "model/fire_view.h"
+
+namespace wildfire {
+
+class FireStats {
+ public:
+  FireStats() = default;
+  FireStats(const Camera& cam, const FireView& view);
+
+  int fire_cells() const { return fire_cells_; }
+  int border_cells() const { return border_cells_; }
+  double phi_sum() const { return phi_sum_; }
+  const CellBox& box() const { return box_; }
+  // Sums over cells [ix0, ix1] of row iy (clipped to the box).
+  void RowSums(int iy, int ix0, int ix1, double* phi, int* fire, int* border) const;
+
+ private:
+  CellBox box_;
+  int width_ = 0;
+  std::vector<double> phi_prefix_;  // (width + 1) per row
+  std::vector<int> fire_prefix_, border_prefix_;
+  int fire_cells_ = 0, border_cells_ = 0;
+  double phi_sum_ = 0.0;
+};
+
+struct TeamMetrics {
+  double cost = 0, cost_uncovered = 0;
+  int fire_cells = 0, border_cells = 0;
+  double fire_covered_frac = 0, border_covered_frac = 0, phi_covered_frac = 0;
+  double min_sep_m = 0;  // NaN with fewer than 2 UAVs
+  int pairs_below_d = 0;
+  int agents_alive = 0;
+  int comm_components = 0;
+  double mean_alt_m = 0;
+  long msgs_delivered = 0, msgs_dropped = 0;
+};
+
+TeamMetrics ComputeTeamMetrics(const Scenario& s, const Camera& cam, const GridSpec& grid,
+                               const FireStats& stats, const std::vector<Vec3>& alive);
+
+}  // namespace wildfire

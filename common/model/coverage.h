@@ -1,0 +1,204 @@
+// Camera, coverage objective and its analytic gradient (paper eqs. 6-10, 17-18).
+//
+//   FOV  B_i = {q : |q_x - x_i| <= z_i tan theta1, |q_y - y_i| <= z_i tan theta2}
+//   f(p_i, q) = a (b - z_i)^2,  a = S1 / b^2                         (eq. 6) [m^2/pixel]
+//   phi(q) = kappa (I_max - min(I(q), I_max)) on Q = {I >= I_min}, else 0  (eq. 9)
+//   h_N(q) = (sum_{j in N_q} f_j^{-1} + w^{-1})^{-1}
+//   O = integral over Q of h_N phi dq                                  (eq. 10)
+//   dO/dc_i = sum_k int_{Q cap l_k} (h_N - h_{N\i}) phi n_k dq          (eq. 18)
+//   dO/dz_i = sum_k int_{Q cap l_k} (h_N - h_{N\i}) phi tan theta_k dq
+//             + int_{Q cap B_i} 2 h_N^2 / (a (z_i - b)^3) phi dq
+//
+// The field is sampled per grid cell (intensity constant over a cell). Area
+// integrals weight each cell by the area it shares with B_i; edge integrals
+// walk the cells each edge crosses. N_q is decided at the centre of the part of
+// the cell inside B_i (or of the edge piece). On an edge h_N is computed as
+// 1/(1/h_{N\i} + 1/f_i), never by testing the edge point against B_i.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "config/scenario.h"
+#include "model/grid.h"
+
+namespace wildfire {
+
+struct Camera {
+  double a = 0, b = 0, tan1 = 0, tan2 = 0, i_min = 0, i_max = 0, kappa = 0, w = 0;
+
+  static Camera FromConfig(const CameraConfig& c) {
+    Camera cam;
+    cam.b = c.focal_b;
+    cam.a = c.pixel_area_s1 / (c.focal_b * c.focal_b);
+    cam.tan1 = std::tan(c.theta1_deg * M_PI / 180.0);
+    cam.tan2 = std::tan(c.theta2_deg * M_PI / 180.0);
+    cam.i_min = c.i_min;
+    cam.i_max = c.i_max;
+    cam.kappa = c.kappa;
+    cam.w = c.w;
+    return cam;
+  }
+  // Area per pixel at altitude z (eq. 6).
+  double F(double z) const { return a * (b - z) * (b - z); }
+  bool InQ(double intensity) const { return intensity >= i_min; }
+  // Importance (eq. 9); 0 outside Q and on the saturated core.
+  double Phi(double intensity) const {
+    return intensity < i_min ? 0.0 : kappa * (i_max - std::min(intensity, i_max));
+  }
+  bool IsBorder(double intensity) const { return intensity >= i_min && intensity < i_max; }
+};
+
+// An axis-aligned FOV rectangle on the ground; edges belong to it.
+struct Fov {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  bool Contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+  bool Overlaps(const Fov& o) const { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
+};
+
+inline Fov FovOf(const Camera& cam, const Vec3& p) {
+  const double z = std::max(0.0, p.z);
+  const double hx = z * cam.tan1, hy = z * cam.tan2;
+  return {p.x - hx, p.x + hx, p.y - hy, p.y + hy};
+}
+
+struct CoverageResult {
+  Vec3 grad;                // dO/dx, dO/dy, dO/dz (eq. 18)
+  double local_cost = 0.0;  // integral over Q cap B_i of h_N phi
+  bool sees_fire = false;   // Q cap B_i is non-empty (zeta, eq. 24)
+  int sensing_neighbors = 0;
+};
+
+// Evaluates UAV i's view of the objective from what it knows: the camera
+// samples under B_i (`field.Intensity(ix, iy)` for cells meeting B_i) and the
+// poses of the physical neighbours it received. `Field` has grid() and
+// Intensity(ix, iy).
+template <class Field>
+CoverageResult EvaluateCoverage(const Camera& cam, const Field& field, const Vec3& p,
+                                const std::vector<Vec3>& neighbors) {
+  CoverageResult out;
+  const GridSpec& g = field.grid();
+  const double c = g.cell_m;
+  const Fov B = FovOf(cam, p);
+  // Sensing neighbours: FOVs that overlap B_i (at most 64 are used).
+  struct Nb {
+    Fov fov;
+    double inv_f;
+  };
+  std::vector<Nb> nb;
+  for (const Vec3& q : neighbors) {
+    const Fov F = FovOf(cam, q);
+    if (F.Overlaps(B) && nb.size() < 64) nb.push_back({F, 1.0 / cam.F(q.z)});
+  }
+  out.sensing_neighbors = static_cast<int>(nb.size());
+  const int ix0 = std::max(0, g.CellX(B.x0)), ix1 = std::min(g.nx - 1, g.CellX(B.x1));
+  const int iy0 = std::max(0, g.CellY(B.y0)), iy1 = std::min(g.ny - 1, g.CellY(B.y1));
+  if (ix1 < ix0 || iy1 < iy0) return out;
+
+  const double inv_w = 1.0 / cam.w;
+  const double inv_fi = 1.0 / cam.F(p.z);
+  // Per column and row: the length shared with B_i, its midpoint, and which
+  // neighbours' FOVs contain that midpoint.
+  const int ncol = ix1 - ix0 + 1, nrow = iy1 - iy0 + 1;
+  std::vector<double> ox(ncol), oy(nrow), ym(nrow);
+  std::vector<uint64_t> colmask(ncol, 0), rowmask(nrow, 0);
+  for (int i = 0; i < ncol; ++i) {
+    const double lo = std::max(B.x0, (ix0 + i) * c), hi = std::min(B.x1, (ix0 + i + 1) * c);
+    ox[i] = std::max(0.0, hi - lo);
+    const double xm = 0.5 * (lo + hi);
+    for (size_t k = 0; k < nb.size(); ++k)
+      if (xm >= nb[k].fov.x0 && xm <= nb[k].fov.x1) colmask[i] |= uint64_t{1} << k;
+  }
+  for (int j = 0; j < nrow; ++j) {
+    const double lo = std::max(B.y0, (iy0 + j) * c), hi = std::min(B.y1, (iy0 + j + 1) * c);
+    oy[j] = std::max(0.0, hi - lo);
+    ym[j] = 0.5 * (lo + hi);
+    for (size_t k = 0; k < nb.size(); ++k)
+      if (ym[j] >= nb[k].fov.y0 && ym[j] <= nb[k].fov.y1) rowmask[j] |= uint64_t{1} << k;
+  }
+  auto inv_sum = [&](uint64_t mask) {
+    double s = inv_w;
+    while (mask) {
+      const int k = __builtin_ctzll(mask);
+      s += nb[k].inv_f;
+      mask &= mask - 1;
+    }
+    return s;
+  };
+
+  // Area terms: local cost and the resolution part of dO/dz.
+  const double zb = p.z - cam.b;
+  const double dvol = 2.0 / (cam.a * zb * zb * zb);
+  double cost = 0.0, gz_vol = 0.0;
+  bool sees = false;
+  for (int j = 0; j < nrow; ++j) {
+    const int iy = iy0 + j;
+    double row_cost = 0.0, row_gz = 0.0;
+    uint64_t last_mask = ~uint64_t{0};
+    double h = 0.0;
+    for (int i = 0; i < ncol; ++i) {
+      const double I = field.Intensity(ix0 + i, iy);
+      if (I < cam.i_min) continue;
+      sees = true;
+      const double phi = cam.Phi(I);
+      if (phi <= 0.0) continue;
+      const uint64_t mask = colmask[i] & rowmask[j];
+      if (mask != last_mask) {
+        h = 1.0 / (inv_sum(mask) + inv_fi);
+        last_mask = mask;
+      }
+      const double wphi = phi * ox[i];
+      row_cost += h * wphi;
+      row_gz += h * h * wphi;
+    }
+    cost += row_cost * oy[j];
+    gz_vol += row_gz * oy[j];
+  }
+  out.sees_fire = sees;
+  out.local_cost = cost;
+
+  // Edge terms: (h_N - h_{N\i}) phi along each edge of B_i.
+  double gx = 0.0, gy = 0.0, gz = dvol * gz_vol;
+  auto edge_x = [&](double x, double sign) {  // a vertical edge at x, normal (sign, 0)
+    const int ix = g.CellX(x);
+    if (ix < 0 || ix >= g.nx) return;
+    uint64_t emask = 0;
+    for (size_t k = 0; k < nb.size(); ++k)
+      if (x >= nb[k].fov.x0 && x <= nb[k].fov.x1) emask |= uint64_t{1} << k;
+    double sum = 0.0;
+    for (int j = 0; j < nrow; ++j) {
+      const double phi = cam.Phi(field.Intensity(ix, iy0 + j));
+      if (phi <= 0.0) continue;
+      const double inv_wo = inv_sum(emask & rowmask[j]);
+      sum += (1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo) * phi * oy[j];
+    }
+    gx += sign * sum;
+    gz += cam.tan1 * sum;
+  };
+  auto edge_y = [&](double y, double sign) {  // a horizontal edge at y, normal (0, sign)
+    const int iy = g.CellY(y);
+    if (iy < 0 || iy >= g.ny) return;
+    uint64_t emask = 0;
+    for (size_t k = 0; k < nb.size(); ++k)
+      if (y >= nb[k].fov.y0 && y <= nb[k].fov.y1) emask |= uint64_t{1} << k;
+    double sum = 0.0;
+    for (int i = 0; i < ncol; ++i) {
+      const double phi = cam.Phi(field.Intensity(ix0 + i, iy));
+      if (phi <= 0.0) continue;
+      const double inv_wo = inv_sum(emask & colmask[i]);
+      sum += (1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo) * phi * ox[i];
+    }
+    gy += sign * sum;
+    gz += cam.tan2 * sum;
+  };
+  edge_x(B.x1, +1.0);
+  edge_x(B.x0, -1.0);
+  edge_y(B.y1, +1.0);
+  edge_y(B.y0, -1.0);
+  out.grad = {gx, gy, gz};
+  return out;
+}
+
+}  // namespace wildfire

@@ -1,0 +1,38 @@
+#include "sim/world.h"
+
+namespace wildfire {
+
+World::World(const Scenario& s, std::vector<double> ros_grid)
+    : s_(s),
+      cam_(Camera::FromConfig(s.camera)),
+      fire_(s, std::move(ros_grid)),
+      view_(fire_.grid()),
+      link_(s.seed, s.comm),
+      uavs_(InitialTeam(s)) {
+  PublishFire(fire_, &view_);
+  history_.push_back(uavs_);
+}
+
+void World::Step() {
+  const int k = step();
+  const int delay = link_.delay_steps();
+  // history_.front() holds the states of step k - delay once k >= delay.
+  const bool heard = k - delay >= 0;
+  const std::vector<UavState>& sent = history_.front();
+  std::vector<UavState> next(uavs_.size());
+  for (size_t i = 0; i < uavs_.size(); ++i) {
+    int delivered = 0, dropped = 0;
+    std::vector<NeighborPose> nbrs;
+    if (heard) nbrs = link_.Receive(uavs_[i].id, sent[i].p, sent, &delivered, &dropped);
+    next[i] = StepUav(s_, cam_, uavs_[i], nbrs, view_);
+    next[i].msgs_delivered = delivered;
+    next[i].msgs_dropped = dropped;
+  }
+  fire_.Step();
+  if (fire_.step() % s_.fire.publish_every == 0) PublishFire(fire_, &view_);
+  uavs_ = std::move(next);
+  history_.push_back(uavs_);
+  if (static_cast<int>(history_.size()) > delay + 1) history_.pop_front();
+}
+
+}  // namespace wildfire

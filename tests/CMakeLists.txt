@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One-line registration of a unit test mirroring common/.
+function(wildfire_unit_test name)
+  add_executable(${name} unit/${name}.cc)
+  target_link_libraries(${name} PRIVATE wildfire_core GTest::gtest_main)
+  wildfire_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+wildfire_unit_test(spread_test)
+wildfire_unit_test(fire_model_test)
+wildfire_unit_test(coverage_test)
+wildfire_unit_test(controller_test)
+wildfire_unit_test(link_model_test)
+wildfire_unit_test(team_metrics_test)
+wildfire_unit_test(load_scenario_test)
+wildfire_unit_test(world_test)
+target_compile_definitions(load_scenario_test PRIVATE
+  WILDFIRE_PAPER_YAML="${PROJECT_SOURCE_DIR}/scripts/scenarios/paper.yaml")
