@@ -19,3 +19,8 @@ wildfire_unit_test(load_scenario_test)
 wildfire_unit_test(world_test)
 target_compile_definitions(load_scenario_test PRIVATE
   WILDFIRE_PAPER_YAML="${PROJECT_SOURCE_DIR}/scripts/scenarios/paper.yaml")
+
+add_executable(paper_scenario_test unit/paper_scenario_test.cc)
+target_link_libraries(paper_scenario_test PRIVATE wildfire_core GTest::gtest_main)
+wildfire_warnings(paper_scenario_test)
+gtest_discover_tests(paper_scenario_test PROPERTIES LABELS "unit;slow" DISCOVERY_TIMEOUT 60)

@@ -66,6 +66,7 @@ inline Fov FovOf(const Camera& cam, const Vec3& p) {
 
 struct CoverageResult {
   Vec3 grad;                // dO/dx, dO/dy, dO/dz (eq. 18)
+  double grad_z_area = 0.0;  // the resolution term of dO/dz (part of grad.z)
   double local_cost = 0.0;  // integral over Q cap B_i of h_N phi
   bool sees_fire = false;   // Q cap B_i is non-empty (zeta, eq. 24)
   int sensing_neighbors = 0;
@@ -160,7 +161,8 @@ CoverageResult EvaluateCoverage(const Camera& cam, const Field& field, const Vec
   out.local_cost = cost;
 
   // Edge terms: (h_N - h_{N\i}) phi along each edge of B_i.
-  double gx = 0.0, gy = 0.0, gz = dvol * gz_vol;
+  out.grad_z_area = dvol * gz_vol;
+  double gx = 0.0, gy = 0.0, gz = out.grad_z_area;
   auto edge_x = [&](double x, double sign) {  // a vertical edge at x, normal (sign, 0)
     const int ix = g.CellX(x);
     if (ix < 0 || ix >= g.nx) return;

@@ -1,1 +1,124 @@
+#include "config/load_scenario.h"
+
 #include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "config/cli.h"
+
+namespace wildfire {
+namespace {
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    LoadScenarioFromString(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoadScenarioTest, EmptyFileGivesTheDefault) {
+  EXPECT_EQ(DumpScenario(LoadScenarioFromString("", "x")), DumpScenario(DefaultScenario()));
+}
+
+TEST(LoadScenarioTest, OverridesAnySubset) {
+  const Scenario s = LoadScenarioFromString("seed: 9\ncamera:\n  w: 0.07\ncontrol:\n  rendezvous:\n    z_m: 70\n", "x");
+  EXPECT_EQ(s.seed, 9u);
+  EXPECT_DOUBLE_EQ(s.camera.w, 0.07);
+  EXPECT_DOUBLE_EQ(s.control.rendezvous.z, 70);
+  EXPECT_DOUBLE_EQ(s.control.rendezvous.x, 500);
+  EXPECT_EQ(s.steps, 6000);
+}
+
+TEST(LoadScenarioTest, DumpLoadsBackToTheSameConfig) {
+  Scenario s = DefaultScenario();
+  s.seed = 123456789012345ULL;
+  s.fire.wind_dir_mean_rad = 0.1 + 1e-13;
+  s.fire.ros_raster = "some \"file\".npy";
+  s.output.plots = false;
+  const std::string text = DumpScenario(s);
+  const Scenario back = LoadScenarioFromString(text, "dump");
+  EXPECT_EQ(DumpScenario(back), text);
+  EXPECT_EQ(back.fire.wind_dir_mean_rad, s.fire.wind_dir_mean_rad);
+  EXPECT_EQ(back.fire.ros_raster, s.fire.ros_raster);
+}
+
+TEST(LoadScenarioTest, PaperYamlEqualsTheEmbeddedDefault) {
+  EXPECT_EQ(DumpScenario(LoadScenarioFile(WILDFIRE_PAPER_YAML)), DumpScenario(DefaultScenario()));
+}
+
+TEST(LoadScenarioTest, UnknownKeyNamesTheKeyAndItsSiblings) {
+  const std::string e = ErrorOf("camera:\n  thetaa_deg: 30\n");
+  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'camera.thetaa_deg'"), std::string::npos) << e;
+  EXPECT_NE(e.find("theta1_deg"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("bogus: 1\n").find("unknown key 'bogus'"), std::string::npos);
+}
+
+TEST(LoadScenarioTest, WrongTypeNamesKeyValueAndRule) {
+  EXPECT_EQ(ErrorOf("camera:\n  theta1_deg: abc\n"), "test.yaml: camera.theta1_deg = abc: must be a number");
+  EXPECT_EQ(ErrorOf("steps: 2.5\n"), "test.yaml: steps = 2.5: must be an integer");
+  EXPECT_EQ(ErrorOf("output:\n  plots: 3\n"), "test.yaml: output.plots = 3: must be true or false");
+  EXPECT_EQ(ErrorOf("steps: true\n"), "test.yaml: steps = true: must be an integer");
+  EXPECT_NE(ErrorOf("camera: 5\n").find("camera"), std::string::npos);
+  EXPECT_NE(ErrorOf("camera:\n  w: [1, 2]\n").find("camera.w = <sequence>"), std::string::npos);
+}
+
+TEST(LoadScenarioTest, OutOfRangeNamesKeyValueAndRule) {
+  EXPECT_EQ(ErrorOf("camera:\n  theta1_deg: -3\n"), "test.yaml: camera.theta1_deg = -3: must be in (0, 90)");
+  EXPECT_EQ(ErrorOf("comm:\n  loss: 1.5\n"), "test.yaml: comm.loss = 1.5: must be in [0, 1]");
+  EXPECT_EQ(ErrorOf("steps: 0\n"), "test.yaml: steps = 0: must be >= 1");
+  EXPECT_EQ(ErrorOf("dt_s: .nan\n"), "test.yaml: dt_s = .nan: must be in (0, 10)");
+  EXPECT_NE(ErrorOf("seed: -1\n").find("seed = -1"), std::string::npos);
+}
+
+TEST(LoadScenarioTest, CrossFieldRules) {
+  EXPECT_NE(ErrorOf("camera:\n  w: 0.01\n").find("camera.w = 0.01"), std::string::npos);
+  EXPECT_NE(ErrorOf("camera:\n  i_min: 200\n").find("must be < camera.i_max"), std::string::npos);
+  EXPECT_NE(ErrorOf("control:\n  z_min_m: 5\n").find("control.z_min_m = 5"), std::string::npos);
+  EXPECT_NE(ErrorOf("field:\n  cell_m: 3\n").find("must divide"), std::string::npos);
+  EXPECT_NE(ErrorOf("team:\n  uavs: 500\n").find("too small"), std::string::npos);
+}
+
+TEST(LoadScenarioTest, MissingAndUnparsableFiles) {
+  try {
+    LoadScenarioFile("/nonexistent/scenario.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/scenario.yaml: cannot open scenario file");
+  }
+  EXPECT_NE(ErrorOf("camera: [unclosed\n").find("test.yaml: not valid YAML"), std::string::npos);
+  EXPECT_NE(ErrorOf("- 1\n- 2\n").find("top level must be a map"), std::string::npos);
+}
+
+TEST(CliTest, FlagsOverrideTheFileAndBadFlagsAreNamed) {
+  const std::string path = ::testing::TempDir() + "/cli_test.yaml";
+  std::ofstream(path) << "steps: 50\nseed: 3\n";
+  std::vector<std::string> args = {"prog", "--config", path, "--steps", "20", "--loss=0.25", "--uavs", "4"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  const CliOptions o = ParseCli(static_cast<int>(argv.size()), argv.data(), {"config", "steps", "loss", "uavs"});
+  const Scenario s = ResolveScenario(o);
+  EXPECT_EQ(s.steps, 20);
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_DOUBLE_EQ(s.comm.loss, 0.25);
+  EXPECT_EQ(s.team.uavs, 4);
+  auto error = [](std::vector<std::string> a, std::set<std::string> allowed) {
+    std::vector<char*> v;
+    for (auto& x : a) v.push_back(x.data());
+    try {
+      ParseCli(static_cast<int>(v.size()), v.data(), allowed);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error({"p", "--loss", "2"}, {"loss"}), "--loss = 2: must be in [0, 1]");
+  EXPECT_EQ(error({"p", "--uavs", "x"}, {"uavs"}), "--uavs = x: must be an integer in [1, 1000]");
+  EXPECT_EQ(error({"p", "--domain", "5"}, {"uavs"}), "unknown flag --domain (see --help)");
+  EXPECT_EQ(error({"p", "--steps"}, {"steps"}), "--steps needs a value (K)");
+}
+
+}  // namespace
+}  // namespace wildfire
