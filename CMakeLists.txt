@@ -35,3 +35,7 @@ if(WILDFIRE_WITH_DDS)
   add_subdirectory(ground_station)
 endif()
 add_subdirectory(tests)
+
+add_executable(wildfire_bench bench/core_bench.cc)
+target_link_libraries(wildfire_bench PRIVATE wildfire_core)
+wildfire_warnings(wildfire_bench)

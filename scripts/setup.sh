@@ -8,7 +8,7 @@ packages=(
   libyaml-cpp-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-matplotlib
-  procps
+  procps bc
 )
 missing=()
 for p in "${packages[@]}"; do

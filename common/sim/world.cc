@@ -13,13 +13,14 @@ World::World(const Scenario& s, std::vector<double> ros_grid)
   history_.push_back(uavs_);
 }
 
-void World::Step() {
+void World::StepAgents() {
   const int k = step();
   const int delay = link_.delay_steps();
   // history_.front() holds the states of step k - delay once k >= delay.
   const bool heard = k - delay >= 0;
   const std::vector<UavState>& sent = history_.front();
-  std::vector<UavState> next(uavs_.size());
+  std::vector<UavState>& next = next_;
+  next.resize(uavs_.size());
   for (size_t i = 0; i < uavs_.size(); ++i) {
     int delivered = 0, dropped = 0;
     std::vector<NeighborPose> nbrs;
@@ -28,11 +29,14 @@ void World::Step() {
     next[i].msgs_delivered = delivered;
     next[i].msgs_dropped = dropped;
   }
+}
+
+void World::StepFire() {
   fire_.Step();
   if (fire_.step() % s_.fire.publish_every == 0) PublishFire(fire_, &view_);
-  uavs_ = std::move(next);
+  uavs_.swap(next_);
   history_.push_back(uavs_);
-  if (static_cast<int>(history_.size()) > delay + 1) history_.pop_front();
+  if (static_cast<int>(history_.size()) > link_.delay_steps() + 1) history_.pop_front();
 }
 
 }  // namespace wildfire

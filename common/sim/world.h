@@ -27,7 +27,14 @@ class World {
  public:
   explicit World(const Scenario& s, std::vector<double> ros_grid = {});
 
-  void Step();
+  void Step() {
+    StepAgents();
+    StepFire();
+  }
+  // The two halves of a step, separately timed by the benchmark: every UAV's
+  // controller step (k -> k+1), then the fire's step and its publication.
+  void StepAgents();
+  void StepFire();
 
   int step() const { return fire_.step(); }
   const std::vector<UavState>& uavs() const { return uavs_; }
@@ -42,6 +49,7 @@ class World {
   FireView view_;
   LinkModel link_;
   std::vector<UavState> uavs_;
+  std::vector<UavState> next_;
   std::deque<std::vector<UavState>> history_;  // states of the last delay_steps + 1 steps
 };
 

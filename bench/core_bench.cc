@@ -1,0 +1,79 @@
+// Times the in-process paper scenario and its parts: the fire step, the
+// controller (per UAV), the metrics, and the run-directory output.
+// Usage: wildfire_bench [--config FILE] [--steps K] [--uavs N]
+#include <chrono>
+#include <cstdio>
+
+#include "config/cli.h"
+#include "config/load_scenario.h"
+#include "io/fire_inputs.h"
+#include "io/run_recorder.h"
+#include "metrics/team_metrics.h"
+#include "sim/world.h"
+
+int main(int argc, char** argv) {
+  using namespace wildfire;
+  using Clock = std::chrono::steady_clock;
+  try {
+    const CliOptions o = ParseCli(argc, argv, {"config", "steps", "uavs", "seed", "out"});
+    Scenario s = ResolveScenario(o);
+    const Camera cam = Camera::FromConfig(s.camera);
+    auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+
+    // 1. The bare world, parts timed.
+    double t_agents = 0, t_fire = 0, t_metrics = 0;
+    const auto t0 = Clock::now();
+    World world(s, LoadRosGrid(s));
+    FireStats stats;
+    int rev = -1;
+    std::vector<Vec3> poses;
+    while (world.step() < s.steps) {
+      const auto a = Clock::now();
+      world.StepAgents();
+      const auto b = Clock::now();
+      world.StepFire();
+      const auto c = Clock::now();
+      if (world.view().revision() != rev) {
+        stats = FireStats(cam, world.view());
+        rev = world.view().revision();
+      }
+      poses.clear();
+      for (const auto& u : world.uavs()) poses.push_back(u.p);
+      volatile double sink = ComputeTeamMetrics(s, cam, world.view().grid(), stats, poses).cost;
+      (void)sink;
+      const auto d = Clock::now();
+      t_agents += secs(a, b);
+      t_fire += secs(b, c);
+      t_metrics += secs(c, d);
+    }
+    const double t_world = secs(t0, Clock::now());
+
+    // 2. The same scenario as wildfire_sim runs it, run directory included.
+    const auto t1 = Clock::now();
+    {
+      World w(s, LoadRosGrid(s));
+      RunRecorder rec(o.out_dir.empty() ? "/tmp/wildfire_bench_run" : o.out_dir, s);
+      rec.Record(0, w.view(), w.uavs());
+      while (w.step() < s.steps) {
+        w.Step();
+        rec.Record(w.step(), w.view(), w.uavs());
+      }
+      rec.Finish("{}");
+    }
+    const double t_full = secs(t1, Clock::now());
+
+    const double k = s.steps;
+    std::printf("in-process scenario: %d UAVs, %d steps, %g m cells\n", s.team.uavs, s.steps, s.field.cell_m);
+    std::printf("  world + metrics (no output)  %8.3f s   %8.0f steps/s\n", t_world, k / t_world);
+    std::printf("  as wildfire_sim (with output)%8.3f s   %8.0f steps/s\n", t_full, k / t_full);
+    std::printf("  fire step                    %8.1f us/step (%zu sources, %zu front points at the end)\n",
+                1e6 * t_fire / k, world.fire().sources().size(), world.fire().front_points());
+    std::printf("  controller                   %8.1f us/step/UAV\n", 1e6 * t_agents / k / s.team.uavs);
+    std::printf("  metrics                      %8.1f us/step\n", 1e6 * t_metrics / k);
+    std::printf("  output (rows, npy)           %8.1f us/step\n", 1e6 * (t_full - t_world) / k);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wildfire_bench: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Prints the performance figures: the in-process paper scenario (wall time,
+# steps/s, time per step of fire, controller per UAV, metrics, output) and,
+# when the DDS processes are built, the distributed paper scenario in the same run.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+[ -x "$root/build/bin/wildfire_bench" ] || { bash "$root/scripts/setup.sh"; bash "$root/scripts/build.sh"; }
+echo "== machine: $(nproc) cores, $(uname -m), $(date -u +%F)"
+"$root/build/bin/wildfire_bench" "$@"
+sim_start=$(date +%s.%N)
+"$root/build/bin/wildfire_sim" --quiet --no-plots --out /tmp/wildfire_bench_sim "$@"
+sim_s=$(echo "$(date +%s.%N) - $sim_start" | bc)
+echo "wildfire_sim paper scenario: ${sim_s} s wall (process start to exit)"
+if [ -x "$root/build/bin/fire_server" ] && [ -x "$root/scripts/run_swarm.sh" ]; then
+  dds_start=$(date +%s.%N)
+  "$root/scripts/run_swarm.sh" --no-plots --out /tmp/wildfire_bench_swarm "$@" > /tmp/wildfire_bench_swarm.log
+  dds_s=$(echo "$(date +%s.%N) - $dds_start" | bc)
+  steps=$(/usr/bin/python3 -c "import json;print(json.load(open('/tmp/wildfire_bench_swarm/summary.json'))['steps'])")
+  echo "run_swarm.sh paper scenario (10 agent processes, lockstep): ${dds_s} s wall, $(echo "$steps / $dds_s" | bc) steps/s, $(echo "scale=1; $dds_s / $sim_s" | bc)x wildfire_sim"
+fi
