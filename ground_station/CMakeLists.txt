@@ -1,1 +1,3 @@
-# placeholder
+add_executable(ground_station main.cc ground_station_app.cc)
+target_link_libraries(ground_station PRIVATE wildfire_dds)
+wildfire_warnings(ground_station)

@@ -1,5 +1,7 @@
 #include "sim/world.h"
 
+#include "control/agent_step.h"
+
 namespace wildfire {
 
 World::World(const Scenario& s, std::vector<double> ros_grid)
@@ -21,14 +23,9 @@ void World::StepAgents() {
   const std::vector<UavState>& sent = history_.front();
   std::vector<UavState>& next = next_;
   next.resize(uavs_.size());
-  for (size_t i = 0; i < uavs_.size(); ++i) {
-    int delivered = 0, dropped = 0;
-    std::vector<NeighborPose> nbrs;
-    if (heard) nbrs = link_.Receive(uavs_[i].id, sent[i].p, sent, &delivered, &dropped);
-    next[i] = StepUav(s_, cam_, uavs_[i], nbrs, view_);
-    next[i].msgs_delivered = delivered;
-    next[i].msgs_dropped = dropped;
-  }
+  static const std::vector<UavState> kNothing;
+  for (size_t i = 0; i < uavs_.size(); ++i)
+    next[i] = AgentStep(s_, cam_, link_, uavs_[i], sent[i].p, heard ? sent : kNothing, view_);
 }
 
 void World::StepFire() {

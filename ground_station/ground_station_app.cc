@@ -1,0 +1,78 @@
+#include "ground_station_app.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "convert.h"
+#include "io/console.h"
+
+namespace wildfire {
+
+GroundStationApp::GroundStationApp(const Scenario& s, const CliOptions& o)
+    : s_(s), o_(o), node_(o.domain, "ground_station", s), feed_(node_, s), rec_(o.out_dir, s) {}
+
+void GroundStationApp::Finish(bool completed) {
+  char extra[400];
+  std::snprintf(extra, sizeof extra,
+                "{\"mode\": \"distributed\", \"wall_s\": %.3f, \"steps_per_s\": %.1f, \"completed\": %s, "
+                "\"dropped_samples\": {\"fire_server\": %llu, \"ground_station\": %llu}}",
+                wall_s_, wall_s_ > 0 ? last_step_ / wall_s_ : 0.0, completed ? "true" : "false",
+                static_cast<unsigned long long>(server_dropped_), static_cast<unsigned long long>(feed_.dropped()));
+  rec_.Finish(extra);
+}
+
+int GroundStationApp::Run() {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point start;
+  bool started = false;
+  ProgressLine progress(!o_.quiet && s_.output.progress);
+  while (feed_.wait().Wait(500)) {
+    feed_.Drain();
+    while (const msg::Tick* tick = feed_.Front()) {
+      if (!feed_.PrepareFront()) break;
+      if (!started) {
+        started = true;
+        start = Clock::now();
+      }
+      const int k = tick->step();
+      std::vector<UavState> alive;
+      std::set<int> roster;
+      for (const auto& m : tick->states()) {
+        UavState u;
+        std::string why;
+        if (!FromMsg(m, s_.team.uavs, &u, &why)) continue;
+        alive.push_back(u);
+        roster.insert(u.id);
+      }
+      for (int id : roster_)
+        if (!roster.count(id)) {
+          lost_.insert(id);
+          rec_.Lost(k, id, "no state within the deadline");
+        }
+      for (int id : roster)
+        if (!roster_.count(id)) rec_.Event(k, "agent_joined", id, k == 0 ? "at start" : "late");
+      roster_ = roster;
+      server_dropped_ = tick->dropped_samples();
+      const TeamMetrics m = rec_.Record(k, feed_.view(), alive);
+      progress.Update(k, s_.steps, m);
+      last_step_ = k;
+      const bool done = tick->done();
+      feed_.Pop();
+      if (done) {
+        progress.Done();
+        wall_s_ = std::chrono::duration<double>(Clock::now() - start).count();
+        rec_.Event(k, "finished", -1, "");
+        Finish(true);
+        if (!o_.quiet) PrintSummaryTable(stdout, rec_.summary(), wall_s_, rec_.dir());
+        return 0;
+      }
+    }
+  }
+  progress.Done();
+  if (started) wall_s_ = std::chrono::duration<double>(Clock::now() - start).count();
+  rec_.Event(last_step_, "interrupted", -1, "");
+  Finish(false);
+  return 130;
+}
+
+}  // namespace wildfire

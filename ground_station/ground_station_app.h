@@ -1,0 +1,37 @@
+// The ground station: hears every tick (the roster's states) and the fire
+// view it names, and writes the same run directory as wildfire_sim through
+// the same RunRecorder. Roster changes become events (joins, losses).
+#pragma once
+
+#include <set>
+#include <string>
+
+#include "config/cli.h"
+#include "dds_node.h"
+#include "io/run_recorder.h"
+#include "world_feed.h"
+
+namespace wildfire {
+
+class GroundStationApp {
+ public:
+  GroundStationApp(const Scenario& s, const CliOptions& o);
+  int Run();
+  void Stop() { feed_.wait().Stop(); }
+
+ private:
+  void Finish(bool completed);
+
+  Scenario s_;
+  CliOptions o_;
+  DdsNode node_;
+  WorldFeed feed_;
+  RunRecorder rec_;
+  std::set<int> roster_;
+  std::set<int> lost_;
+  int last_step_ = -1;
+  uint64_t server_dropped_ = 0;
+  double wall_s_ = 0;
+};
+
+}  // namespace wildfire

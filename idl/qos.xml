@@ -1,0 +1,101 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- QoS of wildfire-swarm, loaded from an explicit path by every process.
+     Resource limits (instances) are sized from the scenario in code (dds_node.cc). -->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <!-- 16 KiB tiles throttle in the default 512 KiB segment (FASTDDS_NOTES.md): use 4 MiB. -->
+    <transport_descriptor>
+      <transport_id>wildfire_shm</transport_id>
+      <type>SHM</type>
+      <segment_size>4194304</segment_size>
+    </transport_descriptor>
+    <transport_descriptor>
+      <transport_id>wildfire_udp</transport_id>
+      <type>UDPv4</type>
+      <sendBufferSize>4194304</sendBufferSize>
+      <receiveBufferSize>4194304</receiveBufferSize>
+    </transport_descriptor>
+  </transport_descriptors>
+
+  <participant profile_name="wildfire_participant">
+    <rtps>
+      <userTransports>
+        <transport_id>wildfire_shm</transport_id>
+        <transport_id>wildfire_udp</transport_id>
+      </userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+    </rtps>
+  </participant>
+
+  <!-- wildfire/tick: reliable; transient local so a reader matched late still gets the
+       start; a deep history so the ground station never misses a step. -->
+  <data_writer profile_name="tick_writer">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+  <data_reader profile_name="tick_reader">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>2000</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_reader>
+
+  <!-- wildfire/fire_tile: the writer keeps the latest sample of every tile for late joiners;
+       readers keep 64 versions per tile so one that lags the clock misses none. -->
+  <data_writer profile_name="tile_writer">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+  <data_reader profile_name="tile_reader">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_reader>
+
+  <!-- wildfire/uav_state: reliable; transient local so a join is not lost at start-up;
+       a per-instance depth so a second writer on an id cannot push out the real one. -->
+  <data_writer profile_name="state_writer">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+  <data_reader profile_name="state_reader">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_reader>
+</profiles>

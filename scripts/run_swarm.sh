@@ -1,0 +1,183 @@
+#!/usr/bin/env bash
+# The main job: 1 fire server, 1 ground station and N UAV agent processes
+# talking over Fast DDS, in lockstep. Builds first if needed.
+#
+#   scripts/run_swarm.sh [--uavs N] [--config FILE] [--out DIR] [--steps K] [--seed S]
+#                        [--loss P] [--domain D] [--deadline-ms MS] [--no-plots] [--quiet]
+#
+# Writes the run directory (as wildfire_sim does) plus processes.txt ("role id pid")
+# and logs/. Exits 0 only if the run completed. On Ctrl-C, or when the fire server
+# or the ground station dies, it stops every process it started and says which
+# failed; no process and no Fast DDS shared-memory file of the run outlives it.
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="$root/build/bin"
+
+uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" plots=1 quiet=0
+usage() { sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --uavs) uavs="$2"; shift 2 ;;
+    --config) config="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --steps) steps="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --loss) loss="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --deadline-ms) deadline="$2"; shift 2 ;;
+    --no-plots) plots=0; shift ;;
+    --quiet) quiet=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "run_swarm: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+for v in uavs steps seed domain; do
+  val="${!v}"
+  if [ -n "$val" ] && ! [[ "$val" =~ ^[0-9]+$ ]]; then echo "run_swarm: --$v = $val: must be a non-negative integer" >&2; exit 2; fi
+done
+if [ ! -x "$bin/fire_server" ] || [ ! -x "$bin/uav_agent" ] || [ ! -x "$bin/ground_station" ]; then
+  bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1
+fi
+[ -n "$domain" ] || domain=$(( ($$ % 200) + 20 ))
+[ -n "$out" ] || out="$root/runs/swarm-$(date +%Y%m%d-%H%M%S)"
+
+common=(--domain "$domain")
+[ -n "$config" ] && common+=(--config "$config")
+[ -n "$uavs" ] && common+=(--uavs "$uavs")
+[ -n "$steps" ] && common+=(--steps "$steps")
+[ -n "$seed" ] && common+=(--seed "$seed")
+[ -n "$loss" ] && common+=(--loss "$loss")
+# Validate the scenario once, with the same loader the processes use; learn N.
+if ! resolved="$("$bin/wildfire_sim" "${common[@]:2}" --dump-config 2>&1)"; then
+  echo "run_swarm: $resolved" >&2; exit 2
+fi
+n=$(printf '%s\n' "$resolved" | awk '/^team:/{t=1;next} t&&/^  uavs:/{print $2; exit}')
+
+mkdir -p "$out/logs" || { echo "run_swarm: cannot create $out" >&2; exit 1; }
+: > "$out/processes.txt"
+shm_before="$(ls /dev/shm 2>/dev/null | sort)"
+pids=()
+declare -A role_of
+start() {  # role id command...
+  local role="$1" id="$2"; shift 2
+  "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
+  local pid=$!
+  pids+=("$pid"); role_of[$pid]="$role $id"
+  echo "$role $id $pid" >> "$out/processes.txt"
+}
+
+# Removes the run's Fast DDS shared-memory files once none of its processes maps them.
+clean_shm() {
+  local now f in_use
+  now="$(ls /dev/shm 2>/dev/null | sort)"
+  in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sed 's|/dev/shm/||' | sort -u)"
+  comm -13 <(printf '%s\n' "$shm_before") <(printf '%s\n' "$now") | grep -E 'fastrtps|fast_datasharing|fastdds' |
+  while read -r f; do
+    base="${f#sem.}"
+    if ! printf '%s\n' "$in_use" | grep -qxF "$f" && ! printf '%s\n' "$in_use" | grep -qxF "$base"; then
+      rm -f "/dev/shm/$f"
+    fi
+  done
+}
+
+stop_all() {  # signal every live process, wait a little, then kill
+  local pid
+  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  for _ in $(seq 1 30); do
+    local alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null; done
+  wait 2>/dev/null
+  clean_shm
+}
+
+interrupted=0
+trap 'interrupted=1' INT TERM
+
+gs_args=("${common[@]}" --out "$out")
+start ground_station 0 "$bin/ground_station" "${gs_args[@]}"
+gs_pid=${pids[0]}
+server_args=("${common[@]}")
+[ -n "$deadline" ] && server_args+=(--deadline-ms "$deadline")
+start fire_server 0 "$bin/fire_server" "${server_args[@]}"
+server_pid=${pids[1]}
+for ((i = 0; i < n; i++)); do start uav_agent "$i" "$bin/uav_agent" "${common[@]}" --id "$i"; done
+[ $quiet -eq 1 ] || echo "run_swarm: $n agents, fire server and ground station on DDS domain $domain; results in $out" >&2
+
+failed=""
+t0=$(date +%s.%N)
+last_report=0
+while :; do
+  if [ $interrupted -eq 1 ]; then failed="interrupted (Ctrl-C)"; break; fi
+  if ! kill -0 "$gs_pid" 2>/dev/null; then
+    wait "$gs_pid"; rc=$?
+    [ $rc -eq 0 ] || failed="ground_station (pid $gs_pid) exited with status $rc; see $out/logs/ground_station_0.log"
+    break
+  fi
+  if ! kill -0 "$server_pid" 2>/dev/null; then
+    wait "$server_pid"; rc=$?
+    if [ $rc -ne 0 ]; then
+      failed="fire_server (pid $server_pid) exited with status $rc; see $out/logs/fire_server_0.log"; break
+    fi
+  fi
+  if [ $quiet -eq 0 ] && [ -t 2 ]; then
+    rows=$(( $(wc -l < "$out/metrics.csv" 2>/dev/null || echo 1) - 1 ))
+    now=$(date +%s)
+    if [ "$now" != "$last_report" ]; then printf '\rrun_swarm: step %s ' "$rows" >&2; last_report=$now; fi
+  fi
+  sleep 0.1
+done
+[ $quiet -eq 0 ] && [ -t 2 ] && printf '\n' >&2
+wall=$(echo "$(date +%s.%N) - $t0" | bc)
+if [ -z "$failed" ]; then
+  # The run is complete: give the others a moment to exit on their own.
+  for _ in $(seq 1 50); do
+    alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+fi
+# Which agents died on their own (a killed agent is not a failure of the run).
+for pid in "${pids[@]}"; do
+  if ! kill -0 "$pid" 2>/dev/null; then
+    wait "$pid" 2>/dev/null; rc=$?
+    [ $rc -ne 0 ] && [ $rc -ne 127 ] && [ "${role_of[$pid]}" != "ground_station 0" ] &&
+      [ $quiet -eq 0 ] && echo "run_swarm: ${role_of[$pid]} (pid $pid) exited with status $rc" >&2
+  fi
+done
+stop_all
+trap - INT TERM
+if [ -n "$failed" ]; then
+  echo "run_swarm: FAILED: $failed" >&2
+  exit 1
+fi
+summary="$out/summary.json"
+if [ ! -f "$summary" ]; then echo "run_swarm: FAILED: no summary.json written" >&2; exit 1; fi
+line=$(/usr/bin/python3 - "$summary" "$wall" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1])); wall = float(sys.argv[2])
+lost = ", ".join(str(a["uav_id"]) for a in s["agents_lost"]) or "none"
+b = s.get("mean_border_covered_frac_from_1500")
+b = "%.1f%%" % (100 * b) if b is not None else "n/a"
+print("%d steps in %.1f s (%.0f steps/s), %d UAVs, final cost %.4g, border covered %s (from 1500), "
+      "min separation %.1f m, lost: %s, dropped samples: %s" % (
+      s["steps"], wall, s["steps"] / wall if wall else 0, s["uavs"], s["final_cost"], b,
+      s["min_sep_m"], lost, sum(s.get("dropped_samples", {}).values())))
+print("completed" if s.get("completed") else "incomplete")
+PY
+)
+[ $quiet -eq 0 ] && cat "$out/logs/ground_station_0.log"
+if [ "$(printf '%s\n' "$line" | tail -1)" != "completed" ]; then
+  echo "run_swarm: FAILED: the run did not complete ($out)" >&2; exit 1
+fi
+if [ $plots -eq 1 ] && [ -f "$root/scripts/plot_run.py" ]; then
+  /usr/bin/python3 "$root/scripts/plot_run.py" "$out" > "$out/logs/plots.log" 2>&1 &&
+    { [ $quiet -eq 1 ] || echo "run_swarm: figures in $out/figures"; } ||
+    echo "run_swarm: plotting failed (see $out/logs/plots.log)" >&2
+fi
+echo "run_swarm: results in $out"
+echo "run_swarm: $(printf '%s\n' "$line" | head -1)"

@@ -1,0 +1,93 @@
+#include "uav_agent_app.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "control/agent_step.h"
+#include "convert.h"
+
+namespace wildfire {
+
+UavAgentApp::UavAgentApp(const Scenario& s, const CliOptions& o)
+    : s_(s),
+      o_(o),
+      cam_(Camera::FromConfig(s.camera)),
+      link_(s.seed, s.comm),
+      node_(o.domain, "uav_agent_" + std::to_string(o.id), s),
+      state_writer_(node_.StateWriter()),
+      feed_(node_, s) {
+  self_ = InitialTeam(s).at(o.id);
+}
+
+void UavAgentApp::Log(const std::string& line) const {
+  if (!o_.quiet) std::fprintf(stderr, "uav_agent %d: %s\n", self_.id, line.c_str());
+}
+
+void UavAgentApp::Publish(const UavState& u) {
+  msg::UavState m = ToMsg(u, cam_);
+  if (!state_writer_->write(&m)) throw std::runtime_error("uav_state write failed");
+}
+
+int UavAgentApp::Run() {
+  UavState join = self_;
+  join.step = -1;
+  Publish(join);
+  const int delay = link_.delay_steps();
+  auto last_progress = std::chrono::steady_clock::now();
+  while (feed_.wait().Wait(500)) {
+    feed_.Drain();
+    while (const msg::Tick* tick = feed_.Front()) {
+      if (tick->done()) {
+        if (feed_.dropped()) Log("dropped " + std::to_string(feed_.dropped()) + " bad samples (last: " + feed_.last_drop() + ")");
+        return 0;
+      }
+      // Am I in this tick's roster?
+      const msg::UavState* mine = nullptr;
+      std::vector<UavState> team;
+      team.reserve(tick->states().size());
+      for (const auto& m : tick->states()) {
+        UavState u;
+        std::string why;
+        if (!FromMsg(m, s_.team.uavs, &u, &why)) continue;  // the clock validated them already
+        if (u.id == self_.id) mine = &m;
+        team.push_back(u);
+      }
+      if (!mine) {
+        if (joined_) {
+          Log("dropped from the roster at step " + std::to_string(tick->step()));
+          return 3;
+        }
+        feed_.Pop();  // not in yet: the next tick takes the join
+        continue;
+      }
+      if (!feed_.PrepareFront()) break;  // the tiles of this revision are still on their way
+      if (!joined_) {
+        joined_ = true;
+        self_.step = tick->step();
+        if (tick->step() > 0) Log("joined at step " + std::to_string(tick->step()));
+      }
+      heard_.emplace_back(tick->step(), std::move(team));
+      while (static_cast<int>(heard_.size()) > delay + 1) heard_.pop_front();
+      // The team's states of step k - delay, and my own position then.
+      static const std::vector<UavState> kNothing;
+      const std::vector<UavState>* then = &kNothing;
+      Vec3 self_then = self_.p;
+      if (heard_.front().first == tick->step() - delay) {
+        then = &heard_.front().second;
+        for (const auto& u : *then)
+          if (u.id == self_.id) self_then = u.p;
+      }
+      self_ = AgentStep(s_, cam_, link_, self_, self_then, *then, feed_.view());
+      Publish(self_);
+      feed_.Pop();
+      last_progress = std::chrono::steady_clock::now();
+    }
+    if (joined_ && std::chrono::steady_clock::now() - last_progress > std::chrono::seconds(60)) {
+      Log("no tick for 60 s: the fire server is gone");
+      return 4;
+    }
+  }
+  return 130;
+}
+
+}  // namespace wildfire
