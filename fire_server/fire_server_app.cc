@@ -1,6 +1,7 @@
 #include "fire_server_app.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "control/uav_state.h"
@@ -95,7 +96,7 @@ int FireServerApp::Run() {
   const double deadline_ms = o_.deadline_ms > 0 ? o_.deadline_ms : 1000.0;
   // Start-up: wait for the team to announce itself (and the ground station to match).
   const auto start = Clock::now();
-  const double startup_s = 30.0 + 0.5 * s_.team.uavs;
+  const double startup_s = o_.startup_s >= 0 ? o_.startup_s : 30.0 + 0.5 * s_.team.uavs;
   while (!wait_.stopped()) {
     TakeStates();
     for (auto& [id, u] : joins_) {
@@ -126,7 +127,9 @@ int FireServerApp::Run() {
     const bool frame = fire_.step() % s_.fire.publish_every == 0;
     double frame_scale = revision_scale_;
     if (frame) {
+      const auto f0 = Clock::now();
       PublishFrame();
+      t_frame_ += std::chrono::duration<double>(Clock::now() - f0).count();
       frame_scale = fire_.DecayScale();
     }
     const auto tick_time = Clock::now();
@@ -137,6 +140,7 @@ int FireServerApp::Run() {
       if (left <= 0) break;
       wait_.Wait(left);
     }
+    t_wait_ += std::chrono::duration<double>(Clock::now() - tick_time).count();
     if (wait_.stopped()) return 130;
     for (const auto& [id, u] : roster_)
       if (!next_.count(id)) {
@@ -154,10 +158,14 @@ int FireServerApp::Run() {
     }
     joins_.clear();
     revision_scale_ = frame_scale;
+    const auto p0 = Clock::now();
     PublishTick(k_ == s_.steps);
+    t_tick_ += std::chrono::duration<double>(Clock::now() - p0).count();
   }
   // Let every reader acknowledge the last tick before the participant goes.
   tick_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  if (std::getenv("WILDFIRE_DEBUG"))
+    Log("time in frames " + std::to_string(t_frame_) + " s, ticks " + std::to_string(t_tick_) + " s, waiting " + std::to_string(t_wait_) + " s");
   if (dropped_) Log("dropped " + std::to_string(dropped_) + " bad samples (last: " + last_drop_ + ")");
   return 0;
 }

@@ -52,6 +52,7 @@ class FireServerApp {
   std::set<int> tiles_in_epoch_;
   int tiles_epoch_ = 0;
   uint64_t dropped_ = 0;
+  double t_frame_ = 0, t_tick_ = 0, t_wait_ = 0;
   std::string last_drop_;
 };
 

@@ -14,7 +14,7 @@ void OnSignal(int) {
 
 int main(int argc, char** argv) {
   using namespace wildfire;
-  const std::set<std::string> flags = {"config", "uavs", "steps", "seed", "loss", "domain", "deadline-ms",
+  const std::set<std::string> flags = {"config", "uavs", "steps", "seed", "loss", "domain", "deadline-ms", "startup-s",
                                        "quiet", "dump-config", "help"};
   try {
     const CliOptions o = ParseCli(argc, argv, flags);

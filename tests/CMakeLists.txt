@@ -24,3 +24,12 @@ add_executable(paper_scenario_test unit/paper_scenario_test.cc)
 target_link_libraries(paper_scenario_test PRIVATE wildfire_core GTest::gtest_main)
 wildfire_warnings(paper_scenario_test)
 gtest_discover_tests(paper_scenario_test PROPERTIES LABELS "unit;slow" DISCOVERY_TIMEOUT 60)
+
+# Multi-process tests: real processes over real Fast DDS, a domain per test.
+if(WILDFIRE_WITH_DDS)
+  foreach(t distributed_equals_inprocess agent_killed late_joiner paper_smoke)
+    add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/${t}.sh)
+    set_tests_properties(${t} PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE
+      ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 
 #include "control/agent_step.h"
 #include "convert.h"
@@ -38,6 +39,7 @@ int UavAgentApp::Run() {
     feed_.Drain();
     while (const msg::Tick* tick = feed_.Front()) {
       if (tick->done()) {
+        if (getenv("WILDFIRE_DEBUG")) Log("view waits " + std::to_string(view_waits_));
         if (feed_.dropped()) Log("dropped " + std::to_string(feed_.dropped()) + " bad samples (last: " + feed_.last_drop() + ")");
         return 0;
       }
@@ -60,7 +62,10 @@ int UavAgentApp::Run() {
         feed_.Pop();  // not in yet: the next tick takes the join
         continue;
       }
-      if (!feed_.PrepareFront()) break;  // the tiles of this revision are still on their way
+      if (!feed_.PrepareFront()) {  // the tiles of this revision are still on their way
+        ++view_waits_;
+        break;
+      }
       if (!joined_) {
         joined_ = true;
         self_.step = tick->step();

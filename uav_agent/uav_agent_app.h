@@ -35,6 +35,7 @@ class UavAgentApp {
   WorldFeed feed_;
   UavState self_;
   bool joined_ = false;
+  long view_waits_ = 0;
   // Team states of the last delay_steps + 1 ticks: (step, states).
   std::deque<std::pair<int, std::vector<UavState>>> heard_;
 };

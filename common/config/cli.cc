@@ -27,6 +27,7 @@ const std::map<std::string, FlagInfo>& Flags() {
       {"domain", {true, "D", "DDS domain id in [0, 232]"}},
       {"id", {true, "I", "this agent's UAV id in [0, team.uavs)"}},
       {"deadline-ms", {true, "MS", "drop an agent that misses a step by this long (default 1000)"}},
+      {"startup-s", {true, "S", "wait this long for the whole team before step 0 (default 30 + N/2)"}},
       {"quiet", {false, "", "no progress line or summary table"}},
       {"no-plots", {false, "", "do not render figures at the end"}},
       {"dump-config", {false, "", "print the resolved scenario as YAML and exit"}},
@@ -92,6 +93,10 @@ CliOptions ParseCli(int argc, char** argv, const std::set<std::string>& allowed)
       o.deadline_ms = ParseNumber(name, value);
       if (!(o.deadline_ms > 0 && o.deadline_ms < 1e7))
         throw ConfigError("--deadline-ms = " + value + ": must be in (0, 1e7)");
+    } else if (name == "startup-s") {
+      o.startup_s = ParseNumber(name, value);
+      if (!(o.startup_s >= 0 && o.startup_s < 1e5))
+        throw ConfigError("--startup-s = " + value + ": must be in [0, 1e5)");
     } else if (name == "quiet") o.quiet = true;
     else if (name == "no-plots") o.no_plots = true;
     else if (name == "dump-config") o.dump_config = true;

@@ -17,6 +17,7 @@ struct CliOptions {
   int domain = -1;
   int id = -1;
   double deadline_ms = -1;  // DDS programs: how long to wait for a missing agent
+  double startup_s = -1;    // fire_server: how long to wait for the team at start
   std::optional<int> uavs, steps;
   std::optional<uint64_t> seed;
   std::optional<double> loss;

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# distributed == in-process: 4 agent processes over Fast DDS and wildfire_sim,
+# same scenario and seed, give identical uavs.csv and metrics.csv, lossless and lossy.
+source "$(dirname "$0")/lib.sh"
+for loss in 0 0.2; do
+  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 250 --loss $loss --domain $DOMAIN --out "$WORK/dds_$loss" --no-plots --quiet > "$WORK/swarm_$loss.log" 2>&1 ||
+    { cat "$WORK/swarm_$loss.log"; fail "run_swarm.sh failed (loss $loss)"; }
+  "$BIN/wildfire_sim" --uavs 4 --steps 250 --loss $loss --out "$WORK/sim_$loss" --no-plots --quiet || fail "wildfire_sim failed"
+  [ "$(rows "$WORK/dds_$loss")" -eq 251 ] || fail "distributed run wrote $(rows "$WORK/dds_$loss") rows, expected 251"
+  cmp "$WORK/sim_$loss/uavs.csv" "$WORK/dds_$loss/uavs.csv" || { diff "$WORK/sim_$loss/uavs.csv" "$WORK/dds_$loss/uavs.csv" | head -5; fail "uavs.csv differs (loss $loss)"; }
+  cmp "$WORK/sim_$loss/metrics.csv" "$WORK/dds_$loss/metrics.csv" || fail "metrics.csv differs (loss $loss)"
+  cmp "$WORK/sim_$loss/fire/250.npy" "$WORK/dds_$loss/fire/250.npy" || fail "fire snapshot differs (loss $loss)"
+  [ "$(wc -l < "$WORK/dds_$loss/processes.txt")" -eq 6 ] || fail "processes.txt should list 6 processes"
+  grep -qE '^uav_agent 3 [0-9]+$' "$WORK/dds_$loss/processes.txt" || fail "processes.txt format"
+  ok "loss $loss: identical uavs.csv, metrics.csv and fire snapshot"
+done
+dropped=$(awk -F, 'NR>1{s+=$16} END{print s}' "$WORK/dds_0.2/metrics.csv")
+[ "$dropped" -gt 0 ] || fail "the lossy run dropped no message"

@@ -1,0 +1,30 @@
+# Helpers for the multi-process tests: a DDS domain per test derived from the
+# process id, a scratch directory, and a trap that kills every process the
+# test started and removes their Fast DDS shared-memory files, even on failure.
+set -uo pipefail
+BIN="${WILDFIRE_BIN:?set WILDFIRE_BIN to build/bin}"
+ROOT="${WILDFIRE_ROOT:?set WILDFIRE_ROOT to the source tree}"
+DOMAIN=$(( ($$ % 180) + 30 ))
+WORK="$(mktemp -d /tmp/wildfire_it.XXXXXX)"
+SHM_BEFORE="$(ls /dev/shm 2>/dev/null | sort)"
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  pkill -KILL -f -- "--domain $DOMAIN( |$)" 2>/dev/null
+  wait 2>/dev/null
+  sleep 0.2
+  in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sed 's|/dev/shm/||' | sort -u)"
+  comm -13 <(printf '%s\n' "$SHM_BEFORE") <(ls /dev/shm 2>/dev/null | sort) | grep -E 'fastrtps|fastdds' |
+    while read -r f; do printf '%s\n' "$in_use" | grep -qxF "${f#sem.}" || rm -f "/dev/shm/$f"; done
+  [ "${KEEP_WORK:-0}" = 1 ] || rm -rf "$WORK"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+ok() { echo "ok: $*"; }
+# Rows (steps) the ground station has written so far.
+rows() { local n; n=$(cat "$1/metrics.csv" 2>/dev/null | wc -l); echo $(( n > 0 ? n - 1 : 0 )); }
+wait_rows() {  # dir n timeout_s
+  local t=0
+  while [ "$(rows "$1")" -lt "$2" ]; do sleep 0.05; t=$((t + 1)); [ $t -gt $(( $3 * 20 )) ] && return 1; done
+  return 0
+}
