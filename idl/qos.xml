@@ -52,6 +52,10 @@
   </data_reader>
 
   <!-- wildfire/fire_tile: the writer keeps the latest sample of every tile for late joiners;
+       so every update of a tile leaves a sequence-number hole, and each heartbeat makes every
+       reader walk all holes since the oldest kept tile (WriterProxy::irrelevant_change_set),
+       a cost that grows through the run. Measured, paper scenario distributed: 33.7 s with a
+       20 ms heartbeat here, 11.2 s with the default (3 s). Keep the default.
        readers keep 64 versions per tile so one that lags the clock misses none. -->
   <data_writer profile_name="tile_writer">
     <topic>
@@ -61,7 +65,6 @@
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
-    <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_writer>
   <data_reader profile_name="tile_reader">
