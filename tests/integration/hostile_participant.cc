@@ -1,0 +1,95 @@
+// A hostile participant for the integration test: joins the run's domain and,
+// for --seconds, publishes samples the system must drop and count: a state with
+// non-finite values, an id outside the team, a second writer claiming uav 1
+// (at the right step), tiles of the wrong size and from a foreign participant,
+// and ticks from a second clock. Prints what it sent.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "config/cli.h"
+#include "control/uav_state.h"
+#include "convert.h"
+#include "dds_node.h"
+
+int main(int argc, char** argv) {
+  using namespace wildfire;
+  using eprosima::fastrtps::types::ReturnCode_t;
+  double seconds = 3;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::string(argv[i]) == "--seconds" && i + 1 < argc) {
+      seconds = std::atof(argv[++i]);
+      continue;
+    }
+    args.push_back(argv[i]);
+  }
+  try {
+    const CliOptions o = ParseCli(static_cast<int>(args.size()), args.data(), {"config", "uavs", "domain"});
+    const Scenario s = ResolveScenario(o);
+    const Camera cam = Camera::FromConfig(s.camera);
+    DdsNode node(o.domain, "hostile", s);
+    wildfire::dds::DataWriter* state = node.StateWriter();
+    wildfire::dds::DataWriter* tile = node.TileWriter();
+    wildfire::dds::DataWriter* tick = node.TickWriter();
+    wildfire::dds::DataReader* ticks = node.TickReader();
+    const GridSpec g = GridSpec::FromConfig(s.field);
+    long sent = 0;
+    int step = 0;
+    auto take_ticks = [&] {
+      msg::Tick t;
+      wildfire::dds::SampleInfo info;
+      while (ticks->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK)
+        if (info.valid_data && !t.states().empty()) step = std::max(step, static_cast<int>(t.step()));
+    };
+    // Attack only once the run is heard (discovery can take a while on a busy machine).
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (step == 0 && std::chrono::steady_clock::now() < give_up) {
+      take_ticks();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      take_ticks();
+      UavState u = InitialTeam(s).at(1);
+      u.step = step + 1;  // what uav 1 will publish next: a plausible impostor
+      u.p = {1.0, 2.0, 3.0};
+      msg::UavState m = ToMsg(u, cam);
+      state->write(&m);
+      m.uav_id(static_cast<uint16_t>(s.team.uavs + 5));  // outside the team
+      state->write(&m);
+      m.uav_id(0);
+      m.p().x_m(std::nan(""));  // non-finite
+      state->write(&m);
+      msg::FireTile bad;
+      bad.tile_id(0);
+      bad.width(10);
+      bad.height(10);
+      bad.cell_m(g.cell_m);
+      bad.samples().assign(100, 1e6f);  // wrong size
+      tile->write(&bad);
+      msg::FireTile foreign;  // right size, but not from the fire server
+      foreign.tile_id(static_cast<uint16_t>(g.TileOf(g.nx / 2, g.ny / 2)));
+      foreign.width(static_cast<uint16_t>(g.tile_cells));
+      foreign.height(static_cast<uint16_t>(g.tile_cells));
+      foreign.cell_m(g.cell_m);
+      foreign.origin_x_m((foreign.tile_id() % g.tiles_x) * g.tile_cells * g.cell_m);
+      foreign.origin_y_m((foreign.tile_id() / g.tiles_x) * g.tile_cells * g.cell_m);
+      foreign.revision(step + 1);
+      foreign.samples().assign(g.tile_cells * g.tile_cells, 1e6f);
+      tile->write(&foreign);
+      msg::Tick fake;  // a second clock
+      fake.step(step + 1);
+      fake.decay_scale(1.0);
+      tick->write(&fake);
+      sent += 6;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::printf("hostile: sent %ld bad samples up to step %d\n", sent, step);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hostile: %s\n", e.what());
+    return 1;
+  }
+}
