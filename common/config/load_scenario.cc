@@ -330,10 +330,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
            "must be in [control.z_min_m, control.z_max_m]");
   if (!inside(s.team.start_x_m, s.team.start_y_m))
     v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m), "team start must lie inside the field");
-  // A disc of radius R holds about (R/s)^2 points at spacing s; ask for twice the room.
-  const double room = s.team.start_radius_m + s.team.start_min_spacing_m;
-  if (s.team.start_min_spacing_m > 0 &&
-      room * room < 2.0 * s.team.uavs * s.team.start_min_spacing_m * s.team.start_min_spacing_m)
+  // Random sequential placement fills about half of a disc with discs of diameter s
+  // before it jams; ask for no more than 35% so that it ends quickly.
+  const double sp = s.team.start_min_spacing_m, r_eff = s.team.start_radius_m + sp / 2;
+  if (sp > 0 && s.team.uavs * sp * sp / 4 > 0.35 * r_eff * r_eff)
     v.Fail("team.start_radius_m", FormatDouble(s.team.start_radius_m),
            "is too small to place team.uavs = " + std::to_string(s.team.uavs) +
                " UAVs team.start_min_spacing_m apart");

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "util/rng.h"
 
@@ -23,7 +25,11 @@ std::vector<UavState> InitialTeam(const Scenario& s) {
   Rng rng(s.seed, Stream::kTeamStart);
   std::vector<UavState> team;
   const double min2 = s.team.start_min_spacing_m * s.team.start_min_spacing_m;
+  long attempts = 0;
   while (static_cast<int>(team.size()) < s.team.uavs) {
+    if (++attempts > 10000000)
+      throw std::runtime_error("cannot place " + std::to_string(s.team.uavs) + " UAVs " +
+                               std::to_string(s.team.start_min_spacing_m) + " m apart in team.start_radius_m");
     const double r = s.team.start_radius_m * std::sqrt(rng.Uniform());
     const double a = 2.0 * M_PI * rng.Uniform();
     Vec3 p{s.team.start_x_m + r * std::cos(a), s.team.start_y_m + r * std::sin(a), 0.0};
@@ -34,7 +40,7 @@ std::vector<UavState> InitialTeam(const Scenario& s) {
       const double dx = u.p.x - p.x, dy = u.p.y - p.y;
       if (dx * dx + dy * dy < min2) ok = false;
     }
-    if (!ok) continue;  // validation guarantees room; rejection sampling ends
+    if (!ok) continue;  // validation leaves room, so this ends quickly
     UavState u;
     u.id = static_cast<int>(team.size());
     u.p = p;
