@@ -1,0 +1,365 @@
+#!/usr/bin/python3
+"""Renders a run directory's figures (the paper's Figs. 3 and 8-11, the team metrics, an animation).
+
+usage: scripts/plot_run.py RUN_DIR [--times T1,T2,T3,T4] [--no-animation] [--frames N]
+
+Writes RUN_DIR/figures/:
+  fire.png        the fire at four times (Fig. 3): forest outside, fire shaded by intensity
+  fov.png         every UAV's field of view on the ground over the fire at four times (Fig. 8)
+  altitude.png    each UAV's altitude over time, the four times marked (Fig. 9)
+  final.png       the last step: positions, FOVs, physical-neighbour links (Fig. 10)
+  trajectories.png  3-D trajectories with the final FOVs on the ground (Fig. 11)
+  metrics.png     coverage cost (and the no-UAV cost), border coverage, minimum separation vs d
+  animation.gif   the whole run: fire, FOVs, links
+The four times default to fire snapshots spread over the run (1000/3000/4000/6000 for the paper run).
+Works on the output of both wildfire_sim and run_swarm.sh. Needs only Debian's numpy and matplotlib.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib import animation, colors  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
+
+
+def fail(msg):
+    print("plot_run: " + msg, file=sys.stderr)
+    sys.exit(1)
+
+
+def load_config(path):
+    """Reads the run's config.yaml (the simple nested 'key: value' form the programs write)."""
+    cfg, stack = {}, []
+    with open(path) as f:
+        for line in f:
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            indent = (len(line) - len(line.lstrip(" "))) // 2
+            key, _, value = line.strip().partition(":")
+            stack = stack[:indent] + [key]
+            value = value.strip()
+            if value:
+                v = value.strip('"')
+                try:
+                    v = float(v) if v not in ("true", "false") else v == "true"
+                except ValueError:
+                    pass
+                cfg[".".join(stack)] = v
+    return cfg
+
+
+def load_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        fail(path + " is empty")
+    header, body = rows[0], rows[1:]
+    cols = {}
+    for i, name in enumerate(header):
+        try:
+            cols[name] = np.array([float(r[i]) for r in body if len(r) == len(header)])
+        except ValueError:
+            cols[name] = np.array([r[i] for r in body if len(r) == len(header)])
+    return cols
+
+
+class Run:
+    def __init__(self, d):
+        self.dir = d
+        for f in ("config.yaml", "metrics.csv", "uavs.csv"):
+            if not os.path.exists(os.path.join(d, f)):
+                fail("%s has no %s: not a run directory" % (d, f))
+        self.cfg = load_config(os.path.join(d, "config.yaml"))
+        self.m = load_csv(os.path.join(d, "metrics.csv"))
+        self.u = load_csv(os.path.join(d, "uavs.csv"))
+        ev = os.path.join(d, "events.csv")
+        self.events = load_csv(ev) if os.path.exists(ev) and os.path.getsize(ev) > 0 else {}
+        self.ids = sorted(set(int(i) for i in self.u["uav_id"]))
+        self.steps = int(self.u["step"].max()) if len(self.u["step"]) else 0
+        fire_dir = os.path.join(d, "fire")
+        self.snapshots = sorted(int(f[:-4]) for f in os.listdir(fire_dir) if f.endswith(".npy")) \
+            if os.path.isdir(fire_dir) else []
+        c = self.cfg
+        self.tan1 = math.tan(math.radians(c["camera.theta1_deg"]))
+        self.tan2 = math.tan(math.radians(c["camera.theta2_deg"]))
+        self.i_min, self.i_max = c["camera.i_min"], c["camera.i_max"]
+        self.size = (c["field.size_x_m"], c["field.size_y_m"])
+        self.d, self.r = c["control.safe_distance_m"], c["comm.range_m"]
+        self.dt = c["dt_s"]
+        self.title = "%d UAVs, seed %d, %d steps (dt %.2g s)" % (len(self.ids), int(c["seed"]), self.steps, self.dt)
+        self._by_step = {}
+
+    def fire(self, step):
+        """The latest fire snapshot at or before `step`, and its step."""
+        avail = [s for s in self.snapshots if s <= step] or self.snapshots[:1]
+        if not avail:
+            return None, None
+        s = avail[-1]
+        return np.load(os.path.join(self.dir, "fire", "%d.npy" % s)), s
+
+    def at(self, step):
+        """UAV rows at a step: dict id -> (x, y, z)."""
+        if not self._by_step:
+            for k, i, x, y, z in zip(self.u["step"], self.u["uav_id"], self.u["x_m"], self.u["y_m"], self.u["z_m"]):
+                self._by_step.setdefault(int(k), {})[int(i)] = (x, y, z)
+        while step > 0 and step not in self._by_step:
+            step -= 1
+        return self._by_step.get(step, {})
+
+    def lost(self):
+        if not self.events or "kind" not in self.events:
+            return []
+        return [(int(s), int(i)) for s, k, i in zip(self.events["step"], self.events["kind"], self.events["uav_id"])
+                if k == "agent_lost"]
+
+
+def uav_color(i, ids):
+    return plt.cm.tab10(ids.index(i) % 10) if len(ids) <= 10 else plt.cm.turbo(ids.index(i) / max(1, len(ids) - 1))
+
+
+def draw_fire(ax, run, img, downsample=1):
+    """Forest green outside Q, fire shaded by intensity (light near the border, dark in the core)."""
+    w, h = run.size
+    ax.add_patch(Rectangle((0, 0), w, h, color="#5a8f3c", zorder=0))
+    if img is not None:
+        a = img[::downsample, ::downsample]
+        fire = np.ma.masked_less(a, run.i_min)
+        norm = colors.LogNorm(vmin=run.i_min, vmax=max(run.i_max * 2, float(a.max()) if a.size else 1))
+        ax.imshow(fire, origin="lower", extent=(0, w, 0, h), cmap="YlOrRd", norm=norm, zorder=1,
+                  interpolation="nearest")
+    ax.set_xlim(0, w)
+    ax.set_ylim(0, h)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def fire_extent(run, imgs, margin=60):
+    """A view box around the fire and the team (the field is mostly forest)."""
+    xs, ys = [], []
+    for img in imgs:
+        if img is not None:
+            yy, xx = np.nonzero(img >= run.i_min)
+            if len(xx):
+                cell = run.size[0] / img.shape[1]
+                xs += [xx.min() * cell, xx.max() * cell]
+                ys += [yy.min() * cell, yy.max() * cell]
+    for pose in run.at(run.steps).values():
+        xs.append(pose[0])
+        ys.append(pose[1])
+    if not xs:
+        return (0, run.size[0]), (0, run.size[1])
+    x0, x1 = max(0, min(xs) - margin), min(run.size[0], max(xs) + margin)
+    y0, y1 = max(0, min(ys) - margin), min(run.size[1], max(ys) + margin)
+    half = max(x1 - x0, y1 - y0) / 2
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    return (cx - half, cx + half), (cy - half, cy + half)
+
+
+def draw_fovs(ax, run, step, labels=True, links=False):
+    poses = run.at(step)
+    if links:
+        ids = sorted(poses)
+        for a in range(len(ids)):
+            for b in range(a + 1, len(ids)):
+                p, q = np.array(poses[ids[a]]), np.array(poses[ids[b]])
+                if np.linalg.norm(p - q) <= run.r:
+                    ax.plot([p[0], q[0]], [p[1], q[1]], color="#1f4fff", lw=1.2, zorder=3,
+                            label="physical neighbours" if (a, b) == (0, 1) else None)
+    for i, (x, y, z) in sorted(poses.items()):
+        hx, hy = max(z, 0) * run.tan1, max(z, 0) * run.tan2
+        c = uav_color(i, run.ids)
+        ax.add_patch(Rectangle((x - hx, y - hy), 2 * hx, 2 * hy, fill=False, ec=c, lw=1.5, zorder=4))
+        ax.plot(x, y, "o", color=c, ms=4, zorder=5)
+        if labels:
+            ax.annotate(str(i), (x, y), xytext=(3, 3), textcoords="offset points", fontsize=7, zorder=6)
+
+
+def choose_times(run, wanted):
+    if wanted:
+        return wanted
+    avail = [s for s in run.snapshots if s > 0] or run.snapshots or [run.steps]
+    idx = np.round(np.linspace(0, len(avail) - 1, 4)).astype(int)
+    return [avail[i] for i in idx]
+
+
+def fig_fire(run, times, out):
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4.6))
+    for ax, t in zip(axes, times):
+        img, s = run.fire(t)
+        draw_fire(ax, run, img)
+        ax.set_title("t = %d (%.0f s)" % (s if s is not None else t, (s or t) * run.dt))
+    fig.suptitle("Fire spread: forest (green), fire shaded by intensity -- " + run.title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def fig_fov(run, times, out):
+    imgs = [run.fire(t)[0] for t in times]
+    xl, yl = fire_extent(run, imgs)
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4.6))
+    for ax, t, img in zip(axes, times, imgs):
+        draw_fire(ax, run, img)
+        draw_fovs(ax, run, t)
+        ax.set_xlim(*xl)
+        ax.set_ylim(*yl)
+        ax.set_title("t = %d" % t)
+    fig.suptitle("Fields of view on the ground over the fire -- " + run.title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def fig_altitude(run, times, out):
+    fig, ax = plt.subplots(figsize=(10, 4.5))
+    for i in run.ids:
+        sel = run.u["uav_id"] == i
+        ax.plot(run.u["step"][sel], run.u["z_m"][sel], color=uav_color(i, run.ids), lw=1, label="UAV %d" % i)
+    for t in times:
+        ax.axvline(t, color="k", ls=":", lw=1)
+        ax.annotate("t=%d" % t, (t, ax.get_ylim()[1]), xytext=(2, -12), textcoords="offset points", fontsize=8)
+    ax.set_xlabel("step")
+    ax.set_ylabel("altitude z [m]")
+    ax.set_title("Altitude of each UAV -- " + run.title)
+    ax.legend(ncol=5, fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def fig_final(run, out):
+    img, s = run.fire(run.steps)
+    fig, ax = plt.subplots(figsize=(8, 8))
+    draw_fire(ax, run, img)
+    draw_fovs(ax, run, run.steps, links=True)
+    xl, yl = fire_extent(run, [img])
+    ax.set_xlim(*xl)
+    ax.set_ylim(*yl)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("Step %d: UAV positions, FOVs, physical neighbours (|p_i - p_j| <= %g m)\n%s"
+                 % (run.steps, run.r, run.title), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def fig_trajectories(run, out):
+    fig = plt.figure(figsize=(10, 8))
+    ax = fig.add_subplot(projection="3d")
+    img, _ = run.fire(run.steps)
+    if img is not None:
+        yy, xx = np.nonzero(img[::4, ::4] >= run.i_min)
+        cell = 4 * run.size[0] / img.shape[1]
+        ax.scatter(xx * cell, yy * cell, 0, s=1, c="#d62728", alpha=0.15, label="fire (I >= I_min)")
+    final = run.at(run.steps)
+    for i in run.ids:
+        sel = run.u["uav_id"] == i
+        c = uav_color(i, run.ids)
+        ax.plot(run.u["x_m"][sel], run.u["y_m"][sel], run.u["z_m"][sel], color=c, lw=1, label="UAV %d" % i)
+        if i in final:
+            x, y, z = final[i]
+            hx, hy = z * run.tan1, z * run.tan2
+            ax.plot([x - hx, x + hx, x + hx, x - hx, x - hx], [y - hy, y - hy, y + hy, y + hy, y - hy], 0, color=c, lw=1)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.set_title("3-D trajectories and final FOVs -- " + run.title)
+    ax.legend(ncol=2, fontsize=7, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def fig_metrics(run, out):
+    m = run.m
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    axes[0].plot(m["step"], m["cost"], label="coverage cost O")
+    axes[0].plot(m["step"], m["cost_uncovered"], ls="--", label="cost with no UAV (w everywhere)")
+    axes[0].set_yscale("log")
+    axes[0].set_ylabel("cost")
+    axes[1].plot(m["step"], 100 * m["border_covered_frac"], label="border cells in some FOV")
+    axes[1].plot(m["step"], 100 * m["fire_covered_frac"], lw=0.8, label="fire cells in some FOV")
+    axes[1].set_ylabel("covered [%]")
+    axes[1].set_ylim(0, 105)
+    axes[2].plot(m["step"], m["min_sep_m"], label="minimum pairwise distance")
+    axes[2].axhline(run.d, color="r", ls="--", label="d = %g m" % run.d)
+    axes[2].axhline(0.8 * run.d, color="r", ls=":", label="0.8 d")
+    axes[2].set_ylabel("distance [m]")
+    axes[2].set_xlabel("step")
+    for k, (step, i) in enumerate(run.lost()):
+        for ax in axes:
+            ax.axvline(step, color="k", lw=1, alpha=0.6, label="agent lost" if k == 0 and ax is axes[0] else None)
+        axes[0].annotate("UAV %d lost" % i, (step, axes[0].get_ylim()[0]), xytext=(3, 5),
+                         textcoords="offset points", fontsize=8)
+    for ax in axes:
+        ax.legend(fontsize=8, loc="best")
+        ax.grid(alpha=0.3)
+    fig.suptitle("Team metrics -- " + run.title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def animate(run, out, frames):
+    steps = np.unique(np.linspace(0, run.steps, frames).astype(int))
+    imgs = {s: run.fire(s)[0] for s in run.snapshots}
+    xl, yl = fire_extent(run, list(imgs.values()))
+    fig, ax = plt.subplots(figsize=(6, 6))
+
+    def frame(step):
+        ax.clear()
+        img, _ = run.fire(step)
+        draw_fire(ax, run, img, downsample=2)
+        draw_fovs(ax, run, int(step), labels=True, links=True)
+        ax.set_xlim(*xl)
+        ax.set_ylim(*yl)
+        ax.set_title("step %d (%.0f s) -- %s" % (step, step * run.dt, run.title), fontsize=8)
+        return []
+
+    anim = animation.FuncAnimation(fig, frame, frames=steps, blit=False)
+    anim.save(out, writer=animation.PillowWriter(fps=10), dpi=80)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("run_dir")
+    ap.add_argument("--times", help="four steps for the fire/FOV panels, e.g. 1000,3000,4000,6000")
+    ap.add_argument("--no-animation", action="store_true")
+    ap.add_argument("--frames", type=int, default=120, help="animation frames (default 120)")
+    a = ap.parse_args()
+    if not os.path.isdir(a.run_dir):
+        fail(a.run_dir + ": no such directory")
+    run = Run(a.run_dir)
+    times = None
+    if a.times:
+        try:
+            times = [int(t) for t in a.times.split(",")]
+        except ValueError:
+            fail("--times = %s: must be four comma-separated steps" % a.times)
+        if len(times) != 4 or any(t < 0 or t > run.steps for t in times):
+            fail("--times = %s: must be four steps in [0, %d]" % (a.times, run.steps))
+    times = choose_times(run, times)
+    out = os.path.join(a.run_dir, "figures")
+    os.makedirs(out, exist_ok=True)
+    fig_fire(run, times, os.path.join(out, "fire.png"))
+    fig_fov(run, times, os.path.join(out, "fov.png"))
+    fig_altitude(run, times, os.path.join(out, "altitude.png"))
+    fig_final(run, os.path.join(out, "final.png"))
+    fig_trajectories(run, os.path.join(out, "trajectories.png"))
+    fig_metrics(run, os.path.join(out, "metrics.png"))
+    if not a.no_animation:
+        animate(run, os.path.join(out, "animation.gif"), a.frames)
+    print("figures in " + out)
+
+
+if __name__ == "__main__":
+    main()
