@@ -20,6 +20,18 @@ int main(int argc, char** argv) {
     const Camera cam = Camera::FromConfig(s.camera);
     auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
 
+    // 0. The agents' half alone, on one thread and on two.
+    double t_threads[3] = {0, 0, 0};
+    for (int threads : {1, 2}) {
+      World w(s, LoadRosGrid(s), threads);
+      while (w.step() < s.steps) {
+        const auto a = Clock::now();
+        w.StepAgents();
+        t_threads[threads] += secs(a, Clock::now());
+        w.StepFire();
+      }
+    }
+
     // 1. The bare world, parts timed.
     double t_agents = 0, t_fire = 0, t_metrics = 0;
     const auto t0 = Clock::now();
@@ -70,6 +82,8 @@ int main(int argc, char** argv) {
                 1e6 * t_fire / k, world.fire().sources().size(), world.fire().front_points());
     std::printf("  controller                   %8.1f us/step/UAV\n", 1e6 * t_agents / k / s.team.uavs);
     std::printf("  metrics                      %8.1f us/step\n", 1e6 * t_metrics / k);
+    std::printf("  agents' half, 1 thread       %8.3f s; 2 threads %.3f s (%.2fx)\n", t_threads[1], t_threads[2],
+                t_threads[1] / t_threads[2]);
     std::printf("  output (rows, npy)           %8.1f us/step\n", 1e6 * (t_full - t_world) / k);
     return 0;
   } catch (const std::exception& e) {

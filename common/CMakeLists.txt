@@ -14,9 +14,10 @@ add_library(wildfire_core STATIC
   model/fire_model.cc
   model/fire_view.cc
   sim/world.cc
+  sim/worker_pool.cc
 )
 target_include_directories(wildfire_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wildfire_core PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(wildfire_core PUBLIC yaml-cpp Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(wildfire_core PRIVATE WILDFIRE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 wildfire_warnings(wildfire_core)
 

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -70,14 +71,41 @@ void RunWriter::WriteMetrics(int step, double t_s, const TeamMetrics& m) {
                m.msgs_dropped);
 }
 
+namespace {
+
+// Appends v like printf's %.{precision}g (std::to_chars is several times faster).
+void AppendG(std::string* out, double v, int precision) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision);
+  out->append(buf, r.ptr);
+  out->push_back(',');
+}
+void AppendInt(std::string* out, int v) {
+  char buf[16];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out->append(buf, r.ptr);
+  out->push_back(',');
+}
+
+}  // namespace
+
 void RunWriter::WriteUavs(const std::vector<UavState>& uavs) {
+  std::string& line = line_;
+  line.clear();
   for (const auto& u : uavs) {
     const double nan = std::nan("");
     const Vec3 pd = u.has_pd ? u.pd : Vec3{nan, nan, nan};
-    std::fprintf(uavs_, "%d,%d,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%d,%d,%.6g,%.6g,%.6g,%.6g\n",
-                 u.step, u.id, u.p.x, u.p.y, u.p.z, u.zeta, pd.x, pd.y, pd.z, u.neighbors,
-                 u.sensing_neighbors, u.v.x, u.v.y, u.v.z, u.local_cost);
+    AppendInt(&line, u.step);
+    AppendInt(&line, u.id);
+    for (double v : {u.p.x, u.p.y, u.p.z}) AppendG(&line, v, 10);
+    AppendInt(&line, u.zeta);
+    for (double v : {pd.x, pd.y, pd.z}) AppendG(&line, v, 10);
+    AppendInt(&line, u.neighbors);
+    AppendInt(&line, u.sensing_neighbors);
+    for (double v : {u.v.x, u.v.y, u.v.z, u.local_cost}) AppendG(&line, v, 6);
+    line.back() = '\n';
   }
+  std::fwrite(line.data(), 1, line.size(), uavs_);
 }
 
 void RunWriter::WriteFire(int step, const FireView& view) {

@@ -47,6 +47,7 @@ class RunWriter {
   FILE* uavs_ = nullptr;
   FILE* events_ = nullptr;
   std::vector<float> frame_;
+  std::string line_;  // reused row buffer
 };
 
 // "step,t_s,..." header lines, exposed for tests and the README.

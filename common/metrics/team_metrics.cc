@@ -15,19 +15,26 @@ FireStats::FireStats(const Camera& cam, const FireView& view) {
   phi_prefix_.assign(static_cast<size_t>(rows) * (width_ + 1), 0.0);
   fire_prefix_.assign(phi_prefix_.size(), 0);
   border_prefix_.assign(phi_prefix_.size(), 0);
+  const float* cells = &view.cells()[0];
+  const GridSpec& g = view.grid();
+  const double scale = view.scale(), i_min = cam.i_min, i_max = cam.i_max, kappa = cam.kappa;
   for (int j = 0; j < rows; ++j) {
     const size_t base = static_cast<size_t>(j) * (width_ + 1);
+    const float* src = cells + g.Index(box_.x0, box_.y0 + j);
+    double* phi_p = &phi_prefix_[base];
+    int* fire_p = &fire_prefix_[base];
+    int* border_p = &border_prefix_[base];
+    // Branch-free: the same formulas as Camera::InQ, IsBorder and Phi.
     for (int i = 0; i < width_; ++i) {
-      const double I = view.Intensity(box_.x0 + i, box_.y0 + j);
-      const bool q = cam.InQ(I), border = cam.IsBorder(I);
-      const double phi = cam.Phi(I);
-      phi_prefix_[base + i + 1] = phi_prefix_[base + i] + phi;
-      fire_prefix_[base + i + 1] = fire_prefix_[base + i] + q;
-      border_prefix_[base + i + 1] = border_prefix_[base + i] + border;
+      const double I = static_cast<double>(src[i]) * scale;
+      const bool q = I >= i_min;
+      phi_p[i + 1] = phi_p[i] + (q ? kappa * (i_max - std::min(I, i_max)) : 0.0);
+      fire_p[i + 1] = fire_p[i] + q;
+      border_p[i + 1] = border_p[i] + (q & (I < i_max));
     }
-    fire_cells_ += fire_prefix_[base + width_];
-    border_cells_ += border_prefix_[base + width_];
-    phi_sum_ += phi_prefix_[base + width_];
+    fire_cells_ += fire_p[width_];
+    border_cells_ += border_p[width_];
+    phi_sum_ += phi_p[width_];
   }
 }
 

@@ -23,6 +23,8 @@ class FireView {
     return static_cast<double>(cells_[grid_.Index(ix, iy)]) * scale_;
   }
   float Undecayed(int ix, int iy) const { return cells_[grid_.Index(ix, iy)]; }
+  // Every cell's undecayed sample, row-major (row = y).
+  const std::vector<float>& cells() const { return cells_; }
 
   // The cell box of tile `tile_id` (clipped to the grid).
   CellBox TileBox(int tile_id) const;

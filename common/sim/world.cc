@@ -4,13 +4,14 @@
 
 namespace wildfire {
 
-World::World(const Scenario& s, std::vector<double> ros_grid)
+World::World(const Scenario& s, std::vector<double> ros_grid, int threads)
     : s_(s),
       cam_(Camera::FromConfig(s.camera)),
       fire_(s, std::move(ros_grid)),
       view_(fire_.grid()),
       link_(s.seed, s.comm),
-      uavs_(InitialTeam(s)) {
+      uavs_(InitialTeam(s)),
+      pool_(threads) {
   PublishFire(fire_, &view_);
   history_.push_back(uavs_);
 }
@@ -24,8 +25,10 @@ void World::StepAgents() {
   std::vector<UavState>& next = next_;
   next.resize(uavs_.size());
   static const std::vector<UavState> kNothing;
-  for (size_t i = 0; i < uavs_.size(); ++i)
-    next[i] = AgentStep(s_, cam_, link_, uavs_[i], sent[i].p, heard ? sent : kNothing, view_);
+  const std::vector<UavState>& heard_now = heard ? sent : kNothing;
+  pool_.Run(static_cast<int>(uavs_.size()), [&](int i) {
+    next[i] = AgentStep(s_, cam_, link_, uavs_[i], sent[i].p, heard_now, view_);
+  });
 }
 
 void World::StepFire() {

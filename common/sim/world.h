@@ -20,12 +20,14 @@
 #include "control/controller.h"
 #include "model/fire_model.h"
 #include "model/fire_view.h"
+#include "sim/worker_pool.h"
 
 namespace wildfire {
 
 class World {
  public:
-  explicit World(const Scenario& s, std::vector<double> ros_grid = {});
+  // `threads` share the UAVs' steps (results are the same for any count).
+  explicit World(const Scenario& s, std::vector<double> ros_grid = {}, int threads = 2);
 
   void Step() {
     StepAgents();
@@ -49,6 +51,7 @@ class World {
   FireView view_;
   LinkModel link_;
   std::vector<UavState> uavs_;
+  WorkerPool pool_;
   std::vector<UavState> next_;
   std::deque<std::vector<UavState>> history_;  // states of the last delay_steps + 1 steps
 };
