@@ -51,7 +51,10 @@ void FireServerApp::TakeStates() {
       continue;
     }
     if (u.step == -1) {
-      if (!roster_.count(u.id) && !lost_.count(u.id)) joins_[u.id] = u;
+      // Before step 0 every join is taken; after it, only a joiner whose fire view is
+      // complete (view_revision >= 0) may enter, or it would miss its first deadline.
+      if (!roster_.count(u.id) && !lost_.count(u.id) && (!started_ || m.view_revision() >= 0))
+        joins_[u.id] = u;
     } else if (roster_.count(u.id) && u.step == k_ + 1) {
       next_[u.id] = u;
     } else if (u.step > k_ + 1 || !roster_.count(u.id)) {
@@ -117,6 +120,7 @@ int FireServerApp::Run() {
     wait_.Wait(50);
   }
   if (wait_.stopped()) return 130;
+  started_ = true;
   Log("starting: " + std::to_string(roster_.size()) + " agents, " + std::to_string(s_.steps) + " steps");
   PublishFrame();
   revision_scale_ = fire_.DecayScale();
@@ -151,12 +155,17 @@ int FireServerApp::Run() {
     roster_.swap(next_);
     next_.clear();
     ++k_;
-    for (auto& [id, u] : joins_) {
-      u.step = k_;
-      roster_[id] = u;
-      Log("uav " + std::to_string(id) + " joined at step " + std::to_string(k_));
+    // Late joiners enter at the next frame step. Mid-frame, the next frame's tiles may
+    // already be out (they overlap the agents' step), and a joiner, which only gets the
+    // latest version of each tile, could not rebuild the frame the tick names.
+    if (frame) {
+      for (auto& [id, u] : joins_) {
+        u.step = k_;
+        roster_[id] = u;
+        Log("uav " + std::to_string(id) + " joined at step " + std::to_string(k_));
+      }
+      joins_.clear();
     }
-    joins_.clear();
     revision_scale_ = frame_scale;
     const auto p0 = Clock::now();
     PublishTick(k_ == s_.steps);

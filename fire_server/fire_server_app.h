@@ -41,6 +41,7 @@ class FireServerApp {
   ReaderWait wait_;
   FireModel fire_;
   int k_ = 0;
+  bool started_ = false;
   std::map<int, UavState> roster_;  // states of step k
   std::map<int, UavState> next_;    // states of step k + 1 received so far
   std::map<int, UavState> joins_;   // waiting to enter at the next tick

@@ -9,7 +9,7 @@
 namespace wildfire {
 
 GroundStationApp::GroundStationApp(const Scenario& s, const CliOptions& o)
-    : s_(s), o_(o), node_(o.domain, "ground_station", s), feed_(node_, s), rec_(o.out_dir, s) {}
+    : s_(s), o_(o), node_(o.domain, "ground_station", s), feed_(node_, s, /*tick_history=*/true), rec_(o.out_dir, s) {}
 
 void GroundStationApp::Finish(bool completed) {
   char extra[400];

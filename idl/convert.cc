@@ -19,7 +19,7 @@ bool Finite(const msg::Vec3m& m) {
 
 }  // namespace
 
-msg::UavState ToMsg(const UavState& u, const Camera& cam) {
+msg::UavState ToMsg(const UavState& u, const Camera& cam, int view_revision) {
   msg::UavState m;
   m.uav_id(static_cast<uint16_t>(u.id));
   m.step(u.step);
@@ -38,6 +38,7 @@ msg::UavState ToMsg(const UavState& u, const Camera& cam) {
   const Fov f = FovOf(cam, u.p);
   m.fov_half_x_m(0.5 * (f.x1 - f.x0));
   m.fov_half_y_m(0.5 * (f.y1 - f.y0));
+  m.view_revision(view_revision);
   return m;
 }
 

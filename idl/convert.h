@@ -13,7 +13,8 @@
 
 namespace wildfire {
 
-msg::UavState ToMsg(const UavState& u, const Camera& cam);
+// `view_revision`: the fire frame the state was computed with (see wildfire.idl).
+msg::UavState ToMsg(const UavState& u, const Camera& cam, int view_revision = -1);
 // Validates (id in [0, team), finite values, zeta in {0,1}) and converts.
 bool FromMsg(const msg::UavState& m, int team_size, UavState* out, std::string* why);
 

@@ -51,7 +51,8 @@ DdsNode::~DdsNode() {
   participant_ = nullptr;
 }
 
-dds::DataWriter* DdsNode::MakeWriter(dds::Topic* topic, const std::string& profile, int instances) {
+dds::DataWriter* DdsNode::MakeWriter(dds::Topic* topic, const std::string& profile, int instances,
+                                     bool piggyback) {
   dds::DataWriterQos q;
   if (publisher_->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(QosProfilePath() + ": no data_writer profile '" + profile + "'");
@@ -59,6 +60,13 @@ dds::DataWriter* DdsNode::MakeWriter(dds::Topic* topic, const std::string& profi
   q.resource_limits().max_instances = instances;
   q.resource_limits().max_samples_per_instance = std::max(1, q.history().depth);
   q.resource_limits().max_samples = instances * q.resource_limits().max_samples_per_instance;
+  // No heartbeat after every sample for the per-step topics: each one made every
+  // reader answer with an ACKNACK (a wake-up per reader per step). Their 20 ms
+  // periodic heartbeat (qos.xml) still repairs a loss well inside the deadline.
+  // Measured with it off everywhere, paper scenario: 12.3/11.4 s -> 10.1/9.0 s (runs vary
+  // 9.8-12.8 s for one setting on this shared machine). Tiles keep it:
+  // their heartbeat is 3 s (see qos.xml), too slow to be the only repair.
+  q.reliable_writer_qos().disable_heartbeat_piggyback = !piggyback;
   dds::DataWriter* w = publisher_->create_datawriter(topic, q);
   if (!w) throw std::runtime_error("cannot create writer for " + topic->get_name());
   return w;
@@ -87,10 +95,12 @@ int Tiles(const Scenario& s) {
 int StateInstances(const Scenario& s) { return s.team.uavs + 64; }
 }  // namespace
 
-dds::DataWriter* DdsNode::TickWriter() { return MakeWriter(tick_topic_, "tick_writer", 1); }
-dds::DataWriter* DdsNode::TileWriter() { return MakeWriter(tile_topic_, "tile_writer", Tiles(s_)); }
-dds::DataWriter* DdsNode::StateWriter() { return MakeWriter(state_topic_, "state_writer", 1); }
-dds::DataReader* DdsNode::TickReader() { return MakeReader(tick_topic_, "tick_reader", 1); }
+dds::DataWriter* DdsNode::TickWriter() { return MakeWriter(tick_topic_, "tick_writer", 1, false); }
+dds::DataWriter* DdsNode::TileWriter() { return MakeWriter(tile_topic_, "tile_writer", Tiles(s_), true); }
+dds::DataWriter* DdsNode::StateWriter() { return MakeWriter(state_topic_, "state_writer", 1, false); }
+dds::DataReader* DdsNode::TickReader(bool history) {
+  return MakeReader(tick_topic_, history ? "tick_reader" : "tick_reader_live", 1);
+}
 dds::DataReader* DdsNode::TileReader() { return MakeReader(tile_topic_, "tile_reader", Tiles(s_) + 16); }
 dds::DataReader* DdsNode::StateReader() { return MakeReader(state_topic_, "state_reader", StateInstances(s_)); }
 

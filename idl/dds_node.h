@@ -35,14 +35,15 @@ class DdsNode {
   dds::DataWriter* TickWriter();
   dds::DataWriter* TileWriter();
   dds::DataWriter* StateWriter();
-  dds::DataReader* TickReader();
+  // `history`: transient local (the ground station); else live ticks only (agents).
+  dds::DataReader* TickReader(bool history);
   dds::DataReader* TileReader();
   dds::DataReader* StateReader();
 
   dds::DomainParticipant* participant() { return participant_; }
 
  private:
-  dds::DataWriter* MakeWriter(dds::Topic* topic, const std::string& profile, int instances);
+  dds::DataWriter* MakeWriter(dds::Topic* topic, const std::string& profile, int instances, bool piggyback);
   dds::DataReader* MakeReader(dds::Topic* topic, const std::string& profile, int instances);
 
   Scenario s_;

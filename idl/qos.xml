@@ -51,6 +51,21 @@
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_reader>
 
+  <!-- The agents' tick reader: volatile. An agent never needs old ticks, and a late joiner
+       with a transient-local reader first had to receive up to 2000 historical ticks, in
+       order, before the live one: longer than the deadline late in a run. The fire server
+       waits for every reader to match before step 0, so no tick is missed at start-up. -->
+  <data_reader profile_name="tick_reader_live">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_reader>
+
   <!-- wildfire/fire_tile: the writer keeps the latest sample of every tile for late joiners;
        so every update of a tile leaves a sequence-number hole, and each heartbeat makes every
        reader walk all holes since the oldest kept tile (WriterProxy::irrelevant_change_set),

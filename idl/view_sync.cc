@@ -40,3 +40,22 @@ bool ViewSync::Prepare(const msg::Tick& tick) {
 }
 
 }  // namespace wildfire
+
+namespace wildfire {
+
+std::string ViewSync::Missing(const msg::Tick& tick) const {
+  uint32_t in_epoch = 0, in_revision = 0;
+  for (size_t i = 0; i < revision_.size(); ++i) {
+    if (epoch_[i] != tick.epoch()) continue;
+    ++in_epoch;
+    in_revision += revision_[i] == tick.revision();
+  }
+  size_t pending = 0;
+  for (const auto& [id, q] : pending_) pending += q.size();
+  return "tick " + std::to_string(tick.step()) + " (revision " + std::to_string(tick.revision()) + "): holds " +
+         std::to_string(in_epoch) + "/" + std::to_string(tick.tiles_in_epoch()) + " tiles of the epoch, " +
+         std::to_string(in_revision) + "/" + std::to_string(tick.tiles_in_revision()) + " of the revision, " +
+         std::to_string(pending) + " pending";
+}
+
+}  // namespace wildfire

@@ -7,6 +7,7 @@
 
 #include <deque>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "model/fire_view.h"
@@ -24,6 +25,8 @@ class ViewSync {
   // Applies the tiles the tick's revision uses; true when the view is that revision.
   bool Prepare(const msg::Tick& tick);
   const FireView& view() const { return view_; }
+  // Why the view is not ready for the tick (for diagnostics).
+  std::string Missing(const msg::Tick& tick) const;
 
  private:
   FireView view_;

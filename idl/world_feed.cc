@@ -8,10 +8,10 @@ namespace wildfire {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-WorldFeed::WorldFeed(DdsNode& node, const Scenario& s)
+WorldFeed::WorldFeed(DdsNode& node, const Scenario& s, bool tick_history)
     : s_(s),
       grid_(GridSpec::FromConfig(s.field)),
-      tick_reader_(node.TickReader()),
+      tick_reader_(node.TickReader(tick_history)),
       tile_reader_(node.TileReader()),
       sync_(grid_) {
   wait_.Add(tick_reader_);

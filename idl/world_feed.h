@@ -14,7 +14,8 @@ namespace wildfire {
 
 class WorldFeed {
  public:
-  WorldFeed(DdsNode& node, const Scenario& s);
+  // `tick_history`: also receive ticks published before this reader matched.
+  WorldFeed(DdsNode& node, const Scenario& s, bool tick_history);
 
   // Takes every available sample.
   void Drain();
@@ -23,6 +24,7 @@ class WorldFeed {
   void Pop() { ticks_.pop_front(); }
   // Applies the tiles the front tick uses; true when the view is ready for it.
   bool PrepareFront() { return sync_.Prepare(ticks_.front()); }
+  std::string MissingFront() const { return sync_.Missing(ticks_.front()); }
   const FireView& view() const { return sync_.view(); }
   // Only ticks after this step are queued (older ones, e.g. replayed by transient local, are skipped).
   void SkipUntil(int step) { min_step_ = step; }

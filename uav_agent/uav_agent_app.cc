@@ -16,7 +16,7 @@ UavAgentApp::UavAgentApp(const Scenario& s, const CliOptions& o)
       link_(s.seed, s.comm),
       node_(o.domain, "uav_agent_" + std::to_string(o.id), s),
       state_writer_(node_.StateWriter()),
-      feed_(node_, s) {
+      feed_(node_, s, /*tick_history=*/false) {
   self_ = InitialTeam(s).at(o.id);
 }
 
@@ -24,15 +24,19 @@ void UavAgentApp::Log(const std::string& line) const {
   if (!o_.quiet) std::fprintf(stderr, "uav_agent %d: %s\n", self_.id, line.c_str());
 }
 
-void UavAgentApp::Publish(const UavState& u) {
-  msg::UavState m = ToMsg(u, cam_);
+void UavAgentApp::Publish(const UavState& u, int view_revision) {
+  msg::UavState m = ToMsg(u, cam_, view_revision);
   if (!state_writer_->write(&m)) throw std::runtime_error("uav_state write failed");
 }
 
 int UavAgentApp::Run() {
+  // Join: at once (a start-up join; the server takes it before step 0), and again,
+  // marked ready, once this agent's fire view is complete for a tick it heard (a late
+  // join: the server admits only ready joiners after the start).
   UavState join = self_;
   join.step = -1;
-  Publish(join);
+  Publish(join, -1);
+  bool ready_join_sent = false;
   const int delay = link_.delay_steps();
   auto last_progress = std::chrono::steady_clock::now();
   while (feed_.wait().Wait(500)) {
@@ -59,11 +63,15 @@ int UavAgentApp::Run() {
           Log("dropped from the roster at step " + std::to_string(tick->step()));
           return 3;
         }
-        feed_.Pop();  // not in yet: the next tick takes the join
+        if (!ready_join_sent && feed_.PrepareFront()) {
+          Publish(join, tick->revision());
+          ready_join_sent = true;
+        }
+        feed_.Pop();  // not in yet: a later tick takes the join
         continue;
       }
       if (!feed_.PrepareFront()) {  // the tiles of this revision are still on their way
-        ++view_waits_;
+        if (++view_waits_ % 200 == 0) Log("waiting for the fire view: " + feed_.MissingFront());
         break;
       }
       if (!joined_) {
@@ -83,7 +91,7 @@ int UavAgentApp::Run() {
           if (u.id == self_.id) self_then = u.p;
       }
       self_ = AgentStep(s_, cam_, link_, self_, self_then, *then, feed_.view());
-      Publish(self_);
+      Publish(self_, tick->revision());
       feed_.Pop();
       last_progress = std::chrono::steady_clock::now();
     }

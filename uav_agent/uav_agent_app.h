@@ -23,7 +23,7 @@ class UavAgentApp {
   void Stop() { feed_.wait().Stop(); }
 
  private:
-  void Publish(const UavState& u);
+  void Publish(const UavState& u, int view_revision);
   void Log(const std::string& line) const;
 
   Scenario s_;

@@ -1,5 +1,5 @@
 // A hostile participant for the integration test: joins the run's domain and,
-// for --seconds, publishes samples the system must drop and count: a state with
+// from the run's first tick until its last (at most --seconds), publishes samples the system must drop and count: a state with
 // non-finite values, an id outside the team, a second writer claiming uav 1
 // (at the right step), tiles of the wrong size and from a foreign participant,
 // and ticks from a second clock. Prints what it sent.
@@ -33,15 +33,19 @@ int main(int argc, char** argv) {
     wildfire::dds::DataWriter* state = node.StateWriter();
     wildfire::dds::DataWriter* tile = node.TileWriter();
     wildfire::dds::DataWriter* tick = node.TickWriter();
-    wildfire::dds::DataReader* ticks = node.TickReader();
+    wildfire::dds::DataReader* ticks = node.TickReader(true);
     const GridSpec g = GridSpec::FromConfig(s.field);
     long sent = 0;
     int step = 0;
+    bool done = false;
     auto take_ticks = [&] {
       msg::Tick t;
       wildfire::dds::SampleInfo info;
       while (ticks->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK)
-        if (info.valid_data && !t.states().empty()) step = std::max(step, static_cast<int>(t.step()));
+        if (info.valid_data && !t.states().empty()) {
+          step = std::max(step, static_cast<int>(t.step()));
+          done |= t.done();
+        }
     };
     // Attack only once the run is heard (discovery can take a while on a busy machine).
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
@@ -50,7 +54,7 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (std::chrono::steady_clock::now() < end) {
+    while (std::chrono::steady_clock::now() < end && !done) {
       take_ticks();
       UavState u = InitialTeam(s).at(1);
       u.step = step + 1;  // what uav 1 will publish next: a plausible impostor

@@ -6,7 +6,7 @@ out="$WORK/run"
 "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 4000 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
 PIDS+=($!); swarm=$!
 wait_rows "$out" 50 60 || fail "the run did not start"
-"$BIN/hostile_participant" --uavs 4 --domain $DOMAIN --seconds 2 > "$WORK/hostile.log" 2>&1 & PIDS+=($!); hostile=$!
+"$BIN/hostile_participant" --uavs 4 --domain $DOMAIN --seconds 60 > "$WORK/hostile.log" 2>&1 & PIDS+=($!); hostile=$!
 wait $swarm || { cat "$WORK/swarm.log"; fail "run_swarm.sh failed with a hostile participant"; }
 wait $hostile || { cat "$WORK/hostile.log"; fail "the hostile participant failed"; }
 cat "$WORK/hostile.log"

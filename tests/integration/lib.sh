@@ -12,7 +12,8 @@ cleanup() {
   for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
   pkill -KILL -f -- "--domain $DOMAIN( |$)" 2>/dev/null
   wait 2>/dev/null
-  sleep 0.2
+  # Processes that were not our children may still be exiting: wait until they are gone.
+  for _ in $(seq 1 50); do pgrep -f -- "--domain $DOMAIN( |$)" > /dev/null || break; sleep 0.1; done
   in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sed 's|/dev/shm/||' | sort -u)"
   comm -13 <(printf '%s\n' "$SHM_BEFORE") <(ls /dev/shm 2>/dev/null | sort) | grep -E 'fastrtps|fastdds' |
     while read -r f; do printf '%s\n' "$in_use" | grep -qxF "${f#sem.}" || rm -f "/dev/shm/$f"; done
