@@ -16,5 +16,7 @@ if [ -x "$root/build/bin/fire_server" ] && [ -x "$root/scripts/run_swarm.sh" ]; 
   "$root/scripts/run_swarm.sh" --no-plots --out /tmp/wildfire_bench_swarm "$@" > /tmp/wildfire_bench_swarm.log
   dds_s=$(echo "$(date +%s.%N) - $dds_start" | bc)
   steps=$(/usr/bin/python3 -c "import json;print(json.load(open('/tmp/wildfire_bench_swarm/summary.json'))['steps'])")
+  run_s=$(/usr/bin/python3 -c "import json;print(json.load(open('/tmp/wildfire_bench_swarm/summary.json'))['wall_s'])")
   echo "run_swarm.sh paper scenario (10 agent processes, lockstep): ${dds_s} s wall, $(echo "$steps / $dds_s" | bc) steps/s, $(echo "scale=1; $dds_s / $sim_s" | bc)x wildfire_sim"
+  echo "  of which stepping (ground station, first tick to last): ${run_s} s, $(echo "$steps / $run_s" | bc) steps/s; the rest is start-up (discovery) and shutdown"
 fi

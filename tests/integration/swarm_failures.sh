@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# run_swarm.sh when things go wrong: Ctrl-C (SIGINT) stops every process it started;
+# a dead fire server makes it stop the rest, say which process failed and exit non-zero.
+# Either way no process of the run and no Fast DDS shared-memory file outlives it.
+source "$(dirname "$0")/lib.sh"
+no_leftovers() {  # out
+  local pid
+  while read -r _ _ pid; do kill -0 "$pid" 2>/dev/null && fail "process $pid outlived run_swarm.sh"; done < "$1/processes.txt"
+  in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sort -u)"
+  left=$(comm -13 <(printf '%s\n' "$SHM_BEFORE") <(ls /dev/shm | sort) | grep -E 'fastrtps' | while read -r f; do
+    printf '%s\n' "$in_use" | grep -qF "/dev/shm/${f#sem.}" || echo "$f"; done | wc -l)
+  [ "$left" -eq 0 ] || fail "$left shared-memory files of the run were left in /dev/shm"
+}
+
+# 1. Ctrl-C in the middle of a run. A background job of a script starts with SIGINT
+# ignored (and bash cannot trap a signal ignored on entry), so reset it as a terminal would.
+out="$WORK/int"
+/usr/bin/python3 -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])' \
+  "$ROOT/scripts/run_swarm.sh" --uavs 3 --steps 20000 --domain $DOMAIN --out "$out" --no-plots > "$WORK/int.log" 2>&1 &
+PIDS+=($!); swarm=$!
+wait_rows "$out" 100 60 || fail "run did not start"
+kill -INT $swarm
+wait $swarm; rc=$?
+[ $rc -ne 0 ] || fail "run_swarm.sh exited 0 after Ctrl-C"
+grep -q "interrupted" "$WORK/int.log" || { cat "$WORK/int.log"; fail "run_swarm.sh did not say it was interrupted"; }
+no_leftovers "$out"
+rows_kept=$(rows "$out")
+[ "$rows_kept" -ge 100 ] || fail "the interrupted run lost its rows ($rows_kept)"
+grep -q '"completed": false' "$out/summary.json" || fail "summary.json of the interrupted run does not say completed: false"
+ok "Ctrl-C: stopped everything, kept $rows_kept rows, exit $rc"
+
+# 2. The fire server dies.
+out="$WORK/dead"
+"$ROOT/scripts/run_swarm.sh" --uavs 3 --steps 20000 --domain $DOMAIN --out "$out" --no-plots > "$WORK/dead.log" 2>&1 &
+PIDS+=($!); swarm=$!
+wait_rows "$out" 100 60 || fail "run did not start"
+server=$(awk '$1=="fire_server" {print $3}' "$out/processes.txt")
+kill -KILL "$server"
+wait $swarm; rc=$?
+[ $rc -ne 0 ] || fail "run_swarm.sh exited 0 after the fire server died"
+grep -q "FAILED: fire_server (pid $server)" "$WORK/dead.log" || { cat "$WORK/dead.log"; fail "run_swarm.sh did not name the fire server"; }
+no_leftovers "$out"
+ok "dead fire server: named, everything stopped, exit $rc"
