@@ -26,8 +26,16 @@ int GroundStationApp::Run() {
   Clock::time_point start;
   bool started = false;
   ProgressLine progress(!o_.quiet && s_.output.progress);
+  auto last_tick = Clock::now();
+  bool server_gone = false;
   while (feed_.wait().Wait(500)) {
     feed_.Drain();
+    if (feed_.Front()) last_tick = Clock::now();
+    if (started && Clock::now() - last_tick > std::chrono::seconds(60)) {
+      std::fprintf(stderr, "ground_station: no tick for 60 s: the fire server is gone\n");
+      server_gone = true;
+      break;
+    }
     while (const msg::Tick* tick = feed_.Front()) {
       if (!feed_.PrepareFront()) break;
       if (!started) {
@@ -70,9 +78,9 @@ int GroundStationApp::Run() {
   }
   progress.Done();
   if (started) wall_s_ = std::chrono::duration<double>(Clock::now() - start).count();
-  rec_.Event(last_step_, "interrupted", -1, "");
+  rec_.Event(last_step_, server_gone ? "server_lost" : "interrupted", -1, "");
   Finish(false);
-  return 130;
+  return server_gone ? 4 : 130;
 }
 
 }  // namespace wildfire

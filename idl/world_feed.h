@@ -22,6 +22,8 @@ class WorldFeed {
   // The oldest unprocessed tick (nullptr if none).
   const msg::Tick* Front() const { return ticks_.empty() ? nullptr : &ticks_.front(); }
   void Pop() { ticks_.pop_front(); }
+  // The newest tick received (nullptr if none is queued).
+  const msg::Tick* Back() const { return ticks_.empty() ? nullptr : &ticks_.back(); }
   // Applies the tiles the front tick uses; true when the view is ready for it.
   bool PrepareFront() { return sync_.Prepare(ticks_.front()); }
   std::string MissingFront() const { return sync_.Missing(ticks_.front()); }

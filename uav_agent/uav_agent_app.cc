@@ -72,6 +72,15 @@ int UavAgentApp::Run() {
       }
       if (!feed_.PrepareFront()) {  // the tiles of this revision are still on their way
         if (++view_waits_ % 200 == 0) Log("waiting for the fire view: " + feed_.MissingFront());
+        // Newer ticks without me mean the clock has dropped me while I waited.
+        const msg::Tick* newest = feed_.Back();
+        bool still_in = newest == tick;
+        for (const auto& m : newest->states()) still_in |= m.uav_id() == self_.id;
+        if (!still_in) {
+          Log("dropped from the roster at step " + std::to_string(newest->step()) +
+              " while waiting for the fire view (" + feed_.MissingFront() + ")");
+          return 3;
+        }
         break;
       }
       if (!joined_) {
