@@ -171,8 +171,9 @@ int FireServerApp::Run() {
     PublishTick(k_ == s_.steps);
     t_tick_ += std::chrono::duration<double>(Clock::now() - p0).count();
   }
-  // Let every reader acknowledge the last tick before the participant goes.
+  // Let every reader acknowledge the last tick and tiles before the participant goes.
   tick_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  tile_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
   if (std::getenv("WILDFIRE_DEBUG"))
     Log("time in frames " + std::to_string(t_frame_) + " s, ticks " + std::to_string(t_tick_) + " s, waiting " + std::to_string(t_wait_) + " s");
   if (dropped_) Log("dropped " + std::to_string(dropped_) + " bad samples (last: " + last_drop_ + ")");

@@ -37,7 +37,25 @@ int GroundStationApp::Run() {
       break;
     }
     while (const msg::Tick* tick = feed_.Front()) {
-      if (!feed_.PrepareFront()) break;
+      if (!feed_.PrepareFront()) {
+        // Never wait silently, and never forever: a frame that cannot be completed is a
+        // failed run (a row computed on another frame would be silently wrong).
+        if (view_wait_start_ == Clock::time_point{}) view_wait_start_ = Clock::now();
+        const double waited = std::chrono::duration<double>(Clock::now() - view_wait_start_).count();
+        if (waited > 5 * (view_wait_reports_ + 1)) {
+          ++view_wait_reports_;
+          std::fprintf(stderr, "ground_station: waiting %.0f s for the fire view: %s\n", waited,
+                       feed_.MissingFront().c_str());
+        }
+        if (waited > 30) {
+          rec_.Event(tick->step(), "view_incomplete", -1, feed_.MissingFront());
+          Finish(false);
+          return 5;
+        }
+        break;
+      }
+      view_wait_start_ = Clock::time_point{};
+      view_wait_reports_ = 0;
       if (!started) {
         started = true;
         start = Clock::now();

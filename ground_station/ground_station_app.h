@@ -3,6 +3,7 @@
 // the same RunRecorder. Roster changes become events (joins, losses).
 #pragma once
 
+#include <chrono>
 #include <set>
 #include <string>
 
@@ -32,6 +33,8 @@ class GroundStationApp {
   int last_step_ = -1;
   uint64_t server_dropped_ = 0;
   double wall_s_ = 0;
+  std::chrono::steady_clock::time_point view_wait_start_{};
+  int view_wait_reports_ = 0;
 };
 
 }  // namespace wildfire

@@ -70,7 +70,11 @@
        so every update of a tile leaves a sequence-number hole, and each heartbeat makes every
        reader walk all holes since the oldest kept tile (WriterProxy::irrelevant_change_set),
        a cost that grows through the run. Measured, paper scenario distributed: 33.7 s with a
-       20 ms heartbeat here, 11.2 s with the default (3 s). Keep the default.
+       20 ms heartbeat here, 11.2 s with the default (3 s). But the heartbeat is also what
+       repairs a tile lost in transport (a full shared-memory port under load) when no later
+       tile write piggy-backs one, as at a lockstep agent's frame or the run's last frame;
+       at 3 s that outlasted the 1 s deadline (an agent dropped, or the ground station
+       stuck). 250 ms: well inside the deadline, 12x fewer hole walks than 20 ms.
        readers keep 64 versions per tile so one that lags the clock misses none. -->
   <data_writer profile_name="tile_writer">
     <topic>
@@ -80,6 +84,7 @@
       <reliability><kind>RELIABLE</kind></reliability>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod></times>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_writer>
   <data_reader profile_name="tile_reader">

@@ -53,6 +53,13 @@ int main(int argc, char** argv) {
       take_ticks();
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    if (step == 0) {
+      wildfire::dds::SubscriptionMatchedStatus st;
+      ticks->get_subscription_matched_status(st);
+      std::fprintf(stderr, "hostile: heard no tick of the run in 30 s (tick writers matched: %d)\n",
+                   st.current_count);
+      return 2;
+    }
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < end && !done) {
       take_ticks();
