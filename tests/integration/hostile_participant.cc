@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <thread>
 
 #include "config/cli.h"
@@ -29,11 +30,9 @@ int main(int argc, char** argv) {
     const CliOptions o = ParseCli(static_cast<int>(args.size()), args.data(), {"config", "uavs", "domain"});
     const Scenario s = ResolveScenario(o);
     const Camera cam = Camera::FromConfig(s.camera);
-    DdsNode node(o.domain, "hostile", s);
-    wildfire::dds::DataWriter* state = node.StateWriter();
-    wildfire::dds::DataWriter* tile = node.TileWriter();
-    wildfire::dds::DataWriter* tick = node.TickWriter();
-    wildfire::dds::DataReader* ticks = node.TickReader(true);
+    std::unique_ptr<DdsNode> node;
+    wildfire::dds::DataWriter *state = nullptr, *tile = nullptr, *tick = nullptr;
+    wildfire::dds::DataReader* ticks = nullptr;
     const GridSpec g = GridSpec::FromConfig(s.field);
     long sent = 0;
     int step = 0;
@@ -47,16 +46,27 @@ int main(int argc, char** argv) {
           done |= t.done();
         }
     };
-    // Attack only once the run is heard (discovery can take a while on a busy machine).
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (step == 0 && std::chrono::steady_clock::now() < give_up) {
-      take_ticks();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Attack only once the run is heard. On this loaded 2-core machine a new participant
+    // occasionally never discovers the fire server (seen once in ~12 suites: 30 s, no
+    // match), so a participant that hears nothing in 10 s is replaced, up to 3 times.
+    for (int attempt = 0; attempt < 3 && step == 0; ++attempt) {
+      node.reset();
+      node = std::make_unique<DdsNode>(o.domain, "hostile", s);
+      state = node->StateWriter();
+      tile = node->TileWriter();
+      tick = node->TickWriter();
+      ticks = node->TickReader(true);
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (step == 0 && std::chrono::steady_clock::now() < give_up) {
+        take_ticks();
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      if (step == 0) std::fprintf(stderr, "hostile: attempt %d heard no tick in 10 s\n", attempt + 1);
     }
     if (step == 0) {
       wildfire::dds::SubscriptionMatchedStatus st;
       ticks->get_subscription_matched_status(st);
-      std::fprintf(stderr, "hostile: heard no tick of the run in 30 s (tick writers matched: %d)\n",
+      std::fprintf(stderr, "hostile: heard no tick of the run in 3 x 10 s (tick writers matched: %d)\n",
                    st.current_count);
       return 2;
     }
