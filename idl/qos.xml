@@ -8,6 +8,10 @@
       <transport_id>wildfire_shm</transport_id>
       <type>SHM</type>
       <segment_size>4194304</segment_size>
+      <!-- Sending to the port of a process that died runs a health check that can block
+           the sender this long (believed 1 s by default: as long as the agent deadline, so a
+           killed agent could make a live one late and dropped). -->
+      <healthy_check_timeout_ms>250</healthy_check_timeout_ms>
     </transport_descriptor>
     <transport_descriptor>
       <transport_id>wildfire_udp</transport_id>

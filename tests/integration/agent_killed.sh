@@ -16,7 +16,7 @@ wait $swarm; rc=$?
 lost_step=$(awk -F, '$2=="agent_lost" && $3==2 {print $1}' "$out/events.csv")
 [ -n "$lost_step" ] || fail "events.csv does not record agent 2 lost"
 /usr/bin/python3 -c "import json,sys; s=json.load(open('$out/summary.json')); sys.exit(0 if [a['uav_id'] for a in s['agents_lost']]==[2] else 1)" ||
-  fail "summary.json does not list agent 2 as lost"
+  { grep -v '^0,' "$out/events.csv"; tail -n 3 "$out"/logs/*.log; fail "summary.json does not list only agent 2 as lost"; }
 alive_end=$(tail -1 "$out/metrics.csv" | cut -d, -f12)
 [ "$alive_end" -eq 3 ] || fail "agents_alive at the end is $alive_end, expected 3"
 # The world stalled once, for about the deadline (1 s), not for the 20 s lease.
