@@ -4,11 +4,13 @@
 // printed as one line, and turned into an exit status (2: bad input, 1: failure).
 #pragma once
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <functional>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "config/cli.h"
 #include "config/load_scenario.h"
@@ -43,14 +45,24 @@ int RunProcessMain(int argc, char** argv, const char* name, const char* what,
     }
     if (o.domain < 0) throw ConfigError("--domain is required");
     if (check) check(s, o);
-    App app(s, o);
-    internal::StopHook() = [&app] { app.Stop(); };
-    std::signal(SIGINT, internal::OnStopSignal);
-    std::signal(SIGTERM, internal::OnStopSignal);
-    const int rc = app.Run();
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    internal::StopHook() = nullptr;
+    int rc;
+    {
+      App app(s, o);
+      internal::StopHook() = [&app] { app.Stop(); };
+      std::signal(SIGINT, internal::OnStopSignal);
+      std::signal(SIGTERM, internal::OnStopSignal);
+      rc = app.Run();
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      internal::StopHook() = nullptr;
+      // The run is over and its results written; tearing the participant down must not
+      // keep the process alive (a supervisor waits for it). Bound it.
+      std::thread([rc, name] {
+        std::this_thread::sleep_for(std::chrono::seconds(10));
+        std::fprintf(stderr, "%s: DDS teardown took over 10 s; exiting\n", name);
+        std::_Exit(rc);
+      }).detach();
+    }
     return rc;
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s: %s\n", name, e.what());

@@ -54,6 +54,7 @@ fi
 n=$(printf '%s\n' "$resolved" | awk '/^team:/{t=1;next} t&&/^  uavs:/{print $2; exit}')
 
 mkdir -p "$out/logs" || { echo "run_swarm: cannot create $out" >&2; exit 1; }
+rm -f "$out/summary.json"  # a reused directory: only this run's summary counts
 : > "$out/processes.txt"
 shm_before="$(ls /dev/shm 2>/dev/null | sort)"
 pids=()
@@ -112,6 +113,12 @@ t0=$(date +%s.%N)
 last_report=0
 while :; do
   if [ $interrupted -eq 1 ]; then failed="interrupted (Ctrl-C)"; break; fi
+  # The ground station writes summary.json last; do not wait on its teardown for ever.
+  if [ -f "$out/summary.json" ] && [ -z "${summary_seen:-}" ]; then summary_seen=$(date +%s); fi
+  if [ -n "${summary_seen:-}" ] && [ $(( $(date +%s) - summary_seen )) -gt 15 ] && kill -0 "$gs_pid" 2>/dev/null; then
+    echo "run_swarm: the ground station wrote its summary but did not exit; stopping it" >&2
+    break
+  fi
   if ! kill -0 "$gs_pid" 2>/dev/null; then
     wait "$gs_pid"; rc=$?
     [ $rc -eq 0 ] || failed="ground_station (pid $gs_pid) exited with status $rc; see $out/logs/ground_station_0.log"

@@ -5,9 +5,9 @@ source "$(dirname "$0")/lib.sh"
 out="$WORK/run"
 "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 4000 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
 PIDS+=($!); swarm=$!
-wait_rows "$out" 50 60 || fail "the run did not start"
+wait_rows "$out" 50 60 || { tail -n 3 "$out"/logs/*.log; fail "the run did not start"; }
 "$BIN/hostile_participant" --uavs 4 --domain $DOMAIN --seconds 60 > "$WORK/hostile.log" 2>&1 & PIDS+=($!); hostile=$!
-wait $swarm || { cat "$WORK/swarm.log"; fail "run_swarm.sh failed with a hostile participant"; }
+wait $swarm || { cat "$WORK/swarm.log"; tail -n 3 "$out"/logs/*.log; fail "run_swarm.sh failed with a hostile participant"; }
 wait $hostile || { cat "$WORK/hostile.log"; fail "the hostile participant failed"; }
 cat "$WORK/hostile.log"
 grep -qE 'up to step [1-9]' "$WORK/hostile.log" || fail "the hostile participant never saw the run (it attacked nothing)"

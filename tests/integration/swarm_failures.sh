@@ -18,7 +18,7 @@ out="$WORK/int"
 /usr/bin/python3 -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])' \
   "$ROOT/scripts/run_swarm.sh" --uavs 3 --steps 20000 --domain $DOMAIN --out "$out" --no-plots > "$WORK/int.log" 2>&1 &
 PIDS+=($!); swarm=$!
-wait_rows "$out" 100 60 || fail "run did not start"
+wait_rows "$out" 100 60 || { tail -n 3 "$out"/logs/*.log; fail "run did not start ($(rows "$out") rows)"; }
 kill -INT $swarm
 wait $swarm; rc=$?
 [ $rc -ne 0 ] || fail "run_swarm.sh exited 0 after Ctrl-C"
@@ -33,7 +33,7 @@ ok "Ctrl-C: stopped everything, kept $rows_kept rows, exit $rc"
 out="$WORK/dead"
 "$ROOT/scripts/run_swarm.sh" --uavs 3 --steps 20000 --domain $DOMAIN --out "$out" --no-plots > "$WORK/dead.log" 2>&1 &
 PIDS+=($!); swarm=$!
-wait_rows "$out" 100 60 || fail "run did not start"
+wait_rows "$out" 100 60 || { tail -n 3 "$out"/logs/*.log; fail "run did not start ($(rows "$out") rows)"; }
 server=$(awk '$1=="fire_server" {print $3}' "$out/processes.txt")
 kill -KILL "$server"
 wait $swarm; rc=$?
