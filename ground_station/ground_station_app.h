@@ -3,7 +3,9 @@
 // the same RunRecorder. Roster changes become events (joins, losses).
 #pragma once
 
+#include <atomic>
 #include <chrono>
+#include <memory>
 #include <set>
 #include <string>
 
@@ -18,15 +20,24 @@ class GroundStationApp {
  public:
   GroundStationApp(const Scenario& s, const CliOptions& o);
   int Run();
-  void Stop() { feed_.wait().Stop(); }
+  // Safe from a signal handler.
+  void Stop() {
+    stop_ = true;
+    if (WorldFeed* f = feed_ptr_.load()) f->wait().Stop();
+  }
 
  private:
   void Finish(bool completed);
 
   Scenario s_;
   CliOptions o_;
-  DdsNode node_;
-  WorldFeed feed_;
+  // (Re)creates the participant: on this loaded machine a new participant occasionally
+  // never discovers the fire server; one that has heard no tick for 10 s is replaced.
+  void Connect();
+  std::unique_ptr<DdsNode> node_;
+  std::unique_ptr<WorldFeed> feed_;
+  std::atomic<WorldFeed*> feed_ptr_{nullptr};
+  std::atomic<bool> stop_{false};
   RunRecorder rec_;
   std::set<int> roster_;
   std::set<int> lost_;

@@ -20,7 +20,13 @@ cleanup() {
   [ "${KEEP_WORK:-0}" = 1 ] || rm -rf "$WORK"
 }
 trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# On failure, show the last lines of every log the test's runs wrote.
+fail() {
+  echo "FAIL: $*" >&2
+  find "$WORK" -name '*.log' -newer "$WORK" 2>/dev/null | sort | while read -r f; do
+    echo "--- ${f#$WORK/}" >&2; tail -n 4 "$f" >&2; done
+  exit 1
+}
 ok() { echo "ok: $*"; }
 # Rows (steps) the ground station has written so far.
 rows() { local n; n=$(cat "$1/metrics.csv" 2>/dev/null | wc -l); echo $(( n > 0 ? n - 1 : 0 )); }
