@@ -43,7 +43,7 @@ void WorldFeed::Drain() {
       Drop("malformed tick");
       continue;
     }
-    if (tick.step() <= min_step_ || tick.step() <= last_queued_) continue;  // replayed history
+    if (tick.step() <= last_queued_) continue;  // replayed history
     last_queued_ = tick.step();
     ticks_.push_back(tick);
   }

@@ -28,8 +28,6 @@ class WorldFeed {
   bool PrepareFront() { return sync_.Prepare(ticks_.front()); }
   std::string MissingFront() const { return sync_.Missing(ticks_.front()); }
   const FireView& view() const { return sync_.view(); }
-  // Only ticks after this step are queued (older ones, e.g. replayed by transient local, are skipped).
-  void SkipUntil(int step) { min_step_ = step; }
 
   ReaderWait& wait() { return wait_; }
   uint64_t dropped() const { return dropped_; }
@@ -46,7 +44,6 @@ class WorldFeed {
   std::deque<msg::Tick> ticks_;
   bool have_clock_ = false;
   eprosima::fastrtps::rtps::GUID_t clock_;
-  int min_step_ = -1;
   int last_queued_ = -1;
   uint64_t dropped_ = 0;
   std::string last_drop_;

@@ -17,7 +17,7 @@ struct AltitudeRange {
 class RunSummary {
  public:
   // The paper checks read the team at these steps (MODEL.md / issue figures).
-  static constexpr int kAllSeeFireBy = 1000, kCoverageFrom = 1500, kSeparationAfter = 500;
+  static constexpr int kCoverageFrom = 1500, kSeparationAfter = 500;
 
   void AddStep(int step, const TeamMetrics& m, const std::vector<UavState>& alive);
   void AddLostAgent(int step, int uav_id) { lost_.push_back({step, uav_id}); }
