@@ -14,6 +14,16 @@ namespace wildfire {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
+namespace {
+// Keyed topics hold 10 instances unless told (FASTDDS_NOTES.md): size from the scenario.
+template <class Qos>
+void SizeResources(Qos* q, int instances) {
+  q->resource_limits().max_instances = instances;
+  q->resource_limits().max_samples_per_instance = std::max(1, q->history().depth);
+  q->resource_limits().max_samples = instances * q->resource_limits().max_samples_per_instance;
+}
+}  // namespace
+
 std::string QosProfilePath() {
   const char* env = std::getenv("WILDFIRE_QOS_XML");
   return env && *env ? env : WILDFIRE_QOS_XML;
@@ -56,10 +66,7 @@ dds::DataWriter* DdsNode::MakeWriter(dds::Topic* topic, const std::string& profi
   dds::DataWriterQos q;
   if (publisher_->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(QosProfilePath() + ": no data_writer profile '" + profile + "'");
-  // Keyed topics hold 10 instances unless told (FASTDDS_NOTES.md): size from the scenario.
-  q.resource_limits().max_instances = instances;
-  q.resource_limits().max_samples_per_instance = std::max(1, q.history().depth);
-  q.resource_limits().max_samples = instances * q.resource_limits().max_samples_per_instance;
+  SizeResources(&q, instances);
   // No heartbeat after every sample for the per-step topics: each one made every
   // reader answer with an ACKNACK (a wake-up per reader per step). Their 20 ms
   // periodic heartbeat (qos.xml) still repairs a loss well inside the deadline.
@@ -76,9 +83,7 @@ dds::DataReader* DdsNode::MakeReader(dds::Topic* topic, const std::string& profi
   dds::DataReaderQos q;
   if (subscriber_->get_datareader_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(QosProfilePath() + ": no data_reader profile '" + profile + "'");
-  q.resource_limits().max_instances = instances;
-  q.resource_limits().max_samples_per_instance = std::max(1, q.history().depth);
-  q.resource_limits().max_samples = instances * q.resource_limits().max_samples_per_instance;
+  SizeResources(&q, instances);
   dds::DataReader* r = subscriber_->create_datareader(topic, q);
   if (!r) throw std::runtime_error("cannot create reader for " + topic->get_name());
   return r;
