@@ -3,6 +3,7 @@
 // non-finite values, an id outside the team, a second writer claiming uav 1
 // (at the right step), tiles of the wrong size and from a foreign participant,
 // and ticks from a second clock. Prints what it sent.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,15 +35,23 @@ int main(int argc, char** argv) {
     wildfire::dds::DataWriter *state = nullptr, *tile = nullptr, *tick = nullptr;
     wildfire::dds::DataReader* ticks = nullptr;
     const GridSpec g = GridSpec::FromConfig(s.field);
-    long sent = 0;
-    int step = 0;
+    std::atomic<long> sent{0};
+    std::atomic<int> step{0};
     bool done = false;
+    // Seen once: this tool stuck in a DDS call after the run's processes had exited. It
+    // is the attacker, not the system under test: never let it hang the test.
+    std::thread([&sent, &step, seconds] {
+      std::this_thread::sleep_for(std::chrono::duration<double>(seconds + 45));
+      std::printf("hostile: sent %ld bad samples up to step %d (stopped by its watchdog)\n", sent.load(), step.load());
+      std::fflush(stdout);
+      std::_Exit(0);
+    }).detach();
     auto take_ticks = [&] {
       msg::Tick t;
       wildfire::dds::SampleInfo info;
       while (ticks->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK)
         if (info.valid_data && !t.states().empty()) {
-          step = std::max(step, static_cast<int>(t.step()));
+          step = std::max(step.load(), static_cast<int>(t.step()));
           done |= t.done();
         }
     };
@@ -74,7 +83,7 @@ int main(int argc, char** argv) {
     while (std::chrono::steady_clock::now() < end && !done) {
       take_ticks();
       UavState u = InitialTeam(s).at(1);
-      u.step = step + 1;  // what uav 1 will publish next: a plausible impostor
+      u.step = step.load() + 1;  // what uav 1 will publish next: a plausible impostor
       u.p = {1.0, 2.0, 3.0};
       msg::UavState m = ToMsg(u, cam);
       state->write(&m);
@@ -97,18 +106,19 @@ int main(int argc, char** argv) {
       foreign.cell_m(g.cell_m);
       foreign.origin_x_m((foreign.tile_id() % g.tiles_x) * g.tile_cells * g.cell_m);
       foreign.origin_y_m((foreign.tile_id() / g.tiles_x) * g.tile_cells * g.cell_m);
-      foreign.revision(step + 1);
+      foreign.revision(step.load() + 1);
       foreign.samples().assign(g.tile_cells * g.tile_cells, 1e6f);
       tile->write(&foreign);
       msg::Tick fake;  // a second clock
-      fake.step(step + 1);
+      fake.step(step.load() + 1);
       fake.decay_scale(1.0);
       tick->write(&fake);
       sent += 6;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
-    std::printf("hostile: sent %ld bad samples up to step %d\n", sent, step);
-    return 0;
+    std::printf("hostile: sent %ld bad samples up to step %d\n", sent.load(), step.load());
+    std::fflush(stdout);
+    std::_Exit(0);  // a test tool: skip the participant teardown (see the watchdog)
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hostile: %s\n", e.what());
     return 1;
