@@ -39,7 +39,8 @@ msg::UavState ToMsg(const UavState& u) {
 bool FromMsg(const msg::UavState& m, int team_size, UavState* out, std::string* why) {
   const std::string who = "uav " + std::to_string(m.uav_id());
   if (m.uav_id() >= team_size) {
-    *why = "uav_id " + std::to_string(m.uav_id()) + " outside the team [0, " + std::to_string(team_size) + ")";
+    *why = "uav_id " + std::to_string(m.uav_id()) + " outside the team [0, " +
+           std::to_string(team_size) + ")";
     return false;
   }
   if (!Finite(m.p()) || !Finite(m.v()) || !Finite(m.pd()) || !Finite(m.grad()) ||
@@ -80,7 +81,8 @@ msg::FrameRef ToMsg(const FrameRef& f) {
   return m;
 }
 
-bool FromMsg(const msg::FrameRef& m, int step, const GridSpec& grid, FrameRef* out, std::string* why) {
+bool FromMsg(const msg::FrameRef& m, int step, const GridSpec& grid, FrameRef* out,
+             std::string* why) {
   if (m.revision() < 0 || m.revision() > step || m.epoch() < 0 || !std::isfinite(m.decay_scale()) ||
       m.decay_scale() <= 0 || m.tiles_in_revision() > m.tiles_in_epoch() ||
       m.tiles_in_epoch() > static_cast<uint32_t>(grid.tiles())) {
@@ -150,6 +152,33 @@ bool FromMsg(const msg::StateSample& m, int team_size, StateMsg* out, std::strin
   return true;
 }
 
+msg::PeerState ToPeerMsg(const StateMsg& s) {
+  msg::PeerState m;
+  m.uav_id(static_cast<uint16_t>(s.state.id));
+  m.step(s.state.step);
+  m.p(V(s.state.p));
+  return m;
+}
+
+bool FromMsg(const msg::PeerState& m, int team_size, StateMsg* out, std::string* why) {
+  if (m.uav_id() >= team_size) {
+    *why = "a peer state of uav_id " + std::to_string(m.uav_id()) + " outside the team [0, " +
+           std::to_string(team_size) + ")";
+    return false;
+  }
+  if (!Finite(m.p()) || m.step() < 0) {
+    *why = "a peer state with a non-finite position or a negative step from uav " +
+           std::to_string(m.uav_id());
+    return false;
+  }
+  StateMsg s;
+  s.state.id = m.uav_id();
+  s.state.step = m.step();
+  s.state.p = V(m.p());
+  *out = std::move(s);
+  return true;
+}
+
 msg::Tick ToMsg(const TickMsg& t) {
   msg::Tick m;
   m.step(t.step);
@@ -166,7 +195,8 @@ msg::Tick ToMsg(const TickMsg& t) {
   return m;
 }
 
-bool FromMsg(const msg::Tick& m, int team_size, const GridSpec& grid, TickMsg* out, std::string* why) {
+bool FromMsg(const msg::Tick& m, int team_size, const GridSpec& grid, TickMsg* out,
+             std::string* why) {
   TickMsg t;
   t.step = m.step();
   if (t.step < 0) {
@@ -174,7 +204,8 @@ bool FromMsg(const msg::Tick& m, int team_size, const GridSpec& grid, TickMsg* o
     return false;
   }
   if (!FromMsg(m.frame(), t.step, grid, &t.frame, why)) return false;
-  if (m.roster().size() > static_cast<size_t>(team_size) || m.admitted().size() > m.roster().size()) {
+  if (m.roster().size() > static_cast<size_t>(team_size) ||
+      m.admitted().size() > m.roster().size()) {
     *why = "a tick with a roster larger than the team";
     return false;
   }
@@ -223,7 +254,8 @@ msg::Radio ToMsg(const RadioMsg& r) {
   return m;
 }
 
-bool FromMsg(const msg::Radio& m, int team_size, const GridSpec& grid, RadioMsg* out, std::string* why) {
+bool FromMsg(const msg::Radio& m, int team_size, const GridSpec& grid, RadioMsg* out,
+             std::string* why) {
   RadioMsg r;
   if (m.receiver() >= team_size || m.step() < 0 || m.status() > 2 ||
       m.heard().size() > static_cast<size_t>(team_size)) {
@@ -234,7 +266,8 @@ bool FromMsg(const msg::Radio& m, int team_size, const GridSpec& grid, RadioMsg*
   r.step = m.step();
   r.status = static_cast<RadioStatus>(m.status());
   // A drop notice names no frame.
-  if (r.status != RadioStatus::kDropped && !FromMsg(m.frame(), r.step, grid, &r.frame, why)) return false;
+  if (r.status != RadioStatus::kDropped && !FromMsg(m.frame(), r.step, grid, &r.frame, why))
+    return false;
   r.owner = m.owner();
   r.done = m.done();
   if (!m.admit().empty()) {
@@ -277,17 +310,19 @@ msg::FireTile ToMsg(const TileMsg& t, const GridSpec& g) {
 bool FromMsg(const msg::FireTile& t, const GridSpec& g, TileMsg* out, std::string* why) {
   const std::string tile = "tile " + std::to_string(t.tile_id());
   if (t.tile_id() >= g.tiles()) {
-    *why = "tile_id " + std::to_string(t.tile_id()) + " outside [0, " + std::to_string(g.tiles()) + ")";
+    *why = "tile_id " + std::to_string(t.tile_id()) + " outside [0, " + std::to_string(g.tiles()) +
+           ")";
     return false;
   }
   const size_t n = static_cast<size_t>(g.tile_cells) * g.tile_cells;
   if (t.width() != g.tile_cells || t.height() != g.tile_cells || t.samples().size() != n) {
     *why = tile + " is " + std::to_string(t.width()) + "x" + std::to_string(t.height()) + " with " +
-           std::to_string(t.samples().size()) + " samples; expected " + std::to_string(g.tile_cells) +
-           "x" + std::to_string(g.tile_cells);
+           std::to_string(t.samples().size()) + " samples; expected " +
+           std::to_string(g.tile_cells) + "x" + std::to_string(g.tile_cells);
     return false;
   }
-  if (t.cell_m() != g.cell_m || t.origin_x_m() != (t.tile_id() % g.tiles_x) * g.tile_cells * g.cell_m ||
+  if (t.cell_m() != g.cell_m ||
+      t.origin_x_m() != (t.tile_id() % g.tiles_x) * g.tile_cells * g.cell_m ||
       t.origin_y_m() != (t.tile_id() / g.tiles_x) * g.tile_cells * g.cell_m) {
     *why = tile + " has the wrong origin or cell size";
     return false;
@@ -326,7 +361,8 @@ msg::StationStatus ToMsg(const StationMsg& s) {
 }
 
 bool FromMsg(const msg::StationStatus& m, int team_size, StationMsg* out, std::string* why) {
-  if (m.held_batch() < -1 || m.recorded_step() < -1 || m.heard().size() > 8 * static_cast<size_t>(team_size)) {
+  if (m.held_batch() < -1 || m.recorded_step() < -1 ||
+      m.heard().size() > 8 * static_cast<size_t>(team_size)) {
     *why = "a malformed station status";
     return false;
   }

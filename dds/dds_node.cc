@@ -1,27 +1,27 @@
 #include "dds_node.h"
 
 #include <arpa/inet.h>
-#include <unistd.h>
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPFinder.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/utils/md5.h>
+#include <unistd.h>
+
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <map>
 #include <stdexcept>
 
 #include "config/load_scenario.h"
-#include "security.h"
 #include "model/grid.h"
+#include "security.h"
 
 #ifndef WILDFIRE_QOS_XML
 #define WILDFIRE_QOS_XML "qos.xml"
@@ -75,7 +75,8 @@ rtps::Locator_t ShmLocator(uint32_t port) {
     for (const auto& l : addresses) md5.update(l.address, sizeof(l.address));
     md5.finalize();
     for (size_t i = 0; i < sizeof(md5.digest); i += 2)
-      host ^= static_cast<uint16_t>((static_cast<uint16_t>(md5.digest[i]) << 8) | md5.digest[i + 1]);
+      host ^=
+          static_cast<uint16_t>((static_cast<uint16_t>(md5.digest[i]) << 8) | md5.digest[i + 1]);
   } else {
     reinterpret_cast<uint8_t*>(&host)[0] = 127;
     reinterpret_cast<uint8_t*>(&host)[1] = 1;
@@ -119,16 +120,19 @@ class PlainLog : public dds::LogConsumer {
  public:
   void Consume(const dds::Log::Entry& e) override {
     const std::string category = e.context.category ? e.context.category : "";
-    const bool refusal = (category == "SECURITY" && (e.message.find("not found in rule") != std::string::npos ||
-                                                      e.message.find("denied") != std::string::npos ||
-                                                      e.message.find("Error checking creation") != std::string::npos)) ||
+    const bool refusal = (category == "SECURITY" &&
+                          (e.message.find("not found in rule") != std::string::npos ||
+                           e.message.find("denied") != std::string::npos ||
+                           e.message.find("Error checking creation") != std::string::npos)) ||
                          ((category == "DATA_WRITER" || category == "DATA_READER") &&
                           e.message.find("Problem creating") != std::string::npos);
     if (refusal) return;
     std::string m = e.message;
     for (char& c : m)
       if (c == '\n') c = ' ';
-    const char* kind = e.kind == dds::Log::Kind::Error ? "error" : e.kind == dds::Log::Kind::Warning ? "warning" : "info";
+    const char* kind = e.kind == dds::Log::Kind::Error     ? "error"
+                       : e.kind == dds::Log::Kind::Warning ? "warning"
+                                                           : "info";
     std::fprintf(stderr, "fast-dds %s [%s] %s\n", kind, category.c_str(), m.c_str());
   }
 };
@@ -143,9 +147,11 @@ void DdsOptions::AddTo(FlagSet* f) {
   f->Choice("transport", &transport, {"shm", "udp"},
             "shm: shared memory + UDP on loopback (default, one host); udp: UDPv4 only, shared "
             "memory and data sharing off (network lab, several hosts)");
-  f->String("interface", &interface, "ADDR", "the local IPv4 address UDP uses (default: 127.0.0.1, "
+  f->String("interface", &interface, "ADDR",
+            "the local IPv4 address UDP uses (default: 127.0.0.1, "
             "or with --transport udp the --discovery address)");
-  f->Bool("secure", &secure, "DDS Security: authentication, access control and encryption (needs --keystore)");
+  f->Bool("secure", &secure,
+          "DDS Security: authentication, access control and encryption (needs --keystore)");
   f->String("keystore", &keystore, "DIR", "the keystore made by scripts/make_keystore.sh");
   f->String("identity", &identity, "NAME",
             "the keystore identity to use (default: fire_server, ground_station or uav_<id>)");
@@ -153,10 +159,12 @@ void DdsOptions::AddTo(FlagSet* f) {
 
 void DdsOptions::Check(const FlagSet& flags) const {
   flags.Require("domain");
-  if (!ValidIPv4(discovery)) throw ConfigError("--discovery = " + discovery + ": must be an IPv4 address");
+  if (!ValidIPv4(discovery))
+    throw ConfigError("--discovery = " + discovery + ": must be an IPv4 address");
   if (!interface.empty() && !ValidIPv4(interface))
     throw ConfigError("--interface = " + interface + ": must be an IPv4 address");
-  if (secure && keystore.empty()) throw ConfigError("--secure needs --keystore DIR (scripts/make_keystore.sh DIR)");
+  if (secure && keystore.empty())
+    throw ConfigError("--secure needs --keystore DIR (scripts/make_keystore.sh DIR)");
   if (!secure && (!keystore.empty() || !identity.empty()))
     throw ConfigError("--keystore and --identity take effect only with --secure");
 }
@@ -166,20 +174,20 @@ std::string DdsOptions::Interface() const {
   return transport == "udp" ? discovery : "127.0.0.1";
 }
 
-uint64_t HashGuid(const GUID_t& g) {
-  return Fnv(g.entityId.value, 4, Fnv(g.guidPrefix.value, 12));
-}
+uint64_t HashGuid(const GUID_t& g) { return Fnv(g.entityId.value, 4, Fnv(g.guidPrefix.value, 12)); }
 
 uint64_t HashPrefix(const GuidPrefix_t& p) { return Fnv(p.value, 12); }
 
 GuidPrefix_t ClockPrefix(int domain) {
   GuidPrefix_t p;
-  const uint8_t v[12] = {'W', 'F', 'C', 'L', 'O', 'C', 'K', 0, 0, 0, 0, static_cast<uint8_t>(domain)};
+  const uint8_t v[12] = {'W', 'F', 'C', 'L', 'O', 'C',
+                         'K', 0,   0,   0,   0,   static_cast<uint8_t>(domain)};
   std::copy(v, v + 12, p.value);
   return p;
 }
 
-void MatchTracker::on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& st) {
+void MatchTracker::on_publication_matched(dds::DataWriter*,
+                                          const dds::PublicationMatchedStatus& st) {
   const GUID_t reader = rtps::iHandle2GUID(st.last_subscription_handle);
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -199,7 +207,8 @@ std::vector<MatchTracker::Change> MatchTracker::Take() {
 // the participant (which deletes its contained entities) goes before the
 // listeners its writers call.
 struct DdsNode::Entities {
-  explicit Entities(dds::GuardCondition* wake) : tick_matches(wake), tile_matches(wake), radio_matches(wake) {}
+  explicit Entities(dds::GuardCondition* wake)
+      : tick_matches(wake), tile_matches(wake), radio_matches(wake) {}
   MatchTracker tick_matches, tile_matches, radio_matches;
   WriterPartitions partitions;
   struct Participant {
@@ -211,17 +220,21 @@ struct DdsNode::Entities {
     }
   } participant;
   dds::Publisher* publisher = nullptr;
-  dds::Publisher* state_publisher = nullptr;    // partition uav_<id> (an agent)
+  dds::Publisher* state_publisher = nullptr;  // partition uav_<id> (an agent)
   dds::Subscriber* subscriber = nullptr;
   dds::Subscriber* state_subscriber = nullptr;  // partition uav_*
   dds::Topic* tick = nullptr;
   dds::Topic* tile = nullptr;
   std::map<int, dds::Topic*> radio;  // by receiver
   dds::Topic* state = nullptr;
+  dds::Topic* peer = nullptr;
+  dds::ContentFilteredTopic* peer_filtered = nullptr;  // an agent's range-filtered view of peer
+  dds::ContentFilteredTopic* state_joins = nullptr;  // the free-running fire server's view of state
   dds::Topic* station = nullptr;
 };
 
-DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const Scenario& s, int uav_id)
+DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const Scenario& s,
+                 int uav_id)
     : s_(s), o_(o), uav_id_(uav_id), e_(std::make_unique<Entities>(&wake_)) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   static std::once_flag log_once;
@@ -312,10 +325,11 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
   }
   wire.participant_id = ParticipantId(o, role, uav_id, s.team.uavs);
   if (o.secure) {
-    identity_ = !o.identity.empty()                                             ? o.identity
-                : role == Role::kClock                                          ? "fire_server"
-                : role == Role::kStation                                        ? "ground_station"
-                : role == Role::kAgent ? "uav_" + std::to_string(uav_id) : "observer";
+    identity_ = !o.identity.empty()      ? o.identity
+                : role == Role::kClock   ? "fire_server"
+                : role == Role::kStation ? "ground_station"
+                : role == Role::kAgent   ? "uav_" + std::to_string(uav_id)
+                                         : "observer";
     try {
       const SecurityFiles files = CheckKeystore(o.keystore, identity_);
       permissions_ = files.permissions;
@@ -324,10 +338,12 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
       throw ConfigError(e.what());
     }
   }
-  e_->participant.p = factory->create_participant(o.domain, pq, &e_->partitions, dds::StatusMask::none());
+  e_->participant.p =
+      factory->create_participant(o.domain, pq, &e_->partitions, dds::StatusMask::none());
   if (!e_->participant.p)
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(o.domain) +
-                             (o.secure ? " (DDS Security refused identity " + identity_ + ": see the log above)" : ""));
+    throw std::runtime_error(
+        "cannot create a DDS participant on domain " + std::to_string(o.domain) +
+        (o.secure ? " (DDS Security refused identity " + identity_ + ": see the log above)" : ""));
   dds::DomainParticipant* p = e_->participant.p;
 
   dds::TypeSupport(new msg::TickPubSubType()).register_type(p);
@@ -335,6 +351,13 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
   dds::TypeSupport(new msg::RadioPubSubType()).register_type(p);
   dds::TypeSupport(new msg::StateSamplePubSubType()).register_type(p);
   dds::TypeSupport(new msg::StationStatusPubSubType()).register_type(p);
+  dds::TypeSupport(new msg::PeerStatePubSubType()).register_type(p);
+  // On every participant, so every writer can filter for its readers.
+  for (const char* filter_class :
+       {RangeFilterFactory::kClassName, RangeFilterFactory::kJoinsClassName})
+    if (p->register_content_filter_factory(filter_class, &range_filter_) !=
+        ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(std::string("cannot register the content filter ") + filter_class);
   e_->publisher = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   e_->subscriber = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   // The state topic is partitioned by UAV id: an agent writes in uav_<id> (with
@@ -346,11 +369,16 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
   state_sub.partition().push_back("uav_*");
   e_->state_subscriber = p->create_subscriber(state_sub);
   e_->tick = p->create_topic("wildfire/tick", "wildfire::msg::Tick", dds::TOPIC_QOS_DEFAULT);
-  e_->tile = p->create_topic("wildfire/fire_tile", "wildfire::msg::FireTile", dds::TOPIC_QOS_DEFAULT);
-  e_->state = p->create_topic("wildfire/uav_state", "wildfire::msg::StateSample", dds::TOPIC_QOS_DEFAULT);
-  e_->station = p->create_topic("wildfire/station", "wildfire::msg::StationStatus", dds::TOPIC_QOS_DEFAULT);
-  if (!e_->publisher || !e_->subscriber || !e_->state_publisher || !e_->state_subscriber || !e_->tick ||
-      !e_->tile || !e_->state || !e_->station)
+  e_->tile =
+      p->create_topic("wildfire/fire_tile", "wildfire::msg::FireTile", dds::TOPIC_QOS_DEFAULT);
+  e_->state =
+      p->create_topic("wildfire/uav_state", "wildfire::msg::StateSample", dds::TOPIC_QOS_DEFAULT);
+  e_->station =
+      p->create_topic("wildfire/station", "wildfire::msg::StationStatus", dds::TOPIC_QOS_DEFAULT);
+  e_->peer =
+      p->create_topic("wildfire/peer_state", "wildfire::msg::PeerState", dds::TOPIC_QOS_DEFAULT);
+  if (!e_->publisher || !e_->subscriber || !e_->state_publisher || !e_->state_subscriber ||
+      !e_->tick || !e_->tile || !e_->state || !e_->station || !e_->peer)
     throw std::runtime_error("cannot create the DDS publishers, subscribers and topics");
 }
 
@@ -358,8 +386,8 @@ DdsNode::~DdsNode() = default;
 
 const GuidPrefix_t& DdsNode::prefix() const { return e_->participant.p->guid().guidPrefix; }
 
-void WriterPartitions::on_publisher_discovery(dds::DomainParticipant*,
-                                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+void WriterPartitions::on_publisher_discovery(
+    dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
   const auto names = info.info.m_qos.m_partition.getNames();
   std::lock_guard<std::mutex> lock(mu_);
   if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER)
@@ -374,23 +402,34 @@ std::string WriterPartitions::Of(const GUID_t& writer) const {
   return it == partition_.end() ? "" : it->second;
 }
 
-bool DdsNode::SpeaksFor(const dds::SampleInfo& info, int uav_id) const {
-  return e_->partitions.Of(info.sample_identity.writer_guid()) == "uav_" + std::to_string(uav_id);
+bool DdsNode::SpeaksFor(const dds::SampleInfo& info, int uav_id, std::string* why) const {
+  const std::string want = "uav_" + std::to_string(uav_id);
+  const std::string got = e_->partitions.Of(info.sample_identity.writer_guid());
+  if (got == want) return true;
+  if (why)
+    *why =
+        "uav " + std::to_string(uav_id) + " from a writer " +
+        (got.empty() ? "not discovered (or not in exactly one partition)" : "in partition " + got) +
+        ", not " + want;
+  return false;
 }
 
-void DdsNode::Refused(const std::string& what, const std::string& topic, const std::string& partition) const {
+void DdsNode::Refused(const std::string& what, const std::string& topic,
+                      const std::string& partition) const {
   if (!o_.secure) throw std::runtime_error("cannot create a " + what + " for " + topic);
-  throw ConfigError(permissions_ + " (identity " + identity_ + "): the permissions do not allow " +
-                    (what == "writer" ? "publishing " : "subscribing to ") + topic +
-                    (partition.empty() ? " in the default partition" : " in partition " + partition));
+  throw ConfigError(
+      permissions_ + " (identity " + identity_ + "): the permissions do not allow " +
+      (what == "writer" ? "publishing " : "subscribing to ") + topic +
+      (partition.empty() ? " in the default partition" : " in partition " + partition));
 }
 
 bool DdsNode::FromClock(const dds::SampleInfo& info) const {
   return info.sample_identity.writer_guid().guidPrefix == clock_prefix_;
 }
 
-dds::DataWriter* DdsNode::MakeWriter(dds::Publisher* pub, dds::Topic* topic, const std::string& profile,
-                                     int instances, dds::DataWriterListener* listener) {
+dds::DataWriter* DdsNode::MakeWriter(dds::Publisher* pub, dds::Topic* topic,
+                                     const std::string& profile, int instances,
+                                     dds::DataWriterListener* listener) {
   dds::DataWriterQos q;
   if (pub->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(QosProfilePath() + ": no data_writer profile '" + profile + "'");
@@ -408,7 +447,8 @@ dds::DataWriter* DdsNode::MakeWriter(dds::Publisher* pub, dds::Topic* topic, con
   if (topic != e_->tile)
     q.reliable_writer_qos().times.heartbeatPeriod =
         eprosima::fastrtps::Duration_t(0, o_.transport == "udp" ? 20000000u : 200000000u);
-  dds::DataWriter* w = pub->create_datawriter(topic, q, listener, dds::StatusMask::publication_matched());
+  dds::DataWriter* w =
+      pub->create_datawriter(topic, q, listener, dds::StatusMask::publication_matched());
   if (!w) {
     dds::PublisherQos pq;
     pub->get_qos(pq);
@@ -450,9 +490,10 @@ dds::DataWriter* DdsNode::CreateTileWriter() {
 dds::Topic* DdsNode::RadioTopic(int receiver) {
   dds::Topic*& t = e_->radio[receiver];
   if (!t) {
-    t = e_->participant.p->create_topic("wildfire/radio/uav_" + std::to_string(receiver), "wildfire::msg::Radio",
-                                        dds::TOPIC_QOS_DEFAULT);
-    if (!t) throw std::runtime_error("cannot create the radio topic of uav " + std::to_string(receiver));
+    t = e_->participant.p->create_topic("wildfire/radio/uav_" + std::to_string(receiver),
+                                        "wildfire::msg::Radio", dds::TOPIC_QOS_DEFAULT);
+    if (!t)
+      throw std::runtime_error("cannot create the radio topic of uav " + std::to_string(receiver));
   }
   return t;
 }
@@ -471,12 +512,58 @@ std::vector<MatchTracker::Change> DdsNode::TakeMatches(ClockEndpoint e) {
   return {};
 }
 dds::DataWriter* DdsNode::CreateStateWriter(bool free_running) {
-  return MakeWriter(e_->state_publisher, e_->state, free_running ? "state_writer_free" : "state_writer", 1, nullptr);
+  return MakeWriter(e_->state_publisher, e_->state,
+                    free_running ? "state_writer_free" : "state_writer", 1, nullptr);
+}
+dds::DataWriter* DdsNode::CreatePeerWriter() {
+  dds::DataWriterQos q;
+  if (e_->state_publisher->get_datawriter_qos_from_profile("peer_writer", q) !=
+      ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(QosProfilePath() + ": no data_writer profile 'peer_writer'");
+  SizeResources(&q, 1);
+  q.data_sharing().off();  // the writer filters only what it sends itself (no data sharing)
+  // Room to filter for the whole team (Fast DDS sends unfiltered to readers past the limit).
+  q.writer_resource_limits().reader_filters_allocation =
+      eprosima::fastrtps::ResourceLimitedContainerConfig(0, static_cast<size_t>(StateInstances(s_)),
+                                                         8);
+  dds::DataWriter* w =
+      e_->state_publisher->create_datawriter(e_->peer, q, nullptr, dds::StatusMask::none());
+  if (!w) Refused("writer", e_->peer->get_name(), "uav_" + std::to_string(uav_id_));
+  return w;
+}
+dds::DataReader* DdsNode::CreatePeerReader(const Vec3* centre, double radius_m) {
+  dds::TopicDescription* topic = e_->peer;
+  if (centre) {
+    const std::vector<std::string> params = RangeFilterFactory::Parameters(*centre, radius_m);
+    e_->peer_filtered = e_->participant.p->create_contentfilteredtopic(
+        "wildfire/peer_state/in_range", e_->peer, RangeFilterFactory::kExpression, params,
+        RangeFilterFactory::kClassName);
+    if (!e_->peer_filtered)
+      throw std::runtime_error("cannot create the range-filtered peer-state topic");
+    topic = e_->peer_filtered;
+  }
+  dds::DataReaderQos q;
+  if (e_->state_subscriber->get_datareader_qos_from_profile("peer_reader", q) !=
+      ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(QosProfilePath() + ": no data_reader profile 'peer_reader'");
+  SizeResources(&q, StateInstances(s_));
+  q.data_sharing().off();  // the writer filters only what it sends itself (no data sharing)
+  dds::DataReader* r = e_->state_subscriber->create_datareader(topic, q);
+  if (!r) Refused("reader", e_->peer->get_name(), "uav_*");
+  return r;
+}
+void DdsNode::MovePeerFilter(const Vec3& centre, double radius_m) {
+  if (!e_->peer_filtered) return;
+  if (e_->peer_filtered->set_expression_parameters(
+          RangeFilterFactory::Parameters(centre, radius_m)) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("cannot move the peer-state range filter");
 }
 dds::DataWriter* DdsNode::CreateStationWriter() {
   return MakeWriter(e_->publisher, e_->station, "station_writer", 1, nullptr);
 }
-dds::DataReader* DdsNode::CreateTickReader() { return MakeReader(e_->subscriber, e_->tick, "tick_reader", 1); }
+dds::DataReader* DdsNode::CreateTickReader() {
+  return MakeReader(e_->subscriber, e_->tick, "tick_reader", 1);
+}
 dds::DataReader* DdsNode::CreateTileReader() {
   return MakeReader(e_->subscriber, e_->tile, "tile_reader", Tiles(s_) + 16);
 }
@@ -485,7 +572,19 @@ dds::DataReader* DdsNode::CreateRadioReader(int receiver) {
 }
 dds::DataReader* DdsNode::CreateStateReader(bool reliable, bool free_running) {
   return MakeReader(e_->state_subscriber, e_->state,
-                    free_running ? "state_reader_free" : reliable ? "state_reader" : "state_reader_clock",
+                    free_running ? "state_reader_free"
+                    : reliable   ? "state_reader"
+                                 : "state_reader_clock",
+                    StateInstances(s_));
+}
+dds::DataReader* DdsNode::CreateJoinReader() {
+  // Free-running, the fire server needs the joins only, not the team's telemetry:
+  // a filter evaluated by each writer before it sends (range_filter.h).
+  e_->state_joins = e_->participant.p->create_contentfilteredtopic(
+      "wildfire/uav_state/joins", e_->state, RangeFilterFactory::kJoinsExpression, {},
+      RangeFilterFactory::kJoinsClassName);
+  if (!e_->state_joins) throw std::runtime_error("cannot create the joins-only uav_state topic");
+  return MakeReader(e_->state_subscriber, e_->state_joins, "state_reader_clock",
                     StateInstances(s_));
 }
 dds::DataReader* DdsNode::CreateStationReader() {

@@ -23,6 +23,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <map>
 #include <memory>
@@ -34,6 +35,7 @@
 #include "config/scenario.h"
 #include "protocol/messages.h"
 #include "protocol/transport.h"
+#include "range_filter.h"
 #include "wildfirePubSubTypes.h"
 
 namespace wildfire {
@@ -45,13 +47,14 @@ using eprosima::fastrtps::rtps::GuidPrefix_t;
 // Where and how a process talks DDS (flags shared by the three programs).
 struct DdsOptions {
   int domain = -1;
-  std::string discovery = "127.0.0.1";  // the fire server's address (the fire server: where it listens)
-  std::string transport = "shm";        // shm: shared memory + UDP on loopback; udp: UDPv4 only
-  std::string interface;                // UDP interface address (default: 127.0.0.1, or --discovery with udp)
-  bool secure = false;                  // DDS Security: authentication, access control, encryption
-  std::string keystore;                 // made by scripts/make_keystore.sh (required with --secure)
-  std::string identity;                 // the keystore identity (default: the role's own)
-  bool simple_discovery = false;        // every participant discovers every other (no server)
+  std::string discovery =
+      "127.0.0.1";                // the fire server's address (the fire server: where it listens)
+  std::string transport = "shm";  // shm: shared memory + UDP on loopback; udp: UDPv4 only
+  std::string interface;  // UDP interface address (default: 127.0.0.1, or --discovery with udp)
+  bool secure = false;    // DDS Security: authentication, access control, encryption
+  std::string keystore;   // made by scripts/make_keystore.sh (required with --secure)
+  std::string identity;   // the keystore identity (default: the role's own)
+  bool simple_discovery = false;  // every participant discovers every other (no server)
 
   void AddTo(FlagSet* flags);
   // Checks what the flags cannot (the domain given, addresses well formed).
@@ -88,7 +91,8 @@ class WriterPartitions : public dds::DomainParticipantListener {
 class MatchTracker : public dds::DataWriterListener {
  public:
   explicit MatchTracker(dds::GuardCondition* wake) : wake_(wake) {}
-  void on_publication_matched(dds::DataWriter* writer, const dds::PublicationMatchedStatus& status) override;
+  void on_publication_matched(dds::DataWriter* writer,
+                              const dds::PublicationMatchedStatus& status) override;
   struct Change {
     uint64_t participant;
     bool matched;
@@ -104,7 +108,8 @@ class MatchTracker : public dds::DataWriterListener {
 class DdsNode {
  public:
   // `uav_id` is the agent's id (Role::kAgent), whose state writer lives in partition uav_<id>.
-  DdsNode(const DdsOptions& o, Role role, const std::string& name, const Scenario& s, int uav_id = -1);
+  DdsNode(const DdsOptions& o, Role role, const std::string& name, const Scenario& s,
+          int uav_id = -1);
   ~DdsNode();
   DdsNode(const DdsNode&) = delete;
   DdsNode& operator=(const DdsNode&) = delete;
@@ -120,12 +125,20 @@ class DdsNode {
   // `free_running`: best effort, the latest state (a radio); else reliable for the station.
   dds::DataWriter* CreateStateWriter(bool free_running = false);
   dds::DataWriter* CreateStationWriter();
+  // The free-running radio (wildfire/peer_state, best effort, in partition
+  // uav_<id>). With `centre`, the reader reads through the range filter
+  // (RangeFilterFactory) centred there; MovePeerFilter moves it.
+  dds::DataWriter* CreatePeerWriter();
+  dds::DataReader* CreatePeerReader(const Vec3* centre, double radius_m);
+  void MovePeerFilter(const Vec3& centre, double radius_m);
   dds::DataReader* CreateTickReader();
   dds::DataReader* CreateTileReader();
   dds::DataReader* CreateRadioReader(int receiver);
   // `reliable`: every state (the station); else best effort (the clock, which
   // repairs a loss itself, and every reader in the free-running mode).
   dds::DataReader* CreateStateReader(bool reliable, bool free_running = false);
+  // The free-running fire server: wildfire/uav_state, join requests only (writer-side filter).
+  dds::DataReader* CreateJoinReader();
   dds::DataReader* CreateStationReader();
 
   // The participants whose readers matched (or left) a clock writer since the last call.
@@ -133,8 +146,9 @@ class DdsNode {
 
   const GuidPrefix_t& prefix() const;
   bool FromClock(const dds::SampleInfo& info) const;
-  // Whether a state sample's writer may speak for `uav_id` (it writes in partition uav_<id>).
-  bool SpeaksFor(const dds::SampleInfo& info, int uav_id) const;
+  // Whether a state sample's writer may speak for `uav_id` (it writes in
+  // partition uav_<id>); if not, `why` says what was found instead.
+  bool SpeaksFor(const dds::SampleInfo& info, int uav_id, std::string* why = nullptr) const;
   dds::GuardCondition& wake() { return wake_; }
 
  private:
@@ -146,13 +160,15 @@ class DdsNode {
                               const std::string& profile, int instances);
 
   // A writer or reader that DDS refused: with --secure, the permissions said no.
-  [[noreturn]] void Refused(const std::string& what, const std::string& topic, const std::string& partition) const;
+  [[noreturn]] void Refused(const std::string& what, const std::string& topic,
+                            const std::string& partition) const;
 
   Scenario s_;
   DdsOptions o_;
   int uav_id_;
   std::string identity_, permissions_;
   GuidPrefix_t clock_prefix_;
+  RangeFilterFactory range_filter_;  // outlives the participant (declared before e_)
   dds::GuardCondition wake_;
   std::unique_ptr<Entities> e_;  // last: released first
 };

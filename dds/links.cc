@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "control/initial_team.h"
 #include "convert.h"
 
 namespace wildfire {
@@ -29,6 +30,13 @@ void Write(dds::DataWriter* w, Msg m, const char* what) {
   if (!w->write(&m)) throw std::runtime_error(std::string(what) + " write failed");
 }
 
+// A best-effort write that may fail under overload (a full send queue): in the
+// free-running mode that is a radio packet not sent, counted, not a fatal error.
+template <class Msg>
+bool TryWrite(dds::DataWriter* w, Msg m) {
+  return w->write(&m);
+}
+
 // How old a sample was when it arrived [s]: its writer's timestamp against this
 // host's clock (the same clock in the network lab; across hosts, as good as NTP).
 double AgeOnArrival(const dds::SampleInfo& info) {
@@ -46,15 +54,16 @@ bool Matched(dds::DataReader* r) {
 
 }  // namespace
 
-ClockLink::ClockLink(DdsNode& node, const Scenario& s)
+ClockLink::ClockLink(DdsNode& node, const Scenario& s, bool free_running)
     : node_(node),
       s_(s),
       grid_(GridSpec::FromConfig(s.field)),
       tick_writer_(node.CreateTickWriter()),
       tile_writer_(node.CreateTileWriter()),
-      state_reader_(node.CreateStateReader(false)),
+      state_reader_(free_running ? node.CreateJoinReader() : node.CreateStateReader(false)),
       station_reader_(node.CreateStationReader()) {
-  for (int id = 0; id < s.team.uavs; ++id) radio_writers_.push_back(node.CreateRadioWriter(id));
+  if (!free_running)  // free-running, the agents talk peer to peer
+    for (int id = 0; id < s.team.uavs; ++id) radio_writers_.push_back(node.CreateRadioWriter(id));
   wait_.Add(state_reader_);
   wait_.Add(station_reader_);
   wait_.Add(node.wake());
@@ -62,31 +71,34 @@ ClockLink::ClockLink(DdsNode& node, const Scenario& s)
 
 void ClockLink::SendTile(const TileMsg& t) { Write(tile_writer_, ToMsg(t, grid_), "fire_tile"); }
 void ClockLink::SendTick(const TickMsg& t) { Write(tick_writer_, ToMsg(t), "tick"); }
-void ClockLink::SendRadio(const RadioMsg& r) { Write(radio_writers_.at(r.receiver), ToMsg(r), "radio"); }
+void ClockLink::SendRadio(const RadioMsg& r) {
+  Write(radio_writers_.at(r.receiver), ToMsg(r), "radio");
+}
 
 template <class Clock>
 void ClockLink::DrainInto(Clock* clock, double now_s) {
   for (ClockEndpoint e : {ClockEndpoint::kTick, ClockEndpoint::kTile, ClockEndpoint::kRadio})
     for (const auto& c : node_.TakeMatches(e)) clock->OnMatched(e, c.participant, c.matched);
-  TakeAll<msg::StateSample>(state_reader_, [&](const msg::StateSample& m, const dds::SampleInfo& info) {
-    StateMsg s;
-    std::string why;
-    if (!FromMsg(m, s_.team.uavs, &s, &why))
-      clock->CountDropped(why);
-    else if (!node_.SpeaksFor(info, s.state.id))
-      clock->CountDropped("a state of uav " + std::to_string(s.state.id) + " from a writer outside partition uav_" +
-                 std::to_string(s.state.id));
-    else
-      clock->OnState(s, SenderOf(info), now_s);
-  });
-  TakeAll<msg::StationStatus>(station_reader_, [&](const msg::StationStatus& m, const dds::SampleInfo& info) {
-    StationMsg st;
-    std::string why;
-    if (FromMsg(m, s_.team.uavs, &st, &why))
-      clock->OnStation(st, SenderOf(info), now_s);
-    else
-      clock->CountDropped(why);
-  });
+  TakeAll<msg::StateSample>(state_reader_,
+                            [&](const msg::StateSample& m, const dds::SampleInfo& info) {
+                              StateMsg s;
+                              std::string why;
+                              if (!FromMsg(m, s_.team.uavs, &s, &why))
+                                clock->CountDropped(why);
+                              else if (!node_.SpeaksFor(info, s.state.id, &why))
+                                clock->CountDropped("a state of " + why);
+                              else
+                                clock->OnState(s, SenderOf(info), now_s);
+                            });
+  TakeAll<msg::StationStatus>(station_reader_,
+                              [&](const msg::StationStatus& m, const dds::SampleInfo& info) {
+                                StationMsg st;
+                                std::string why;
+                                if (FromMsg(m, s_.team.uavs, &st, &why))
+                                  clock->OnStation(st, SenderOf(info), now_s);
+                                else
+                                  clock->CountDropped(why);
+                              });
 }
 template void ClockLink::DrainInto(WorldClock*, double);
 template void ClockLink::DrainInto(FreeRunningFire*, double);
@@ -98,18 +110,25 @@ void ClockLink::Flush(double timeout_s) {
   for (dds::DataWriter* w : radio_writers_) w->wait_for_acknowledgments(d);
 }
 
-AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running)
+AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running, bool range_filter)
     : node_(node),
       s_(s),
       grid_(GridSpec::FromConfig(s.field)),
       cam_(Camera::FromConfig(s.camera)),
       state_writer_(node.CreateStateWriter(free_running)),
-      tile_reader_(node.CreateTileReader()) {
+      tile_reader_(node.CreateTileReader()),
+      filter_radius_m_(s.comm.range_m + RangeFilterFactory::kMarginM) {
   if (free_running) {
     // The peers' states are taken at each step of the agent's own loop, not as
     // they come: waking for each would cost a wake-up per peer per period.
     tick_reader_ = node.CreateTickReader();
-    peer_reader_ = node.CreateStateReader(false, true);
+    peer_writer_ = node.CreatePeerWriter();
+    if (range_filter) {
+      filter_centre_ = InitialTeam(s).at(id).p;
+      filtered_ = true;
+    }
+    peer_reader_ =
+        node.CreatePeerReader(range_filter ? &filter_centre_ : nullptr, filter_radius_m_);
     wait_.Add(tick_reader_);
   } else {
     radio_reader_ = node.CreateRadioReader(id);
@@ -120,10 +139,26 @@ AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running
 
 uint64_t AgentLink::self_writer() const { return HashGuid(state_writer_->guid()); }
 
-void AgentLink::SendState(const StateMsg& m) { Write(state_writer_, ToMsg(m, cam_), "uav_state"); }
+void AgentLink::SendState(const StateMsg& m) {
+  if (!peer_writer_ || m.join) {  // lockstep, or a join: these must not be lost
+    Write(state_writer_, ToMsg(m, cam_), "uav_state");
+    if (!peer_writer_) return;
+  } else {
+    if (!TryWrite(state_writer_, ToMsg(m, cam_))) ++write_failures_;
+    if (!TryWrite(peer_writer_, ToPeerMsg(m))) ++write_failures_;
+  }
+  if (m.join) return;
+  // The filter trails the agent: moved once the agent drifted kRecentreM from its centre.
+  if (filtered_ && (m.state.p - filter_centre_).norm() > RangeFilterFactory::kRecentreM) {
+    filter_centre_ = m.state.p;
+    node_.MovePeerFilter(filter_centre_, filter_radius_m_);
+    ++filter_moves_;
+  }
+}
 
 void AgentLink::Flush(double timeout_s) {
-  state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout_s), 0));
+  state_writer_->wait_for_acknowledgments(
+      eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout_s), 0));
 }
 
 void AgentLink::DrainTiles(ViewAssembler* view) {
@@ -151,14 +186,13 @@ void AgentLink::Drain(FreeRunningAgent* agent, ViewAssembler* view, double now_s
     else
       drops_.Add(why);
   });
-  TakeAll<msg::StateSample>(peer_reader_, [&](const msg::StateSample& m, const dds::SampleInfo& info) {
+  TakeAll<msg::PeerState>(peer_reader_, [&](const msg::PeerState& m, const dds::SampleInfo& info) {
     StateMsg s;
     std::string why;
     if (!FromMsg(m, s_.team.uavs, &s, &why))
       drops_.Add(why);
-    else if (!node_.SpeaksFor(info, s.state.id))
-      drops_.Add("a state of uav " + std::to_string(s.state.id) + " from a writer outside partition uav_" +
-                 std::to_string(s.state.id));
+    else if (!node_.SpeaksFor(info, s.state.id, &why))
+      drops_.Add("a peer state of " + why);
     else
       agent->OnPeerState(s, AgeOnArrival(info), now_s);
   });
@@ -195,7 +229,8 @@ StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
 void StationLink::SendStatus(const StationMsg& m) { Write(status_writer_, ToMsg(m), "station"); }
 
 void StationLink::Flush(double timeout_s) {
-  status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout_s), 0));
+  status_writer_->wait_for_acknowledgments(
+      eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout_s), 0));
 }
 
 template <class S>
@@ -221,17 +256,17 @@ void StationLink::DrainInto(S* station, ViewAssembler* view, double now_s) {
     else
       drops_.Add(why);
   });
-  TakeAll<msg::StateSample>(state_reader_, [&](const msg::StateSample& m, const dds::SampleInfo& info) {
-    StateMsg s;
-    std::string why;
-    if (!FromMsg(m, s_.team.uavs, &s, &why))
-      drops_.Add(why);
-    else if (!node_.SpeaksFor(info, s.state.id))
-      drops_.Add("a state of uav " + std::to_string(s.state.id) + " from a writer outside partition uav_" +
-                 std::to_string(s.state.id));
-    else
-      station->OnState(s, SenderOf(info), now_s);
-  });
+  TakeAll<msg::StateSample>(state_reader_,
+                            [&](const msg::StateSample& m, const dds::SampleInfo& info) {
+                              StateMsg s;
+                              std::string why;
+                              if (!FromMsg(m, s_.team.uavs, &s, &why))
+                                drops_.Add(why);
+                              else if (!node_.SpeaksFor(info, s.state.id, &why))
+                                drops_.Add("a state of " + why);
+                              else
+                                station->OnState(s, SenderOf(info), now_s);
+                            });
 }
 template void StationLink::DrainInto(Station*, ViewAssembler*, double);
 template void StationLink::DrainInto(FreeRunningStation*, ViewAssembler*, double);

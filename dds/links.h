@@ -33,7 +33,7 @@ struct DropCount {
 
 class ClockLink : public ClockOutbox {
  public:
-  ClockLink(DdsNode& node, const Scenario& s);
+  ClockLink(DdsNode& node, const Scenario& s, bool free_running);
   void SendTile(const TileMsg& tile) override;
   void SendTick(const TickMsg& tick) override;
   void SendRadio(const RadioMsg& radio) override;
@@ -61,9 +61,11 @@ class ClockLink : public ClockOutbox {
 
 class AgentLink : public AgentOutbox {
  public:
-  // `free_running`: ticks and the peers' states in place of the radio, and a
-  // best-effort state writer.
-  AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running = false);
+  // `free_running`: ticks and the peers' states (wildfire/peer_state) in place
+  // of the radio, and a best-effort state writer; `range_filter`: the peers'
+  // states through the range filter (interest management, RangeFilterFactory).
+  AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running = false,
+            bool range_filter = true);
   void SendState(const StateMsg& state) override;
   void Drain(AgentLoop* agent, ViewAssembler* view, double now_s);
   void Drain(FreeRunningAgent* agent, ViewAssembler* view, double now_s);
@@ -73,6 +75,10 @@ class AgentLink : public AgentOutbox {
   uint64_t self_writer() const;
   ReaderWait& wait() { return wait_; }
   const DropCount& drops() const { return drops_; }
+  // How often the range filter was moved (each move is a discovery update).
+  long filter_moves() const { return filter_moves_; }
+  // Free-running best-effort writes that failed (counted, not fatal).
+  long write_failures() const { return write_failures_; }
 
  private:
   DdsNode& node_;
@@ -83,7 +89,13 @@ class AgentLink : public AgentOutbox {
   dds::DataReader* radio_reader_ = nullptr;
   dds::DataReader* tick_reader_ = nullptr;
   dds::DataReader* peer_reader_ = nullptr;
+  dds::DataWriter* peer_writer_ = nullptr;
   dds::DataReader* tile_reader_;
+  double filter_radius_m_;
+  bool filtered_ = false;
+  Vec3 filter_centre_ = Vec3::Zero();
+  long filter_moves_ = 0;
+  long write_failures_ = 0;
   ReaderWait wait_;
   DropCount drops_;
   void DrainTiles(ViewAssembler* view);
@@ -93,8 +105,12 @@ class StationLink : public StationOutbox {
  public:
   StationLink(DdsNode& node, const Scenario& s, bool free_running = false);
   void SendStatus(const StationMsg& status) override;
-  void Drain(Station* station, ViewAssembler* view, double now_s) { DrainInto(station, view, now_s); }
-  void Drain(FreeRunningStation* station, ViewAssembler* view, double now_s) { DrainInto(station, view, now_s); }
+  void Drain(Station* station, ViewAssembler* view, double now_s) {
+    DrainInto(station, view, now_s);
+  }
+  void Drain(FreeRunningStation* station, ViewAssembler* view, double now_s) {
+    DrainInto(station, view, now_s);
+  }
   // Waits (bounded) until the clock acknowledged the last status.
   void Flush(double timeout_s);
   ReaderWait& wait() { return wait_; }

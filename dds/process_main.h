@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <string>
 #include <thread>
@@ -44,7 +45,7 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
     sigaddset(&signals, SIGTERM);
     sigaddset(&signals, SIGUSR1);  // the run ended: the signal thread stops
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-    ExitCode rc;
+    ExitCode rc = ExitCode::kFailure;
     {
       App app(s, o);
       std::thread waiter([&app, &signals] {
@@ -52,9 +53,16 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
         sigwait(&signals, &sig);
         if (sig != SIGUSR1) app.Stop();
       });
-      rc = app.Run();
+      // A failure of the run still stops the signal thread before it is reported.
+      std::exception_ptr failure;
+      try {
+        rc = app.Run();
+      } catch (...) {
+        failure = std::current_exception();
+      }
       pthread_kill(waiter.native_handle(), SIGUSR1);
       waiter.join();
+      if (failure) std::rethrow_exception(failure);
       // The run is over and its results written; tearing the participant down must
       // not keep the process alive (a supervisor waits for it). Bound it.
       std::thread([rc, name] {

@@ -43,9 +43,10 @@ bool StationsDone(const FreeRunningFire&) { return true; }  // it waits for nobo
 }  // namespace
 
 FireServerApp::FireServerApp(const Scenario& s, const FireServerOptions& o)
-    : s_(s), o_(o), node_(o.dds, Role::kClock, "fire_server", s), link_(node_, s) {
+    : s_(s), o_(o), node_(o.dds, Role::kClock, "fire_server", s), link_(node_, s, o.mode.realtime) {
   if (o.mode.realtime)
-    free_ = std::make_unique<FreeRunningFire>(s, LoadRosGrid(s), TimeoutsOf(o), o.mode.speed, &link_);
+    free_ =
+        std::make_unique<FreeRunningFire>(s, LoadRosGrid(s), TimeoutsOf(o), o.mode.speed, &link_);
   else
     lockstep_ = std::make_unique<WorldClock>(s, LoadRosGrid(s), TimeoutsOf(o), &link_);
 }
@@ -55,9 +56,10 @@ void FireServerApp::Log(const std::string& line) const {
 }
 
 ExitCode FireServerApp::Run() {
-  Log("discovery on " + o_.dds.discovery + ":" + std::to_string(o_.dds.DiscoveryPort()) + ", domain " +
-      std::to_string(o_.dds.domain) + "; waiting for " + std::to_string(s_.team.uavs) +
-      " agents and the ground station" + (o_.mode.realtime ? " (free-running)" : ""));
+  Log("discovery on " + o_.dds.discovery + ":" + std::to_string(o_.dds.DiscoveryPort()) +
+      ", domain " + std::to_string(o_.dds.domain) + "; waiting for " +
+      std::to_string(s_.team.uavs) + " agents and the ground station" +
+      (o_.mode.realtime ? " (free-running)" : ""));
   return lockstep_ ? RunWith(*lockstep_) : RunWith(*free_);
 }
 
@@ -84,9 +86,9 @@ ExitCode FireServerApp::RunWith(Clock& clock) {
     if (started >= 0) t_wait += NowSeconds() - waited;
   }
   if (started >= 0 && clock.step() > 0)
-    Log("time: " + std::to_string(clock.step()) + " steps in " + Seconds(NowSeconds() - started) + ": " +
-        Seconds(t_poll) + " fire, frames, radio and sending, " + Seconds(t_drain) + " taking samples, " +
-        Seconds(t_wait) + " waiting");
+    Log("time: " + std::to_string(clock.step()) + " steps in " + Seconds(NowSeconds() - started) +
+        ": " + Seconds(t_poll) + " fire, frames, radio and sending, " + Seconds(t_drain) +
+        " taking samples, " + Seconds(t_wait) + " waiting");
   if (Failed(clock)) {
     std::fprintf(stderr, "fire_server: %s\n", clock.failure().c_str());
     return ExitCode::kFailure;
@@ -95,9 +97,12 @@ ExitCode FireServerApp::RunWith(Clock& clock) {
   // The ground station may still need a repair of the last tick or tiles: stay
   // until it has recorded the last step (bounded), then until every reader acked.
   const double until = NowSeconds() + o_.timeouts.station_timeout_s;
-  while (!StationsDone(clock) && NowSeconds() < until && link_.wait().Wait(0.1)) link_.Drain(&clock, NowSeconds());
+  while (!StationsDone(clock) && NowSeconds() < until && link_.wait().Wait(0.1))
+    link_.Drain(&clock, NowSeconds());
   link_.Flush(5.0);
-  if (clock.dropped()) Log("dropped " + std::to_string(clock.dropped()) + " bad samples (last: " + clock.last_drop() + ")");
+  if (clock.dropped())
+    Log("dropped " + std::to_string(clock.dropped()) + " bad samples (last: " + clock.last_drop() +
+        ")");
   return ExitCode::kOk;
 }
 

@@ -101,8 +101,9 @@
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_reader>
 
-  <!-- wildfire/uav_state in the free-running mode: a radio, best effort, the latest
-       state is what counts (a lost one is simply not heard). -->
+  <!-- wildfire/uav_state in the free-running mode: each agent's full state and link
+       report for the ground station (and its joins for the fire server), best effort:
+       a lost one is a row without that UAV, never a stall. -->
   <data_writer profile_name="state_writer_free">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
@@ -112,6 +113,26 @@
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_writer>
   <data_reader profile_name="state_reader_free">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_reader>
+
+  <!-- wildfire/peer_state (free-running mode): the radio between agents, best
+       effort (a lost state is simply not heard). The reader keeps a few per sender
+       so that two states arriving within one of its periods are both counted. -->
+  <data_writer profile_name="peer_writer">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+    </qos>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+  <data_reader profile_name="peer_reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -144,9 +144,9 @@ rules_for() {  # role
       rule subscribe "uav_*" wildfire/uav_state
       rule publish "" wildfire/station ;;
     uav_[0-9]*)
-      rule publish "$1" wildfire/uav_state
+      rule publish "$1" wildfire/uav_state wildfire/peer_state
       rule subscribe "" wildfire/tick wildfire/fire_tile "wildfire/radio/$1"
-      rule subscribe "uav_*" wildfire/uav_state ;;
+      rule subscribe "uav_*" wildfire/uav_state wildfire/peer_state ;;
     *) die "no permissions defined for role '$1'" ;;
   esac
 }

@@ -4,7 +4,8 @@
 #
 #   scripts/run_swarm.sh [--uavs N] [--config FILE] [--out DIR] [--steps K] [--seed S]
 #                        [--loss P] [--domain D] [--deadline-ms MS] [--startup-s S]
-#                        [--realtime [--speed X]] [--secure [--keystore DIR]]
+#                        [--realtime [--speed X] [--interest range|none]]
+#                        [--transport shm|udp] [--secure [--keystore DIR]]
 #                        [--no-plots] [--quiet]
 #
 # Writes the run directory (as wildfire_sim does) plus processes.txt ("role id pid")
@@ -12,7 +13,10 @@
 # or the ground station dies, it stops every process it started and says which
 # failed; no process and no Fast DDS shared-memory file of the run outlives it.
 # --realtime runs the free-running mode (every process on its own clock, X
-# simulated seconds per wall second, default 10) in place of lockstep.
+# simulated seconds per wall second, default 10) in place of lockstep. There an
+# agent is sent only the peers' states it could hear (within comm.range_m plus a
+# margin, filtered by the sender); --interest none sends it every state (to
+# measure what the filter saves).
 # Without --domain it takes a free one (its discovery port unused). --secure runs
 # every process under DDS Security with the keystore DIR (made in the run
 # directory, for the team, when not given). Every process runs with a memory cap
@@ -23,7 +27,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$root/build/bin"
 
 uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" plots=1 quiet=0
-secure=0 keystore="" realtime=0 speed=""
+secure=0 keystore="" realtime=0 speed="" interest="" transport=""
 usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -39,6 +43,8 @@ while [ $# -gt 0 ]; do
     --startup-s) need "$@"; startup="$2"; shift 2 ;;
     --realtime) realtime=1; shift ;;
     --speed) need "$@"; speed="$2"; shift 2 ;;
+    --interest) need "$@"; interest="$2"; shift 2 ;;
+    --transport) need "$@"; transport="$2"; shift 2 ;;
     --secure) secure=1; shift ;;
     --keystore) need "$@"; keystore="$2"; shift 2 ;;
     --no-plots) plots=0; shift ;;
@@ -83,6 +89,10 @@ n=$(printf '%s\n' "$resolved" | awk '/^team:/{t=1;next} t&&/^  uavs:/{print $2; 
 common=("${scenario[@]}" --domain "$domain")
 [ -n "$keystore" ] && [ $secure -eq 0 ] && { echo "run_swarm: --keystore takes effect only with --secure" >&2; exit 2; }
 [ -n "$speed" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --speed takes effect only with --realtime" >&2; exit 2; }
+[ -n "$interest" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --interest takes effect only with --realtime" >&2; exit 2; }
+case "$interest" in ""|range|none) ;; *) echo "run_swarm: --interest $interest: must be range or none" >&2; exit 2 ;; esac
+case "$transport" in ""|shm|udp) ;; *) echo "run_swarm: --transport $transport: must be shm or udp" >&2; exit 2 ;; esac
+[ -n "$transport" ] && common+=(--transport "$transport")
 if [ $realtime -eq 1 ]; then
   common+=(--realtime)
   [ -n "$speed" ] && common+=(--speed "$speed")
@@ -158,7 +168,7 @@ gs_pid=${pids[1]}
 # A big team is started in waves: a discovery server flooded by a hundred new
 # clients at once answers them late (the start-up rule waits for them anyway).
 for ((i = 0; i < n; i++)); do
-  start uav_agent "$i" "$bin/uav_agent" "${common[@]}" --id "$i"
+  start uav_agent "$i" "$bin/uav_agent" "${common[@]}" ${interest:+--interest "$interest"} --id "$i"
   if [ "$n" -gt 30 ] && [ $(( (i + 1) % 10 )) -eq 0 ]; then sleep 0.2; fi
 done
 [ $quiet -eq 1 ] || echo "run_swarm: $n agents, fire server and ground station on DDS domain $domain; results in $out" >&2

@@ -7,7 +7,7 @@ bash "$root/scripts/setup.sh"
 bash "$root/scripts/build.sh"
 # common/ is the middleware-free core: no DDS header may appear in it.
 if grep -rlE '#include *[<"](fastdds|fastrtps|fastcdr)/' "$root/common"; then
-  echo "test: common/ includes a DDS header (see STYLE.md)" >&2
+  echo "test: common/ includes a DDS header (the core stays free of DDS; README.md, Layout)" >&2
   exit 1
 fi
 cd "$root/build"

@@ -11,6 +11,10 @@ void AgentOptions::AddTo(FlagSet* f) {
   dds.AddTo(f);
   mode.AddTo(f);
   f->Int("id", &id, 0, 999, "I", "this agent's UAV id in [0, team.uavs) (required)");
+  f->Choice(
+      "interest", &interest, {"range", "none"},
+      "free-running mode: which peer states are sent to this agent: range (only those within "
+      "comm.range_m plus a margin, filtered by the sender; the default) or none (every state)");
   f->Bool("quiet", &quiet, "print only failures");
 }
 
@@ -18,12 +22,14 @@ UavAgentApp::UavAgentApp(const Scenario& s, const AgentOptions& o)
     : s_(s),
       o_(o),
       node_(o.dds, Role::kAgent, "uav_agent_" + std::to_string(o.id), s, o.id),
-      link_(node_, s, o.id, o.mode.realtime),
+      link_(node_, s, o.id, o.mode.realtime, o.interest == "range"),
       view_(GridSpec::FromConfig(s.field)) {
   if (o.mode.realtime)
-    free_ = std::make_unique<FreeRunningAgent>(s, o.id, o.mode.speed, ProtocolTimeouts{}, &view_, &link_);
+    free_ = std::make_unique<FreeRunningAgent>(s, o.id, o.mode.speed, ProtocolTimeouts{}, &view_,
+                                               &link_);
   else
-    lockstep_ = std::make_unique<AgentLoop>(s, o.id, link_.self_writer(), ProtocolTimeouts{}, &view_, &link_);
+    lockstep_ = std::make_unique<AgentLoop>(s, o.id, link_.self_writer(), ProtocolTimeouts{},
+                                            &view_, &link_);
 }
 
 void UavAgentApp::Log(const std::string& line) const {
@@ -33,7 +39,8 @@ void UavAgentApp::Log(const std::string& line) const {
 ExitCode UavAgentApp::Run() {
   const ExitCode rc = lockstep_ ? RunLockstep() : RunFree();
   if (link_.drops().count)
-    Log("dropped " + std::to_string(link_.drops().count) + " bad samples (last: " + link_.drops().last + ")");
+    Log("dropped " + std::to_string(link_.drops().count) +
+        " bad samples (last: " + link_.drops().last + ")");
   return rc;
 }
 
@@ -44,7 +51,9 @@ ExitCode UavAgentApp::RunLockstep() {
     link_.Drain(&agent, &view_, now);
     const double wake = agent.Poll(now);
     for (const auto& line : agent.TakeLog()) Log(line);
-    if (agent.status() != AgentLoop::Status::kJoining && agent.status() != AgentLoop::Status::kFlying) break;
+    if (agent.status() != AgentLoop::Status::kJoining &&
+        agent.status() != AgentLoop::Status::kFlying)
+      break;
     link_.wait().Wait(std::min(wake - NowSeconds(), 1.0));
   }
   switch (agent.status()) {
@@ -68,12 +77,17 @@ ExitCode UavAgentApp::RunFree() {
     const double now = NowSeconds();
     link_.Drain(&agent, &view_, now);
     const double wake = agent.Poll(now);
-    if (agent.status() != FreeRunningAgent::Status::kJoining && agent.status() != FreeRunningAgent::Status::kFlying)
+    if (agent.status() != FreeRunningAgent::Status::kJoining &&
+        agent.status() != FreeRunningAgent::Status::kFlying)
       break;
     link_.wait().Wait(std::min(wake - NowSeconds(), 1.0));
   }
-  Log(std::to_string(agent.steps()) + " steps, " + std::to_string(agent.overruns()) + " overruns; heard " +
-      std::to_string(agent.heard()) + " of " + std::to_string(agent.received()) + " peer states received");
+  Log(std::to_string(agent.steps()) + " steps, " + std::to_string(agent.overruns()) +
+      " overruns; heard " + std::to_string(agent.heard()) + " of " +
+      std::to_string(agent.received()) + " peer states received (" +
+      std::to_string(agent.steps() ? static_cast<double>(agent.received()) / agent.steps() : 0.0) +
+      " a step); range filter moved " + std::to_string(link_.filter_moves()) + " times; " +
+      std::to_string(link_.write_failures()) + " failed writes");
   switch (agent.status()) {
     case FreeRunningAgent::Status::kDone:
       return ExitCode::kOk;

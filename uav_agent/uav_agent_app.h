@@ -23,6 +23,7 @@ struct AgentOptions {
   DdsOptions dds;
   ModeFlags mode;
   int id = -1;
+  std::string interest = "range";  // free-running: range (the writer filters by comm range) or none
   bool quiet = false;
 
   void AddTo(FlagSet* flags);

@@ -1,4 +1,4 @@
-// The simulated radio link (MODEL.md section 4). A state that UAV j published
+// The simulated radio link (docs/model.md section 6). A state that UAV j published
 // at step k reaches UAV i when |p_j(k) - p_i(k)| <= r (eq. 11, symmetric),
 // it is not lost (probability `loss`, decided by a counter-based hash of
 // (seed, i, j, k), so every process and the in-process run agree), and

@@ -1,5 +1,5 @@
 // The scenario: every parameter of a run, as plain structs. The embedded
-// default is the paper's scenario (MODEL.md section 3); a YAML file overrides
+// default is the paper's scenario (docs/model.md; scripts/scenarios/paper.yaml); a YAML file overrides
 // any subset (see load_scenario.h). Units are SI unless the suffix says so.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The run directory (DESIGN.md "What a run leaves behind"):
+// The run directory (README.md, "Run directory"):
 //   config.yaml      the resolved scenario
 //   metrics.csv      step,t_s,cost,cost_uncovered,fire_cells,border_cells,fire_covered_frac,
 //                    border_covered_frac,phi_covered_frac,min_sep_m,pairs_below_d,agents_alive,

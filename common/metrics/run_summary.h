@@ -16,7 +16,7 @@ struct AltitudeRange {
 
 class RunSummary {
  public:
-  // The paper checks read the team at these steps (MODEL.md / issue figures).
+  // The paper checks read the team at these steps (docs/model.md section 7).
   static constexpr int kCoverageFrom = 1500, kSeparationAfter = 500;
 
   // A loss is recorded before the step it happens at.

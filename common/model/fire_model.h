@@ -1,4 +1,4 @@
-// The fire (MODEL.md section 1, paper eqs. 2-5).
+// The fire (docs/model.md section 2, paper eqs. 2-5).
 //
 // Front points move by eq. 4 with their own wind draw each step; a front point
 // entering an unburned cell ignites it: the cell becomes a heat source at the

@@ -1,4 +1,4 @@
-// The field's grid (MODEL.md section 1): row = y, column = x; cell (ix, iy)
+// The field's grid (docs/model.md section 1): row = y, column = x; cell (ix, iy)
 // covers [ix*cell, (ix+1)*cell) x [iy*cell, (iy+1)*cell). Tiles of
 // tile_cells x tile_cells cells are the unit of fire publication.
 #pragma once

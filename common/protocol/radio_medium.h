@@ -1,4 +1,4 @@
-// The simulated radio of the lockstep protocol (docs/model.md section 4), in
+// The simulated radio of the lockstep protocol (docs/model.md section 6), in
 // one place for both transports: the clock records the roster's states of each
 // step and hands every receiver exactly what its link delivers. A state UAV j
 // published for step k reaches UAV i at step k + delay_steps when

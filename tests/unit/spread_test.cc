@@ -16,7 +16,7 @@ TEST(SpreadTest, NegativeWindIsClampedNotNaN) {
 }
 
 TEST(SpreadTest, OffsetOverRateMatchesModelOracles) {
-  // MODEL.md section 1: c/R = 0.359 at U = 1, 0.487 at U = 5, 0.499 at U = 10.
+  // docs/model.md section 2.1: c/R = 0.359 at U = 1, 0.487 at U = 5, 0.499 at U = 10.
   EXPECT_NEAR(SpreadOffsetRate(1.0, 1.0), 0.359, 5e-4);
   EXPECT_NEAR(SpreadOffsetRate(1.0, 5.0), 0.487, 5e-4);
   EXPECT_NEAR(SpreadOffsetRate(1.0, 10.0), 0.499, 5e-4);

@@ -1,0 +1,126 @@
+#include "range_filter.h"
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastcdr/exceptions/Exception.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+#include "wildfire.h"
+
+namespace wildfire {
+namespace {
+
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+class RangeFilter final : public dds::IContentFilter {
+ public:
+  RangeFilter(const Vec3& centre, double radius) : centre_(centre), radius2_(radius * radius) {}
+
+  // A sample that does not parse, or holds a non-finite position, passes no
+  // filter: the reader would drop it anyway (FromMsg), and no reader sees it.
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&,
+                const GUID_t&) const override {
+    msg::PeerState m;
+    try {
+      eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(payload.data), payload.length);
+      eprosima::fastcdr::Cdr cdr(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                                 eprosima::fastcdr::Cdr::DDS_CDR);
+      cdr.read_encapsulation();
+      m.deserialize(cdr);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+    const Vec3 p(m.p().x_m(), m.p().y_m(), m.p().z_m());
+    if (!p.allFinite()) return false;
+    return (p - centre_).squaredNorm() <= radius2_;
+  }
+
+ private:
+  Vec3 centre_;
+  double radius2_;
+};
+
+// Free-running, the fire server reads wildfire/uav_state for the joins only.
+class JoinFilter final : public dds::IContentFilter {
+ public:
+  bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&,
+                const GUID_t&) const override {
+    msg::StateSample m;
+    try {
+      eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(payload.data), payload.length);
+      eprosima::fastcdr::Cdr cdr(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                                 eprosima::fastcdr::Cdr::DDS_CDR);
+      cdr.read_encapsulation();
+      m.deserialize(cdr);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+    return m.join();
+  }
+};
+
+// A whole, finite number, or false.
+bool Number(const char* s, double* out) {
+  if (!s || !*s) return false;
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (*end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+ReturnCode_t RangeFilterFactory::create_content_filter(const char* filter_class_name,
+                                                       const char* type_name,
+                                                       const dds::TopicDataType*, const char*,
+                                                       const ParameterSeq& filter_parameters,
+                                                       dds::IContentFilter*& filter_instance) {
+  // Parameters come from the reader, possibly a remote and hostile one: each
+  // must be a finite number, the radius non-negative, or the filter is refused
+  // (Fast DDS then does not match that reader).
+  if (std::strcmp(filter_class_name, kJoinsClassName) == 0) {
+    if (std::strcmp(type_name, "wildfire::msg::StateSample") != 0 ||
+        filter_parameters.length() != 0)
+      return ReturnCode_t::RETCODE_BAD_PARAMETER;
+    if (!filter_instance) filter_instance = new JoinFilter();
+    return ReturnCode_t::RETCODE_OK;
+  }
+  if (std::strcmp(filter_class_name, kClassName) != 0 ||
+      std::strcmp(type_name, "wildfire::msg::PeerState") != 0 || filter_parameters.length() != 4)
+    return ReturnCode_t::RETCODE_BAD_PARAMETER;
+  double v[4];
+  for (int i = 0; i < 4; ++i)
+    if (!Number(filter_parameters[i], &v[i])) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+  if (v[3] < 0) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+  // An update replaces the filter in place (Fast DDS passes the old instance).
+  delete static_cast<RangeFilter*>(filter_instance);
+  filter_instance = new RangeFilter(Vec3(v[0], v[1], v[2]), v[3]);
+  return ReturnCode_t::RETCODE_OK;
+}
+
+ReturnCode_t RangeFilterFactory::delete_content_filter(const char* filter_class_name,
+                                                       dds::IContentFilter* filter_instance) {
+  if (std::strcmp(filter_class_name, kJoinsClassName) == 0) {
+    delete static_cast<JoinFilter*>(filter_instance);
+    return ReturnCode_t::RETCODE_OK;
+  }
+  if (std::strcmp(filter_class_name, kClassName) != 0) return ReturnCode_t::RETCODE_BAD_PARAMETER;
+  delete static_cast<RangeFilter*>(filter_instance);
+  return ReturnCode_t::RETCODE_OK;
+}
+
+std::vector<std::string> RangeFilterFactory::Parameters(const Vec3& c, double radius_m) {
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", v);
+    return std::string(buf);
+  };
+  return {num(c.x()), num(c.y()), num(c.z()), num(radius_m)};
+}
+
+}  // namespace wildfire

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The free-running mode on the paper scenario: 10 agent processes, each on its own
+# clock at speed 10 (2000 steps, about 22 s), states peer to peer through the range
+# filter. The paper's behaviour in this mode: every UAV sees fire by step 1000, border
+# coverage >= 90% from step 1500, no pair closer than 0.8 d after step 500; and the
+# free-running bookkeeping: overruns counted (< 1% of agent steps on an idle machine),
+# the extra columns filled, links.csv with delivery ratios near 1 (no loss configured).
+source "$(dirname "$0")/lib.sh"
+out="$WORK/run"
+"$ROOT/scripts/run_swarm.sh" --realtime --speed 10 --steps 2000 --domain $DOMAIN --out "$out" --no-plots --quiet \
+  > "$WORK/swarm.log" 2>&1 || { cat "$WORK/swarm.log"; fail "run_swarm.sh --realtime failed"; }
+tail -1 "$WORK/swarm.log"
+grep -h "peer states received" "$out"/logs/uav_agent_*.log | head -2
+/usr/bin/python3 - "$out" <<'PY' || fail "free-running paper results"
+import csv, json, sys
+import yaml
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+assert s["completed"] and s["mode"] == "free-running" and s["uavs"] == 10, s
+assert 0 <= s["all_see_fire_step"] <= 1000, ("all see fire", s["all_see_fire_step"])
+assert s["mean_border_covered_frac_from_1500"] >= 0.90, s["mean_border_covered_frac_from_1500"]
+assert s["min_sep_after_500_m"] >= 0.8 * s["safe_distance_m"], (s["min_sep_after_500_m"], s["safe_distance_m"])
+assert s["overruns"] < 0.01 * 10 * 2000, ("overruns", s["overruns"])
+rows = list(csv.DictReader(open(run + "/metrics.csv")))
+assert len(rows) == 2001, len(rows)
+late = rows[500:]
+assert all(r["heard_components"] == "1" for r in late[-100:]), "the team is not one heard component at the end"
+ages = [float(r["neighbor_age_max_s"]) for r in late if r["neighbor_age_max_s"] not in ("", "nan")]
+assert ages and max(ages) <= yaml.safe_load(open(run + "/config.yaml"))["comm"]["max_age_s"] + 1e-9 and min(ages) > 0, (min(ages), max(ages))
+assert int(rows[-1]["overruns"]) == s["overruns"], (rows[-1]["overruns"], s["overruns"])
+links = [r for r in csv.DictReader(open(run + "/links.csv")) if int(r["sent_in_range"]) >= 200]
+assert len(links) >= 20, len(links)
+ratios = [float(r["delivery_ratio"]) for r in links]
+assert 0.95 <= min(ratios) and max(ratios) <= 1.05, (min(ratios), max(ratios))
+print("ok: sees fire at", s["all_see_fire_step"], "border", round(s["mean_border_covered_frac_from_1500"], 4),
+      "min sep", round(s["min_sep_after_500_m"], 1), "overruns", s["overruns"], "ratios", min(ratios), max(ratios))
+PY
+ok "free-running paper scenario: the paper's behaviour, overruns counted, links.csv"
