@@ -37,6 +37,24 @@ bool TryWrite(dds::DataWriter* w, Msg m) {
   return w->write(&m);
 }
 
+// Appends to *missing when `w` has matched fewer than `readers` readers.
+void ExpectMatched(dds::DataWriter* w, int readers, const char* whose, std::string* missing) {
+  dds::PublicationMatchedStatus st;
+  w->get_publication_matched_status(st);
+  if (st.current_count >= readers) return;
+  *missing += (missing->empty() ? "" : "; ") + w->get_topic()->get_name() + ": " +
+              std::to_string(st.current_count) + " of " + std::to_string(readers) + " readers (" +
+              whose + ") matched";
+}
+// Appends to *missing when `r` has matched no writer.
+void ExpectMatched(dds::DataReader* r, std::string* missing) {
+  dds::SubscriptionMatchedStatus st;
+  r->get_subscription_matched_status(st);
+  if (st.current_count >= 1) return;
+  *missing += (missing->empty() ? "" : "; ") + r->get_topicdescription()->get_name() +
+              ": no writer matched";
+}
+
 // How old a sample was when it arrived [s]: its writer's timestamp against this
 // host's clock (the same clock in the network lab; across hosts, as good as NTP).
 double AgeOnArrival(const dds::SampleInfo& info) {
@@ -137,6 +155,15 @@ AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running
   wait_.Add(tile_reader_);
 }
 
+bool AgentLink::Discovered(std::string* missing) const {
+  std::string m;
+  ExpectMatched(state_writer_, 2, "the fire server's and the station's", &m);
+  for (dds::DataReader* r : {radio_reader_, tick_reader_, tile_reader_})
+    if (r) ExpectMatched(r, &m);
+  *missing = m;
+  return m.empty();
+}
+
 uint64_t AgentLink::self_writer() const { return HashGuid(state_writer_->guid()); }
 
 void AgentLink::SendState(const StateMsg& m) {
@@ -224,6 +251,15 @@ StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
   wait_.Add(tile_reader_);
   // Free running, the states are taken when a row is due (the station's own clock).
   if (!free_running) wait_.Add(state_reader_);
+}
+
+bool StationLink::Discovered(std::string* missing) const {
+  std::string m;
+  ExpectMatched(status_writer_, 1, "the fire server's", &m);
+  ExpectMatched(tick_reader_, &m);
+  ExpectMatched(tile_reader_, &m);
+  *missing = m;
+  return m.empty();
 }
 
 void StationLink::SendStatus(const StationMsg& m) { Write(status_writer_, ToMsg(m), "station"); }

@@ -71,6 +71,10 @@ class AgentLink : public AgentOutbox {
   void Drain(FreeRunningAgent* agent, ViewAssembler* view, double now_s);
   // Waits (bounded) until the clock and the station acknowledged every state sent.
   void Flush(double timeout_s);
+  // Whether every endpoint matched its peers: the state writer two readers (the
+  // fire server's and the station's), the radio or tick reader and the tile
+  // reader the fire server's writer. Else *missing says which did not.
+  bool Discovered(std::string* missing) const;
   // How the clock names this agent's state writer (Sender::writer).
   uint64_t self_writer() const;
   ReaderWait& wait() { return wait_; }
@@ -113,6 +117,9 @@ class StationLink : public StationOutbox {
   }
   // Waits (bounded) until the clock acknowledged the last status.
   void Flush(double timeout_s);
+  // Whether the station writer matched the fire server's reader and the tick and
+  // tile readers its writers; else *missing says which did not.
+  bool Discovered(std::string* missing) const;
   ReaderWait& wait() { return wait_; }
   const DropCount& drops() const { return drops_; }
 

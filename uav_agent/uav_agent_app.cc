@@ -19,17 +19,48 @@ void AgentOptions::AddTo(FlagSet* f) {
 }
 
 UavAgentApp::UavAgentApp(const Scenario& s, const AgentOptions& o)
-    : s_(s),
-      o_(o),
-      node_(o.dds, Role::kAgent, "uav_agent_" + std::to_string(o.id), s, o.id),
-      link_(node_, s, o.id, o.mode.realtime, o.interest == "range"),
-      view_(GridSpec::FromConfig(s.field)) {
-  if (o.mode.realtime)
-    free_ = std::make_unique<FreeRunningAgent>(s, o.id, o.mode.speed, ProtocolTimeouts{}, &view_,
-                                               &link_);
+    : s_(s), o_(o), watchdog_(o.dds.secure, s.team.uavs) {
+  Connect();
+}
+
+void UavAgentApp::Connect() {
+  std::lock_guard<std::mutex> lock(connection_mutex_);
+  lockstep_.reset();
+  free_.reset();
+  link_.reset();  // before the node it refers to
+  node_.reset();
+  node_ = std::make_unique<DdsNode>(o_.dds, Role::kAgent, "uav_agent_" + std::to_string(o_.id), s_,
+                                    o_.id);
+  link_ = std::make_unique<AgentLink>(*node_, s_, o_.id, o_.mode.realtime, o_.interest == "range");
+  view_ = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s_.field));
+  if (o_.mode.realtime)
+    free_ = std::make_unique<FreeRunningAgent>(s_, o_.id, o_.mode.speed, ProtocolTimeouts{},
+                                               view_.get(), link_.get());
   else
-    lockstep_ = std::make_unique<AgentLoop>(s, o.id, link_.self_writer(), ProtocolTimeouts{},
-                                            &view_, &link_);
+    lockstep_ = std::make_unique<AgentLoop>(s_, o_.id, link_->self_writer(), ProtocolTimeouts{},
+                                            view_.get(), link_.get());
+  if (stop_requested_) link_->wait().Stop();
+  watchdog_.Connected(NowSeconds());
+}
+
+void UavAgentApp::Stop() {
+  stop_requested_ = true;
+  std::lock_guard<std::mutex> lock(connection_mutex_);
+  if (link_) link_->wait().Stop();
+}
+
+void UavAgentApp::MaybeReconnect(bool joining) {
+  std::string missing;
+  const double now = NowSeconds();
+  if (!watchdog_.Stuck(
+          now, joining, [&](std::string* m) { return link_->Discovered(m); }, &missing))
+    return;
+  std::fprintf(stderr,
+               "uav_agent %d: secured discovery incomplete after %.0f s (%s); a new participant "
+               "(%d of at most %d)\n",
+               o_.id, watchdog_.age_s(now), missing.c_str(), watchdog_.participants() + 1,
+               DiscoveryWatchdog::kMaxParticipants);
+  Connect();
 }
 
 void UavAgentApp::Log(const std::string& line) const {
@@ -38,27 +69,29 @@ void UavAgentApp::Log(const std::string& line) const {
 
 ExitCode UavAgentApp::Run() {
   const ExitCode rc = lockstep_ ? RunLockstep() : RunFree();
-  if (link_.drops().count)
-    Log("dropped " + std::to_string(link_.drops().count) +
-        " bad samples (last: " + link_.drops().last + ")");
+  if (link_->drops().count)
+    Log("dropped " + std::to_string(link_->drops().count) +
+        " bad samples (last: " + link_->drops().last + ")");
   return rc;
 }
 
 ExitCode UavAgentApp::RunLockstep() {
-  AgentLoop& agent = *lockstep_;
-  while (!link_.wait().stopped()) {
+  while (!link_->wait().stopped()) {
+    AgentLoop& agent = *lockstep_;
     const double now = NowSeconds();
-    link_.Drain(&agent, &view_, now);
+    link_->Drain(&agent, view_.get(), now);
     const double wake = agent.Poll(now);
     for (const auto& line : agent.TakeLog()) Log(line);
     if (agent.status() != AgentLoop::Status::kJoining &&
         agent.status() != AgentLoop::Status::kFlying)
       break;
-    link_.wait().Wait(std::min(wake - NowSeconds(), 1.0));
+    MaybeReconnect(agent.status() == AgentLoop::Status::kJoining);
+    link_->wait().Wait(std::min(wake - NowSeconds(), 1.0));
   }
+  AgentLoop& agent = *lockstep_;
   switch (agent.status()) {
     case AgentLoop::Status::kDone:
-      link_.Flush(5.0);  // the station has the last state before the participant goes
+      link_->Flush(5.0);  // the station has the last state before the participant goes
       return ExitCode::kOk;
     case AgentLoop::Status::kRefused:
       std::fprintf(stderr, "uav_agent %d: %s\n", o_.id, agent.Why().c_str());
@@ -72,22 +105,24 @@ ExitCode UavAgentApp::RunLockstep() {
 }
 
 ExitCode UavAgentApp::RunFree() {
-  FreeRunningAgent& agent = *free_;
-  while (!link_.wait().stopped()) {
+  while (!link_->wait().stopped()) {
+    FreeRunningAgent& agent = *free_;
     const double now = NowSeconds();
-    link_.Drain(&agent, &view_, now);
+    link_->Drain(&agent, view_.get(), now);
     const double wake = agent.Poll(now);
     if (agent.status() != FreeRunningAgent::Status::kJoining &&
         agent.status() != FreeRunningAgent::Status::kFlying)
       break;
-    link_.wait().Wait(std::min(wake - NowSeconds(), 1.0));
+    MaybeReconnect(agent.status() == FreeRunningAgent::Status::kJoining);
+    link_->wait().Wait(std::min(wake - NowSeconds(), 1.0));
   }
+  FreeRunningAgent& agent = *free_;
   Log(std::to_string(agent.steps()) + " steps, " + std::to_string(agent.overruns()) +
       " overruns; heard " + std::to_string(agent.heard()) + " of " +
       std::to_string(agent.received()) + " peer states received (" +
       std::to_string(agent.steps() ? static_cast<double>(agent.received()) / agent.steps() : 0.0) +
-      " a step); range filter moved " + std::to_string(link_.filter_moves()) + " times; " +
-      std::to_string(link_.write_failures()) + " failed writes");
+      " a step); range filter moved " + std::to_string(link_->filter_moves()) + " times; " +
+      std::to_string(link_->write_failures()) + " failed writes");
   switch (agent.status()) {
     case FreeRunningAgent::Status::kDone:
       return ExitCode::kOk;

@@ -5,11 +5,14 @@
 // running the peers' own states, filtered by range and the seeded loss.
 #pragma once
 
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "config/flags.h"
 #include "dds_node.h"
+#include "discovery_watchdog.h"
 #include "links.h"
 #include "protocol/agent_loop.h"
 #include "protocol/free_running.h"
@@ -33,20 +36,29 @@ class UavAgentApp {
  public:
   UavAgentApp(const Scenario& s, const AgentOptions& o);
   ExitCode Run();
-  void Stop() { link_.wait().Stop(); }
+  // Safe from another thread (the signal thread), also while reconnecting.
+  void Stop();
 
  private:
   ExitCode RunLockstep();
   ExitCode RunFree();
+  // The DDS side and the protocol objects on it, made anew.
+  void Connect();
+  // While joining, secured: a participant whose discovery is stuck is replaced
+  // (DiscoveryWatchdog).
+  void MaybeReconnect(bool joining);
   void Log(const std::string& line) const;
 
   Scenario s_;
   AgentOptions o_;
-  DdsNode node_;
-  AgentLink link_;
-  ViewAssembler view_;
+  std::mutex connection_mutex_;  // guards link_ against Stop() while it is replaced
+  std::atomic<bool> stop_requested_{false};
+  std::unique_ptr<DdsNode> node_;
+  std::unique_ptr<AgentLink> link_;
+  std::unique_ptr<ViewAssembler> view_;
   std::unique_ptr<AgentLoop> lockstep_;
   std::unique_ptr<FreeRunningAgent> free_;
+  DiscoveryWatchdog watchdog_;
 };
 
 }  // namespace wildfire

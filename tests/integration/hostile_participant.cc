@@ -19,6 +19,7 @@
 #include "control/initial_team.h"
 #include "convert.h"
 #include "dds_node.h"
+#include "discovery_watchdog.h"
 
 int main(int argc, char** argv) {
   using namespace wildfire;
@@ -35,7 +36,8 @@ int main(int argc, char** argv) {
   o.dds.AddTo(&flags);
   flags.Double("seconds", &o.seconds, 0, 3600, "S", "attack (or listen) for at most this long");
   flags.Bool("listen", &o.listen, "send nothing; count the samples received on every topic");
-  flags.Bool("simple-discovery", &o.dds.simple_discovery, "discover peers without the discovery server");
+  flags.Bool("simple-discovery", &o.dds.simple_discovery,
+             "discover peers without the discovery server");
   flags.Int("pose-as", &o.pose_as, 0, 999, "I", "write states in partition uav_I (default 1)");
   try {
     if (!flags.Parse(argc, argv)) return 0;
@@ -48,13 +50,14 @@ int main(int argc, char** argv) {
     // It is the attacker, not the system under test: never let it hang the test.
     std::thread([&sent, &step, &o] {
       std::this_thread::sleep_for(std::chrono::duration<double>(o.seconds + 45));
-      std::printf("hostile: sent %ld bad samples up to step %d (stopped by its watchdog)\n", sent.load(), step.load());
+      std::printf("hostile: sent %ld bad samples up to step %d (stopped by its watchdog)\n",
+                  sent.load(), step.load());
       std::fflush(stdout);
       std::_Exit(0);
     }).detach();
     // Posing as uav I's second process: its states go out in uav I's partition.
     // A secured identity may be refused some writers: it attacks with the rest.
-    DdsNode node(o.dds, Role::kObserver, "hostile", s, o.pose_as);
+    std::unique_ptr<DdsNode> node_ptr;
     auto make = [](auto create) -> wildfire::dds::DataWriter* {
       try {
         return create();
@@ -63,15 +66,25 @@ int main(int argc, char** argv) {
         return nullptr;
       }
     };
-    wildfire::dds::DataWriter* state = make([&] { return node.CreateStateWriter(); });
-    wildfire::dds::DataWriter* tile = make([&] { return node.CreateTileWriter(); });
-    wildfire::dds::DataWriter* tick = make([&] { return node.CreateTickWriter(); });
-    wildfire::dds::DataWriter* radio = make([&] { return node.CreateRadioWriter(0); });
-    wildfire::dds::DataReader* ticks = node.CreateTickReader();
+    wildfire::dds::DataWriter *state = nullptr, *tile = nullptr, *tick = nullptr, *radio = nullptr;
+    wildfire::dds::DataReader* ticks = nullptr;
+    // (Re)creates the participant and its endpoints (the old ones go with it).
+    auto open = [&] {
+      node_ptr.reset();
+      node_ptr = std::make_unique<DdsNode>(o.dds, Role::kObserver, "hostile", s, o.pose_as);
+      DdsNode& node = *node_ptr;
+      state = make([&] { return node.CreateStateWriter(); });
+      tile = make([&] { return node.CreateTileWriter(); });
+      tick = make([&] { return node.CreateTickWriter(); });
+      radio = make([&] { return node.CreateRadioWriter(0); });
+      ticks = node.CreateTickReader();
+    };
+    open();
+    DdsNode* node = node_ptr.get();
     if (o.listen) {
-      wildfire::dds::DataReader* tiles = node.CreateTileReader();
-      wildfire::dds::DataReader* states = node.CreateStateReader(true);
-      wildfire::dds::DataReader* radio0 = node.CreateRadioReader(0);
+      wildfire::dds::DataReader* tiles = node->CreateTileReader();
+      wildfire::dds::DataReader* states = node->CreateStateReader(true);
+      wildfire::dds::DataReader* radio0 = node->CreateRadioReader(0);
       long counts[4] = {0, 0, 0, 0};
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
       while (std::chrono::steady_clock::now() < end) {
@@ -86,8 +99,8 @@ int main(int argc, char** argv) {
         while (radio0->take_next_sample(&r, &info) == ReturnCode_t::RETCODE_OK) ++counts[3];
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
-      std::printf("hostile: received %ld ticks, %ld tiles, %ld states, %ld radio samples\n", counts[0], counts[1],
-                  counts[2], counts[3]);
+      std::printf("hostile: received %ld ticks, %ld tiles, %ld states, %ld radio samples\n",
+                  counts[0], counts[1], counts[2], counts[3]);
       std::fflush(stdout);
       std::_Exit(0);
     }
@@ -96,16 +109,27 @@ int main(int argc, char** argv) {
       msg::Tick t;
       wildfire::dds::SampleInfo info;
       while (ticks->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK)
-        if (info.valid_data && node.FromClock(info)) {
+        if (info.valid_data && node_ptr->FromClock(info)) {
           step = std::max(step.load(), static_cast<int>(t.step()));
           done |= t.done();
         }
     };
     const double wait_s = std::min(60.0, o.seconds + 20);
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
-    while (step == 0 && std::chrono::steady_clock::now() < give_up) {
+    // Secured, its participant may be one Fast DDS 2.9.1 leaves without key
+    // material (DiscoveryWatchdog): a new one, as the team's processes do.
+    auto opened = std::chrono::steady_clock::now();
+    for (int participants = 1; step == 0 && std::chrono::steady_clock::now() < give_up;) {
       take_ticks();
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (o.dds.secure && step == 0 && participants < DiscoveryWatchdog::kMaxParticipants &&
+          std::chrono::steady_clock::now() - opened >
+              std::chrono::duration<double>(DiscoveryWatchdog::Seconds(s.team.uavs))) {
+        std::printf("hostile: no tick yet; a new participant\n");
+        open();
+        opened = std::chrono::steady_clock::now();
+        ++participants;
+      }
     }
     if (step == 0) {
       std::printf("hostile: heard no tick of the run in %.0f s\n", wait_s);
