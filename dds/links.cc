@@ -220,10 +220,19 @@ void AgentLink::Drain(FreeRunningAgent* agent, ViewAssembler* view, double now_s
       drops_.Add(why);
     else if (!node_.SpeaksFor(info, s.state.id, &why))
       drops_.Add("a peer state of " + why);
+    else if (net_delay_s_ > 0)
+      delayed_.push_back({now_s + net_delay_s_, now_s - AgeOnArrival(info), s});
     else
       agent->OnPeerState(s, AgeOnArrival(info), now_s);
   });
+  // The lab's emulated delay: each state is heard net_delay_s_ after it arrived.
+  while (!delayed_.empty() && delayed_.front().due_s <= now_s) {
+    agent->OnPeerState(delayed_.front().state, now_s - delayed_.front().sent_s, now_s);
+    delayed_.pop_front();
+  }
 }
+
+void AgentLink::SetNetworkDelay(double delay_s) { net_delay_s_ = delay_s; }
 
 void AgentLink::Drain(AgentLoop* agent, ViewAssembler* view, double now_s) {
   DrainTiles(view);

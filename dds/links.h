@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,10 @@ class AgentLink : public AgentOutbox {
   const DropCount& drops() const { return drops_; }
   // How often the range filter was moved (each move is a discovery update).
   long filter_moves() const { return filter_moves_; }
+  // The network lab's delay (network.delay_ms, wall seconds): every peer state
+  // is handed to the agent this long after it arrived. This kernel has no netem
+  // and no nftables queue, so the delay is emulated here, at the receiver.
+  void SetNetworkDelay(double delay_s);
   // Free-running best-effort writes that failed (counted, not fatal).
   long write_failures() const { return write_failures_; }
 
@@ -100,6 +105,12 @@ class AgentLink : public AgentOutbox {
   Vec3 filter_centre_ = Vec3::Zero();
   long filter_moves_ = 0;
   long write_failures_ = 0;
+  double net_delay_s_ = 0;
+  struct Delayed {
+    double due_s, sent_s;
+    StateMsg state;
+  };
+  std::deque<Delayed> delayed_;
   ReaderWait wait_;
   DropCount drops_;
   void DrainTiles(ViewAssembler* view);

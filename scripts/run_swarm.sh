@@ -5,7 +5,7 @@
 #   scripts/run_swarm.sh [--uavs N] [--config FILE] [--out DIR] [--steps K] [--seed S]
 #                        [--loss P] [--domain D] [--deadline-ms MS] [--startup-s S]
 #                        [--realtime [--speed X] [--interest range|none]]
-#                        [--transport shm|udp] [--secure [--keystore DIR]]
+#                        [--transport shm|udp] [--netns] [--secure [--keystore DIR]]
 #                        [--no-plots] [--quiet]
 #
 # Writes the run directory (as wildfire_sim does) plus processes.txt ("role id pid")
@@ -17,6 +17,11 @@
 # agent is sent only the peers' states it could hear (within comm.range_m plus a
 # margin, filtered by the sender); --interest none sends it every state (to
 # measure what the filter saves).
+# --netns runs every process in a network namespace of its own on an isolated
+# bridge (scripts/netlab.sh; lab = the DDS domain, 198.18.D.0/24), Fast DDS over
+# UDPv4 only, with the scenario's network: section applied to real packets (loss,
+# rate, partitions on time; delay at the receiving agent); needs root. The lab is
+# removed on exit, failure and Ctrl-C. Partitions are logged to partitions.csv.
 # Without --domain it takes a free one (its discovery port unused). --secure runs
 # every process under DDS Security with the keystore DIR (made in the run
 # directory, for the team, when not given). Every process runs with a memory cap
@@ -27,8 +32,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$root/build/bin"
 
 uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" plots=1 quiet=0
-secure=0 keystore="" realtime=0 speed="" interest="" transport=""
-usage() { sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
+usage() { sed -n '2,30p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -45,6 +50,7 @@ while [ $# -gt 0 ]; do
     --speed) need "$@"; speed="$2"; shift 2 ;;
     --interest) need "$@"; interest="$2"; shift 2 ;;
     --transport) need "$@"; transport="$2"; shift 2 ;;
+    --netns) netns=1; shift ;;
     --secure) secure=1; shift ;;
     --keystore) need "$@"; keystore="$2"; shift 2 ;;
     --no-plots) plots=0; shift ;;
@@ -66,7 +72,8 @@ port_free() { ! ss -Hlun "sport = :$1" 2>/dev/null | grep -q .; }
 if [ -z "$domain" ]; then
   for try in $(seq 0 199); do
     d=$(( ( $$ + try ) % 200 + 20 ))
-    if port_free $(( 7400 + 250 * d + 2 )); then domain=$d; break; fi
+    # (and no network lab of that number: the lab's namespaces are per domain)
+    if port_free $(( 7400 + 250 * d + 2 )) && ! ip netns list 2>/dev/null | grep -q "^wf$d-"; then domain=$d; break; fi
   done
   [ -n "$domain" ] || { echo "run_swarm: no free DDS domain in [20, 219]" >&2; exit 1; }
 elif ! port_free $(( 7400 + 250 * domain + 2 )); then
@@ -92,6 +99,28 @@ common=("${scenario[@]}" --domain "$domain")
 [ -n "$interest" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --interest takes effect only with --realtime" >&2; exit 2; }
 case "$interest" in ""|range|none) ;; *) echo "run_swarm: --interest $interest: must be range or none" >&2; exit 2 ;; esac
 case "$transport" in ""|shm|udp) ;; *) echo "run_swarm: --transport $transport: must be shm or udp" >&2; exit 2 ;; esac
+# The network: section (the lab's impairments): only with --netns.
+read -r net_loss net_rate net_delay net_scope net_parts < <(printf '%s\n' "$resolved" | python3 -c '
+import sys, yaml
+n = yaml.safe_load(sys.stdin)["network"]
+parts = ";".join("%s/%s/%s" % (p["from_s"], p["until_s"], "|".join(",".join(str(i) for i in g) for g in p["groups"]))
+                 for p in n["partitions"])
+print(n["loss"], n["rate_kbit"], n["delay_ms"], n["scope"], parts or "-")')
+dt=$(printf '%s\n' "$resolved" | awk '/^dt_s:/{print $2; exit}')
+if [ $netns -eq 1 ]; then
+  [ -z "$transport" ] || [ "$transport" = udp ] ||
+    { echo "run_swarm: --netns runs Fast DDS over UDPv4 only (no --transport $transport)" >&2; exit 2; }
+  transport=udp
+  [ "$n" -le 127 ] || { echo "run_swarm: --netns: team.uavs = $n: the lab holds at most 127 agents" >&2; exit 2; }
+  if awk -v d="$net_delay" 'BEGIN { exit !(d > 0) }' && [ $realtime -eq 0 ]; then
+    echo "run_swarm: network.delay_ms = $net_delay needs --realtime (in lockstep the link model's comm.delay_steps is the delay)" >&2
+    exit 2
+  fi
+elif [ "$net_loss $net_rate $net_delay $net_scope $net_parts" != "0.0 0.0 0.0 agents -" ]; then
+  echo "run_swarm: the scenario's network: section (loss $net_loss, rate_kbit $net_rate, delay_ms $net_delay," \
+    "scope $net_scope, partitions $net_parts) takes effect only with --netns" >&2
+  exit 2
+fi
 [ -n "$transport" ] && common+=(--transport "$transport")
 if [ $realtime -eq 1 ]; then
   common+=(--realtime)
@@ -118,9 +147,18 @@ rm -f "$out/summary.json"  # a reused directory: only this run's summary counts
 shm_before="$(ls /dev/shm 2>/dev/null | sort)"
 pids=()
 declare -A role_of
+wrap_for() {  # role id: the command prefix that puts a process in its namespace
+  [ $netns -eq 1 ] || return 0
+  case "$1" in
+    fire_server) echo "ip netns exec wf$domain-fs" ;;
+    ground_station) echo "ip netns exec wf$domain-gs" ;;
+    *) echo "ip netns exec wf$domain-a$2" ;;
+  esac
+}
 start() {  # role id command...
   local role="$1" id="$2"; shift 2
-  prlimit --as=$(( cap_mib << 20 )) -- "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
+  local wrap; read -r -a wrap <<< "$(wrap_for "$role" "$id")"
+  "${wrap[@]}" prlimit --as=$(( cap_mib << 20 )) -- "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
   local pid=$!
   pids+=("$pid"); role_of[$pid]="$role $id"
   echo "$role $id $pid" >> "$out/processes.txt"
@@ -157,21 +195,72 @@ stop_all() {  # signal every live process, wait a little, then kill
 interrupted=0
 trap 'interrupted=1' INT TERM
 
+lab_down() { [ $netns -eq 1 ] && bash "$root/scripts/netlab.sh" down "$domain" > /dev/null 2>&1; return 0; }
+if [ $netns -eq 1 ]; then
+  trap 'lab_down' EXIT
+  bash "$root/scripts/netlab.sh" up "$domain" --agents "$n" ${config:+--config "$config"} > "$out/logs/netlab.log" 2>&1 ||
+    { cat "$out/logs/netlab.log" >&2; echo "run_swarm: cannot make the network lab" >&2; exit 1; }
+  [ $quiet -eq 1 ] || cat "$out/logs/netlab.log" >&2
+  fs_ip=198.18.$domain.1
+fi
+net_args() {  # role id: where the process's Fast DDS listens (the lab only)
+  [ $netns -eq 1 ] || return 0
+  case "$1" in
+    fire_server) echo "--discovery $fs_ip --interface $fs_ip" ;;
+    ground_station) echo "--discovery $fs_ip --interface 198.18.$domain.2" ;;
+    *) echo "--discovery $fs_ip --interface 198.18.$domain.$((128 + $2))" ;;
+  esac
+}
+
 server_args=("${common[@]}")
 [ -n "$deadline" ] && server_args+=(--deadline-ms "$deadline")
 [ -n "$startup" ] && server_args+=(--startup-s "$startup")
 # The fire server first: it runs discovery (clients retry until it is up).
-start fire_server 0 "$bin/fire_server" "${server_args[@]}"
+start fire_server 0 "$bin/fire_server" "${server_args[@]}" $(net_args fire_server 0)
 server_pid=${pids[0]}
-start ground_station 0 "$bin/ground_station" "${common[@]}" --out "$out"
+start ground_station 0 "$bin/ground_station" "${common[@]}" $(net_args ground_station 0) --out "$out"
 gs_pid=${pids[1]}
 # A big team is started in waves: a discovery server flooded by a hundred new
 # clients at once answers them late (the start-up rule waits for them anyway).
 for ((i = 0; i < n; i++)); do
-  start uav_agent "$i" "$bin/uav_agent" "${common[@]}" ${interest:+--interest "$interest"} --id "$i"
+  start uav_agent "$i" "$bin/uav_agent" "${common[@]}" ${interest:+--interest "$interest"} $(net_args uav_agent "$i") \
+    $( [ $netns -eq 1 ] && [ $realtime -eq 1 ] && echo --net-delay-ms "$net_delay") --id "$i"
   if [ "$n" -gt 30 ] && [ $(( (i + 1) % 10 )) -eq 0 ]; then sleep 0.2; fi
 done
 [ $quiet -eq 1 ] || echo "run_swarm: $n agents, fire server and ground station on DDS domain $domain; results in $out" >&2
+# Scheduled partitions, on the run's simulated time (the station's last row):
+# cut at from_s, healed at until_s, one after another; logged to partitions.csv.
+scheduler_pid=""
+if [ $netns -eq 1 ] && [ "$net_parts" != "-" ]; then
+  (
+    # step, t_s: when it was fired (the station's last row); in_effect_step: the
+    # station's last row once every rule was in place.
+    echo "step,t_s,action,groups,in_effect_step" > "$out/partitions.csv"
+    IFS=';' read -r -a plan <<< "$net_parts"
+    for p in "${plan[@]}"; do
+      IFS=/ read -r from until groups <<< "$p"
+      spec="${groups//|/;}"
+      for phase in cut heal; do
+        at=$from; [ $phase = heal ] && at=$until
+        # Prepared before the moment, fired at once in every namespace.
+        if [ $phase = cut ]; then cmd="$(bash "$root/scripts/netlab.sh" cut --print "$domain" "$spec")"
+        else cmd="$(bash "$root/scripts/netlab.sh" heal --print "$domain")"; fi
+        # Bounded: at most the run's steps, polled every 20 ms (the run ends it sooner).
+        for _ in $(seq 1 $(( ${steps:-$(printf '%s\n' "$resolved" | awk '/^steps:/{print $2; exit}')} * 10 + 30000 ))); do
+          rows=$(( $(wc -l < "$out/metrics.csv" 2>/dev/null || echo 1) - 1 ))
+          awk -v r="$rows" -v dt="$dt" -v a="$at" 'BEGIN { exit !(r * dt >= a) }' && break
+          sleep 0.02
+        done
+        asked=$rows
+        eval "$cmd"
+        rows=$(( $(wc -l < "$out/metrics.csv" 2>/dev/null || echo 1) - 1 ))  # the step it took effect
+        echo "$phase: due at step $asked, in effect at step $rows"
+        echo "$asked,$(awk -v r="$asked" -v dt="$dt" 'BEGIN { printf "%g", r * dt }'),$phase,${spec//,/ },$rows" >> "$out/partitions.csv"
+      done
+    done
+  ) > "$out/logs/partitions.log" 2>&1 &
+  scheduler_pid=$!
+fi
 
 failed=""
 t0=$(date +%s.%N)
@@ -222,7 +311,9 @@ for pid in "${pids[@]}"; do
       echo "run_swarm: $role (pid $pid) exited with status $rc: $(tail -n 1 "$out/logs/${role// /_}.log")" >&2
   fi
 done
+[ -n "$scheduler_pid" ] && { kill "$scheduler_pid" 2>/dev/null; wait "$scheduler_pid" 2>/dev/null; }
 stop_all
+lab_down
 trap - INT TERM
 if [ -n "$failed" ]; then
   echo "run_swarm: FAILED: $failed" >&2

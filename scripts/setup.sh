@@ -10,6 +10,7 @@ packages=(
   libssl-dev openssl
   python3-numpy python3-matplotlib python3-yaml
   procps bc
+  iproute2 nftables iputils-ping
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -15,6 +15,9 @@ void AgentOptions::AddTo(FlagSet* f) {
       "interest", &interest, {"range", "none"},
       "free-running mode: which peer states are sent to this agent: range (only those within "
       "comm.range_m plus a margin, filtered by the sender; the default) or none (every state)");
+  f->Double("net-delay-ms", &net_delay_ms, 0, 10000, "MS",
+            "free-running mode, network lab: hear each peer state this much later than it "
+            "arrives (run_swarm.sh --netns passes network.delay_ms)");
   f->Bool("quiet", &quiet, "print only failures");
 }
 
@@ -32,6 +35,7 @@ void UavAgentApp::Connect() {
   node_ = std::make_unique<DdsNode>(o_.dds, Role::kAgent, "uav_agent_" + std::to_string(o_.id), s_,
                                     o_.id);
   link_ = std::make_unique<AgentLink>(*node_, s_, o_.id, o_.mode.realtime, o_.interest == "range");
+  link_->SetNetworkDelay(o_.net_delay_ms / 1000.0);
   view_ = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s_.field));
   if (o_.mode.realtime)
     free_ = std::make_unique<FreeRunningAgent>(s_, o_.id, o_.mode.speed, ProtocolTimeouts{},

@@ -26,7 +26,8 @@ struct AgentOptions {
   DdsOptions dds;
   ModeFlags mode;
   int id = -1;
-  std::string interest = "range";  // free-running: range (the writer filters by comm range) or none
+  std::string interest = "range";
+  double net_delay_ms = 0;  // the network lab's delay, applied to peer states on arrival  // free-running: range (the writer filters by comm range) or none
   bool quiet = false;
 
   void AddTo(FlagSet* flags);

@@ -1,0 +1,228 @@
+#!/usr/bin/env bash
+# The network lab: every process of a run in a network namespace of its own, on
+# an isolated bridge, with real packet-level impairments.
+#
+#   scripts/netlab.sh up LAB --agents N [--config FILE]   namespaces, links, rules
+#   scripts/netlab.sh cut [--print] LAB 'A,B,..;C,D,..'   a partition: no packet between the groups
+#   scripts/netlab.sh heal [--print] LAB                  every partition healed
+#                                                         (--print: the commands, to fire later)
+#   scripts/netlab.sh exec LAB ROLE [ID] -- CMD...         run CMD in a node's namespace
+#   scripts/netlab.sh addr LAB ROLE [ID]                   the node's address
+#   scripts/netlab.sh status [LAB]                         what exists
+#   scripts/netlab.sh down LAB | --all                     remove it (all labs: --all)
+#
+# LAB is a number in [0, 255] (run_swarm.sh --netns uses the DDS domain). ROLE is
+# fs (fire server), gs (ground station) or agent (with its UAV id).
+#
+# Addresses (a shared machine: all traffic stays on it). Only 198.18.0.0/15, the
+# range reserved for benchmarking (RFC 2544): lab L is 198.18.L.0/24, the fire
+# server .1, the ground station .2, agent i .(128 + i) (so at most 127 agents).
+# The bridge lives in a namespace of its own (wf<L>-br) with no uplink: no
+# interface of the host's namespace is touched, there is no default route and no
+# NAT; each node has its address on eth0, loopback, and a multicast route onto
+# the bridge (secured runs discover peers by multicast), nothing else.
+#
+# Impairments, from the scenario's network: section (strict, like the rest):
+#   loss       each packet dropped with this probability (nftables numgen, on the
+#              sender's egress, so once per packet)
+#   rate_kbit  the sender's egress rate (htb class for the impaired traffic)
+#   delay_ms   NOT a packet rule: this kernel has no netem and no nft queue
+#              ("nft ... queue": No such file or directory), so delay is applied
+#              by the receiving agent to each peer state, by its source timestamp
+#              (uav_agent --net-delay-ms), and said so in the run's log
+#   scope      agents (default): only packets between agents are impaired; the
+#              fire server (the UAVs' own cameras) and the ground station (the
+#              experimenter's log) are instrumentation and stay clean.
+#              all: every packet of the lab (a robustness test of the protocol).
+#   partitions [{from_s, until_s, groups: [[ids], [ids]]}]: cut and healed on time
+#              by run_swarm.sh (this script's cut and heal).
+# Every namespace of lab L is named wf<L>-*; down removes them, and with them
+# every link, address, rule and qdisc this script made.
+set -uo pipefail
+die() { echo "netlab: $*" >&2; exit 2; }
+
+[ "$(id -u)" -eq 0 ] || die "must run as root (network namespaces, nftables, tc); try: sudo $0 $*"
+for t in ip nft tc; do
+  command -v "$t" > /dev/null || die "'$t' is missing (scripts/setup.sh installs iproute2 and nftables)"
+done
+
+lab_ok() { [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -le 255 ] || die "LAB = '$1': must be a number in [0, 255]"; }
+ns_of() {  # lab role [id]
+  case "$2" in
+    fs) echo "wf$1-fs" ;;
+    gs) echo "wf$1-gs" ;;
+    agent) echo "wf$1-a$3" ;;
+    *) die "role '$2': must be fs, gs or agent" ;;
+  esac
+}
+addr_of() {  # lab role [id]
+  case "$2" in
+    fs) echo "198.18.$1.1" ;;
+    gs) echo "198.18.$1.2" ;;
+    agent)
+      [[ "${3:-}" =~ ^[0-9]+$ ]] && [ "$3" -le 126 ] || die "agent id '${3:-}': must be in [0, 126]"
+      echo "198.18.$1.$((128 + $3))" ;;
+    *) die "role '$2': must be fs, gs or agent" ;;
+  esac
+}
+namespaces() { ip netns list 2>/dev/null | awk '{print $1}' | grep -E "^wf$1-" ; }
+
+# Adds a node: namespace, veth into the bridge, address, loopback, multicast route.
+add_node() {  # lab role id
+  local lab="$1" ns addr port
+  ns="$(ns_of "$1" "$2" "$3")" addr="$(addr_of "$1" "$2" "$3")"
+  port="${ns#wf$lab-}"
+  ip netns add "$ns" || return 1
+  ip -n "$ns" link add eth0 type veth peer name "$port" netns "wf$lab-br" || return 1
+  ip -n "$ns" addr add "$addr/24" dev eth0 || return 1
+  ip -n "$ns" link set lo up || return 1
+  ip -n "$ns" link set eth0 up || return 1
+  ip -n "$ns" route add 224.0.0.0/4 dev eth0 || return 1
+  ip -n "wf$lab-br" link set "$port" master br0 up || return 1
+  # The node's own table: its egress impairments (empty until set).
+  ip netns exec "$ns" nft -f - <<EOF || return 1
+table inet wildfire {
+  chain out {
+    type filter hook output priority 0; policy accept;
+  }
+}
+EOF
+}
+
+# Impairs a node's egress to `dst` (a prefix or address set): loss, rate.
+impair() {  # ns dst loss rate_kbit
+  local ns="$1" dst="$2" loss="$3" rate="$4"
+  if awk -v l="$loss" 'BEGIN { exit !(l > 0) }'; then
+    local per_mille
+    per_mille="$(awk -v l="$loss" 'BEGIN { printf "%d", l * 1000 + 0.5 }')"
+    ip netns exec "$ns" nft add rule inet wildfire out ip daddr "$dst" numgen random mod 1000 '<' "$per_mille" drop ||
+      return 1
+  fi
+  if awk -v r="$rate" 'BEGIN { exit !(r > 0) }'; then
+    local kbit
+    kbit="$(awk -v r="$rate" 'BEGIN { printf "%d", r }')"
+    ip netns exec "$ns" tc qdisc add dev eth0 root handle 1: htb default 1 || return 1
+    ip netns exec "$ns" tc class add dev eth0 parent 1: classid 1:1 htb rate 10gbit || return 1
+    ip netns exec "$ns" tc class add dev eth0 parent 1: classid 1:2 htb rate "${kbit}kbit" ceil "${kbit}kbit" || return 1
+    ip netns exec "$ns" tc filter add dev eth0 parent 1: protocol ip u32 match ip dst "$dst" flowid 1:2 || return 1
+  fi
+}
+
+# The network: section of a scenario, resolved by the strict loader.
+network_of() {  # config -> "loss rate delay scope"
+  local bin dump
+  bin="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin/wildfire_sim"
+  [ -x "$bin" ] || die "build/bin/wildfire_sim is missing (scripts/build.sh)"
+  dump="$("$bin" ${1:+--config "$1"} --dump-config)" || exit 2
+  python3 -c '
+import sys, yaml
+n = yaml.safe_load(sys.stdin)["network"]
+print(n["loss"], n["rate_kbit"], n["delay_ms"], n["scope"])' <<< "$dump"
+}
+
+cmd="${1:-}"; shift || true
+case "$cmd" in
+  up)
+    lab="${1:-}"; shift || true; lab_ok "$lab"
+    agents="" config=""
+    while [ $# -gt 0 ]; do
+      case "$1" in
+        --agents) agents="${2:-}"; shift 2 ;;
+        --config) config="${2:-}"; shift 2 ;;
+        *) die "up: unknown argument '$1'" ;;
+      esac
+    done
+    [[ "$agents" =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le 127 ] ||
+      die "up: --agents N: N must be in [1, 127] (agent i is 198.18.L.(128 + i))"
+    [ -z "$(namespaces "$lab")" ] || die "lab $lab exists (scripts/netlab.sh down $lab)"
+    read -r loss rate delay scope < <(network_of "$config") || exit 2
+    [ -n "${scope:-}" ] || exit 2
+    fail() { echo "netlab: up $lab failed at: $1; removing the lab" >&2; "$0" down "$lab" > /dev/null 2>&1; exit 1; }
+    ip netns add "wf$lab-br" || fail "namespace wf$lab-br"
+    ip -n "wf$lab-br" link add br0 type bridge mcast_snooping 0 || fail "bridge"
+    ip -n "wf$lab-br" link set br0 up || fail "bridge up"
+    # Partitions: the bridge drops frames between cut pairs (scripts/netlab.sh cut).
+    ip netns exec "wf$lab-br" nft -f - <<EOF || fail "the bridge's partition table"
+table bridge wildfire {
+  set cut { type ipv4_addr . ipv4_addr; }
+  chain cross {
+    type filter hook forward priority 0; policy accept;
+    ip saddr . ip daddr @cut drop
+  }
+}
+EOF
+    add_node "$lab" fs 0 || fail "fire server node"
+    add_node "$lab" gs 0 || fail "ground station node"
+    for ((i = 0; i < agents; i++)); do add_node "$lab" agent "$i" || fail "agent $i node"; done
+    # Agents talk to agents in 198.18.L.128/25; scope all impairs the whole /24.
+    if [ "$scope" = all ]; then
+      for ns in "wf$lab-fs" "wf$lab-gs"; do impair "$ns" "198.18.$lab.0/24" "$loss" "$rate" || fail "impairments of $ns"; done
+      dst="198.18.$lab.0/24"
+    else
+      dst="198.18.$lab.128/25"
+    fi
+    for ((i = 0; i < agents; i++)); do impair "wf$lab-a$i" "$dst" "$loss" "$rate" || fail "impairments of agent $i"; done
+    echo "netlab: lab $lab up: $agents agents on 198.18.$lab.0/24 (fire server .1, ground station .2, agents .128+);" \
+      "loss $loss, rate ${rate} kbit (0: unlimited), delay ${delay} ms (by the receiving agents), scope $scope"
+    ;;
+  cut)
+    # --print: the command only, for a caller that fires it on time.
+    print=0; [ "${1:-}" = "--print" ] && { print=1; shift; }
+    lab="${1:-}"; lab_ok "$lab"; spec="${2:-}"
+    [[ "$spec" =~ ^[0-9,]+(\;[0-9,]+)+$ ]] || die "cut: groups '$spec': must be like '0,1,2;3,4'"
+    IFS=';' read -r -a groups <<< "$spec"
+    # The bridge drops every frame between two groups, both ways: one set, one
+    # command, so a cut takes effect everywhere at one moment.
+    elems=""
+    for ((g = 0; g < ${#groups[@]}; g++)); do
+      for ((h = 0; h < ${#groups[@]}; h++)); do
+        [ $h -eq $g ] && continue
+        for i in ${groups[$g]//,/ }; do
+          for j in ${groups[$h]//,/ }; do elems+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)), "; done
+        done
+      done
+    done
+    for i in ${spec//[,;]/ }; do [ "$i" -le 126 ] || die "cut: agent id $i: must be in [0, 126]"; done
+    c=(ip netns exec "wf$lab-br" nft add element bridge wildfire cut "{ ${elems%, } }")
+    if [ $print -eq 1 ]; then printf '%q ' "${c[@]}"; echo; else "${c[@]}" || die "cut: the bridge refused the rule"; fi
+    ;;
+  heal)
+    print=0; [ "${1:-}" = "--print" ] && { print=1; shift; }
+    lab="${1:-}"; lab_ok "$lab"
+    c=(ip netns exec "wf$lab-br" nft flush set bridge wildfire cut)
+    if [ $print -eq 1 ]; then printf '%q ' "${c[@]}"; echo; else "${c[@]}" || die "heal: the bridge refused"; fi
+    ;;
+  exec)
+    lab="${1:-}"; lab_ok "$lab"; role="${2:-}"; shift 2 || die "exec LAB ROLE [ID] -- CMD"
+    id=0
+    if [ "$role" = agent ]; then id="${1:-}"; shift; fi
+    [ "${1:-}" = "--" ] && shift
+    [ $# -gt 0 ] || die "exec: no command"
+    exec ip netns exec "$(ns_of "$lab" "$role" "$id")" "$@"
+    ;;
+  addr)
+    lab="${1:-}"; lab_ok "$lab"; addr_of "$lab" "${2:-}" "${3:-0}"
+    ;;
+  status)
+    if [ -n "${1:-}" ]; then labs="$1"; lab_ok "$1"; else
+      labs="$(ip netns list 2>/dev/null | awk '{print $1}' | sed -nE 's/^wf([0-9]+)-.*/\1/p' | sort -un)"; fi
+    [ -n "$labs" ] || { echo "netlab: no lab"; exit 0; }
+    for l in $labs; do
+      n="$(namespaces "$l" | grep -cE -- "-a[0-9]+$")"
+      cut="$(ip netns exec "wf$l-br" nft list set bridge wildfire cut 2>/dev/null | grep -o '198[0-9.]* \. 198[0-9.]*' | wc -l)"
+      echo "lab $l: $(namespaces "$l" | wc -l) namespaces ($n agents), 198.18.$l.0/24, $cut directed pairs cut"
+    done
+    ;;
+  down)
+    if [ "${1:-}" = "--all" ]; then labs="$(ip netns list 2>/dev/null | awk '{print $1}' | sed -nE 's/^wf([0-9]+)-.*/\1/p' | sort -un)"
+    else lab="${1:-}"; lab_ok "$lab"; labs="$lab"; fi
+    for l in $labs; do
+      # Deleting a namespace removes its links, addresses, rules and qdiscs.
+      for ns in $(namespaces "$l"); do ip netns pids "$ns" 2>/dev/null | xargs -r kill -KILL 2>/dev/null; ip netns del "$ns"; done
+    done
+    left="$(for l in $labs; do namespaces "$l"; done)"
+    [ -z "$left" ] || die "down: could not remove: $left"
+    ;;
+  ""|-h|--help) sed -n '2,37p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) die "unknown command '$cmd' (see --help)" ;;
+esac
