@@ -207,6 +207,13 @@ def _names(allowed, what):
     return check
 
 
+def _emulate(v, _):
+    """realtime-netns points take key K's value as key E instead (the emulated network)."""
+    if not isinstance(v, dict) or not all(isinstance(k, str) and isinstance(e, str) for k, e in v.items()):
+        return False, None
+    return True, dict(v)
+
+
 SPEC_FIELDS = [
     Field("title", "", _str, "must be a string"),
     Field("base", "default", _str, "must be 'default' or a scenario file path"),
@@ -219,6 +226,7 @@ SPEC_FIELDS = [
     Field("figures", DEFAULT_FIGURES, lambda v, s: _names(FIGURES, "figure")(v, s, "figures"),
           "must be a non-empty list of distinct figures from: " + ", ".join(FIGURES)),
     Field("timeout_s", 3600.0, _positive, "must be a number > 0"),
+    Field("emulate", {}, lambda v, s: _emulate(v, s), "must be a map of scenario keys to scenario keys"),
 ]
 
 
@@ -252,6 +260,14 @@ def load_spec(path):
         for key, why in SWEEP_OWNED.items():
             if key in spec[where]:
                 raise SpecError("%s: %s.%s = %s: %s" % (path, where, key, show(spec[where][key]), why))
+    for key, to in spec["emulate"].items():
+        if key not in spec["set"] and key not in spec["axes"]:
+            raise SpecError("%s: emulate.%s: the key is neither in set nor in axes" % (path, key))
+        if "realtime-netns" not in spec["modes"]:
+            raise SpecError("%s: emulate.%s: only realtime-netns points use it (modes: %s)"
+                            % (path, key, ", ".join(spec["modes"])))
+        if to in spec["set"] or to in spec["axes"]:
+            raise SpecError("%s: emulate.%s = %s: %s is also set by the spec" % (path, key, to, to))
     if "speed" in raw and not any(m in REALTIME for m in spec["modes"]):
         raise SpecError("%s: speed = %s: only realtime modes use it (modes: %s)"
                         % (path, show(raw["speed"]), ", ".join(spec["modes"])))
@@ -345,11 +361,19 @@ class Scenarios:
                 if key not in self.base:
                     raise SpecError("%s: %s.%s: unknown scenario key%s"
                                     % (spec_path, where, key, suggest(key, self.base)))
+        for key, to in spec["emulate"].items():
+            if to not in self.base:
+                raise SpecError("%s: emulate.%s = %s: unknown scenario key%s"
+                                % (spec_path, key, to, suggest(to, self.base)))
         self._checked = {}
 
-    def point_text(self, params, seed):
+    def point_text(self, params, seed, mode="inprocess"):
         flat = dict(self.base)
         for key, value in list(self.spec["set"].items()) + list(params.items()):
+            # Over the emulated network, the value goes to the network's key (say
+            # network.loss for comm.loss: real packets lost, not the link model's).
+            if mode == "realtime-netns" and key in self.spec["emulate"]:
+                key = self.spec["emulate"][key]
             flat[key] = scenario_text(value)
         flat["seed"] = str(seed)
         # A sweep renders no per-run figures and draws no progress line.
@@ -438,7 +462,7 @@ def make_points(spec, scenarios, modes):
         for combo in itertools.product(*(axes[k] for k in keys)):
             params = dict(zip(keys, combo))
             for seed in spec["seeds"]:
-                points.append(Point(mode, params, seed, scenarios.point_text(params, seed),
+                points.append(Point(mode, params, seed, scenarios.point_text(params, seed, mode),
                                     spec["speed"]))
     return points
 
@@ -600,7 +624,8 @@ def group_members(pgid):
         except OSError:
             continue
         fields = stat[stat.rfind(")") + 2:].split()
-        if len(fields) > 2 and int(fields[2]) == pgid:
+        # A zombie is already dead (its parent has not reaped it yet): nothing to kill.
+        if len(fields) > 2 and int(fields[2]) == pgid and fields[0] != "Z":
             pids.append(int(entry))
     return pids
 

@@ -68,6 +68,8 @@ refuse 'axes:\n  comm.loss: []\n' "axes.comm.loss = []: must be a non-empty list
 refuse 'axes:\n  comm.loss: [0, 1.5]\n' "axes.comm.loss = 1.5 (point inprocess__comm.loss=1.5__seed=1): must be in [0, 1]"
 refuse 'set:\n  camera: {theta1_deg: 95}\n' "set.camera.theta1_deg = 95"
 refuse 'modes: [inprocess, warp]\n' "modes = [inprocess, warp]: warp is not a mode"
+refuse 'axes:\n  comm.loss: [0, 0.1]\nemulate: {comm.loss: network.loss}\n' "emulate.comm.loss: only realtime-netns points use it"
+refuse 'axes:\n  comm.loss: [0]\nmodes: [realtime-netns]\nemulate: {comm.loss: network.los}\n' "emulate.comm.loss = network.los: unknown scenario key"
 if ! bash "$ROOT/scripts/run_swarm.sh" --help | grep -q -- '--netns'; then
   refuse 'modes: [inprocess, realtime-netns]\n' "realtime-netns is not supported"
 fi
