@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
     }
     Scenario s = sf.Resolve();
     const Camera cam = Camera::FromConfig(s.camera);
-    auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    auto secs = [](Clock::time_point a, Clock::time_point b) {
+      return std::chrono::duration<double>(b - a).count();
+    };
 
     // 0. The agents' half alone, on one thread and on two.
     double t_threads[3] = {0, 0, 0};
@@ -79,15 +81,18 @@ int main(int argc, char** argv) {
     const double t_full = secs(t1, Clock::now());
 
     const double k = s.steps;
-    std::printf("in-process scenario: %d UAVs, %d steps, %g m cells\n", s.team.uavs, s.steps, s.field.cell_m);
+    std::printf("in-process scenario: %d UAVs, %d steps, %g m cells\n", s.team.uavs, s.steps,
+                s.field.cell_m);
     std::printf("  world + metrics (no output)  %8.3f s   %8.0f steps/s\n", t_world, k / t_world);
     std::printf("  as wildfire_sim (with output)%8.3f s   %8.0f steps/s\n", t_full, k / t_full);
-    std::printf("  clock (fire, frame, radio)   %8.1f us/step (%zu sources, %zu front points at the end)\n",
-                1e6 * t_fire / k, world.fire().sources().size(), world.fire().front_points());
-    std::printf("  controller                   %8.1f us/step/UAV\n", 1e6 * t_agents / k / s.team.uavs);
+    std::printf(
+        "  clock (fire, frame, radio)   %8.1f us/step (%zu sources, %zu front points at the end)\n",
+        1e6 * t_fire / k, world.fire().sources().size(), world.fire().front_points());
+    std::printf("  controller                   %8.1f us/step/UAV\n",
+                1e6 * t_agents / k / s.team.uavs);
     std::printf("  metrics                      %8.1f us/step\n", 1e6 * t_metrics / k);
-    std::printf("  agents' half, 1 thread       %8.3f s; 2 threads %.3f s (%.2fx)\n", t_threads[1], t_threads[2],
-                t_threads[1] / t_threads[2]);
+    std::printf("  agents' half, 1 thread       %8.3f s; 2 threads %.3f s (%.2fx)\n", t_threads[1],
+                t_threads[2], t_threads[1] / t_threads[2]);
     std::printf("  output (rows, npy)           %8.1f us/step\n", 1e6 * (t_full - t_world) / k);
     return 0;
   } catch (const std::exception& e) {

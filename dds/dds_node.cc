@@ -33,6 +33,8 @@ using eprosima::fastrtps::types::ReturnCode_t;
 namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
+// The participant lease (see DdsNode::DdsNode).
+constexpr int32_t kLeaseSeconds = 600;
 
 // Path of the QoS profile file: $WILDFIRE_QOS_XML, else the one next to the sources.
 std::string QosProfilePath() {
@@ -254,6 +256,16 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
   dds::DomainParticipantQos pq;
   pq.name(name);
   auto& wire = pq.wire_protocol();
+  // A long participant lease. Fast DDS 2.9.1 checks each remote participant's
+  // lease on a timer, and a check that fires while that participant is being
+  // removed (it left) finds its cleared proxy and aborts the process
+  // (PDP::check_remote_participant_liveliness: assertion "GUID_t::unknown() !=
+  // remote_participant->m_guid"; Debian builds keep asserts). With the default
+  // 20 s the first checks of a whole team fall 20 s after start-up, just when a
+  // 20-second run ends and every agent leaves at once: the fire server died so
+  // once in about 12 free-running runs of 30 agents. Nothing here relies on the
+  // lease: the protocol's own deadlines drop a silent process in seconds.
+  wire.builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(kLeaseSeconds, 0);
   // The clock's prefix: fixed, or, secured, as DDS Security derives it from the
   // fire server's certificate (every client must name the server by it).
   clock_prefix_ = ClockPrefix(o.domain);

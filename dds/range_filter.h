@@ -38,9 +38,13 @@ class RangeFilterFactory : public dds::IContentFilterFactory {
   // How far past comm.range_m a state still passes, and how far the agent may
   // drift from the centre before it is moved: the 15 m between them is what the
   // agent may cover while a new centre reaches the writers (at 10 m/s and
-  // speed 10, 150 ms).
-  static constexpr double kMarginM = 25.0;
-  static constexpr double kRecentreM = 10.0;
+  // speed 10, 150 ms). Every move is a discovery update that every writer
+  // handles: with 25/10 m, 30 agents at speed 10 moved their filters 50 times a
+  // second and overran 18% of their loops against 7-12% with no filter
+  // (scripts/bench_realtime.sh --compare 30:10); with 60/45 m the filter costs
+  // no more than no filter (11-12% against 9-12%, four runs each).
+  static constexpr double kMarginM = 60.0;
+  static constexpr double kRecentreM = 45.0;
 
   ReturnCode_t create_content_filter(const char* filter_class_name, const char* type_name,
                                      const dds::TopicDataType* data_type,

@@ -98,8 +98,9 @@ class Checker {
     if (X509_check_ca(ca.get()) == 0) Fail(file, std::string(what) + " is not a CA certificate");
     CheckValidity(file, ca.get(), what);
     if (needs_digital_signature && (X509_get_key_usage(ca.get()) & KU_DIGITAL_SIGNATURE) == 0) {
-      Fail(file,
-           std::string(what) + " lacks the digitalSignature key usage (Fast DDS verifies S/MIME signatures with it)");
+      Fail(file, std::string(what) +
+                     " lacks the digitalSignature key usage (Fast DDS verifies S/MIME signatures "
+                     "with it)");
     }
     return ca;
   }
@@ -125,7 +126,8 @@ class Checker {
     return store;
   }
 
-  void CheckSignedBy(const KeystoreFile& file, X509* cert, X509* ca, const KeystoreFile& ca_file) const {
+  void CheckSignedBy(const KeystoreFile& file, X509* cert, X509* ca,
+                     const KeystoreFile& ca_file) const {
     Store store = StoreOf(ca);
     StoreCtx ctx(X509_STORE_CTX_new());
     if (!ctx || X509_STORE_CTX_init(ctx.get(), store.get(), cert, nullptr) != 1) {
@@ -135,13 +137,15 @@ class Checker {
     X509_STORE_CTX_set_flags(ctx.get(), X509_V_FLAG_CHECK_SS_SIGNATURE | X509_V_FLAG_POLICY_CHECK);
     if (X509_verify_cert(ctx.get()) == 1) return;
     const int error = X509_STORE_CTX_get_error(ctx.get());
-    if (error == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || error == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT ||
-        error == X509_V_ERR_CERT_SIGNATURE_FAILURE || error == X509_V_ERR_DEPTH_ZERO_SELF_SIGNED_CERT) {
+    if (error == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY ||
+        error == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT ||
+        error == X509_V_ERR_CERT_SIGNATURE_FAILURE ||
+        error == X509_V_ERR_DEPTH_ZERO_SELF_SIGNED_CERT) {
       Fail(file, "certificate not signed by the identity CA " + ca_file.shown + " (its issuer is " +
                      Rfc2253(X509_get_issuer_name(cert)) + ")");
     }
-    Fail(file, std::string("certificate does not verify against the identity CA ") + ca_file.shown + ": " +
-                   X509_verify_cert_error_string(error));
+    Fail(file, std::string("certificate does not verify against the identity CA ") + ca_file.shown +
+                   ": " + X509_verify_cert_error_string(error));
   }
 
   void CheckKeyMatches(const KeystoreFile& file, X509* cert, const KeystoreFile& cert_file) const {
@@ -158,7 +162,8 @@ class Checker {
 
   // The S/MIME document's signed content, verified as Fast DDS verifies it
   // (Permissions.cpp: SMIME_read_PKCS7, then PKCS7_verify with the permissions CA, PKCS7_TEXT).
-  std::string VerifySigned(const KeystoreFile& file, X509* permissions_ca, const KeystoreFile& ca_file) const {
+  std::string VerifySigned(const KeystoreFile& file, X509* permissions_ca,
+                           const KeystoreFile& ca_file) const {
     const std::string bytes = Read(file);
     Bio in(BIO_new_mem_buf(bytes.data(), static_cast<int>(bytes.size())));
     BIO* indata_raw = nullptr;
@@ -176,7 +181,8 @@ class Checker {
       if (err != 0) {
         const char* reason = ERR_reason_error_string(err);
         detail = reason != nullptr ? reason : "unknown error";
-        if (data != nullptr && (flags & ERR_TXT_STRING) != 0 && *data != '\0') detail += std::string(" (") + data + ")";
+        if (data != nullptr && (flags & ERR_TXT_STRING) != 0 && *data != '\0')
+          detail += std::string(" (") + data + ")";
       }
       std::string signer;
       STACK_OF(X509)* signers = PKCS7_get0_signers(p7.get(), nullptr, 0);
@@ -184,7 +190,8 @@ class Checker {
         signer = ", signed by " + Rfc2253(X509_get_subject_name(sk_X509_value(signers, 0)));
       }
       sk_X509_free(signers);
-      Fail(file, "not signed by the permissions CA " + ca_file.shown + signer + (detail.empty() ? "" : ": " + detail));
+      Fail(file, "not signed by the permissions CA " + ca_file.shown + signer +
+                     (detail.empty() ? "" : ": " + detail));
     }
     BUF_MEM* mem = nullptr;
     BIO_get_mem_ptr(out.get(), &mem);
@@ -194,12 +201,15 @@ class Checker {
   // The grant for the certificate's subject, valid at now_s_.
   void CheckGrant(const KeystoreFile& file, const std::string& document, X509* cert) const {
     const std::string subject = Rfc2253(X509_get_subject_name(cert));
-    if (document.find("<permissions>") == std::string::npos) Fail(file, "signed content is not a permissions document");
+    if (document.find("<permissions>") == std::string::npos)
+      Fail(file, "signed content is not a permissions document");
     std::vector<std::string> others;
     std::string expired;
-    for (size_t at = document.find("<grant"); at != std::string::npos; at = document.find("<grant", at + 1)) {
+    for (size_t at = document.find("<grant"); at != std::string::npos;
+         at = document.find("<grant", at + 1)) {
       const size_t end = document.find("</grant>", at);
-      const std::string grant = document.substr(at, end == std::string::npos ? std::string::npos : end - at);
+      const std::string grant =
+          document.substr(at, end == std::string::npos ? std::string::npos : end - at);
       const std::string granted = Element(grant, "subject_name");
       if (!SameRfc2253(granted, subject)) {
         others.push_back(granted);
@@ -255,7 +265,8 @@ class Checker {
       while (std::getline(in, part, ',')) {
         const size_t first = part.find_first_not_of(' ');
         const size_t last = part.find_last_not_of(' ');
-        out.push_back(first == std::string::npos ? std::string() : part.substr(first, last - first + 1));
+        out.push_back(first == std::string::npos ? std::string()
+                                                 : part.substr(first, last - first + 1));
       }
       return out;
     };
@@ -292,14 +303,15 @@ class Checker {
 bool IsPlainName(const std::string& name) {
   if (name.empty() || name == "." || name == "..") return false;
   for (char c : name) {
-    const bool ok =
-        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
     if (!ok) return false;
   }
   return true;
 }
 
-void SetProperty(eprosima::fastdds::dds::DomainParticipantQos* qos, const std::string& name, const std::string& value) {
+void SetProperty(eprosima::fastdds::dds::DomainParticipantQos* qos, const std::string& name,
+                 const std::string& value) {
   auto& properties = qos->properties().properties();
   for (auto& p : properties) {
     if (p.name() == name) {
@@ -312,9 +324,11 @@ void SetProperty(eprosima::fastdds::dds::DomainParticipantQos* qos, const std::s
 
 }  // namespace
 
-SecurityFiles CheckKeystore(const std::string& dir, const std::string& identity, std::time_t now_s) {
+SecurityFiles CheckKeystore(const std::string& dir, const std::string& identity,
+                            std::time_t now_s) {
   if (!IsPlainName(identity)) {
-    throw SecurityError("CheckKeystore: identity '" + identity + "': must be a plain name ([A-Za-z0-9_.-]+)");
+    throw SecurityError("CheckKeystore: identity '" + identity +
+                        "': must be a plain name ([A-Za-z0-9_.-]+)");
   }
   if (dir.empty()) throw SecurityError("CheckKeystore: keystore directory '': must not be empty");
   const Checker check(dir, identity, now_s);
@@ -336,7 +350,8 @@ SecurityFiles CheckKeystore(const std::string& dir, const std::string& identity,
   if (governance_xml.find("<domain_access_rules>") == std::string::npos) {
     check.Fail(governance, "signed content is not a governance document");
   }
-  const std::string permissions_xml = check.VerifySigned(permissions, perm_ca.get(), permissions_ca);
+  const std::string permissions_xml =
+      check.VerifySigned(permissions, perm_ca.get(), permissions_ca);
   check.CheckGrant(permissions, permissions_xml, cert.get());
 
   return {identity,
@@ -357,7 +372,8 @@ std::array<uint8_t, 12> SecuredPrefix(const std::string& certificate_pem,
   if (!cert) throw SecurityError(certificate_pem + ": not a PEM certificate");
   unsigned char md[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
-  const bool named = X509_NAME_digest(X509_get_subject_name(cert), EVP_sha256(), md, &length) && length == 32;
+  const bool named =
+      X509_NAME_digest(X509_get_subject_name(cert), EVP_sha256(), md, &length) && length == 32;
   X509_free(cert);
   if (!named) throw SecurityError(certificate_pem + ": cannot hash the subject name");
   std::array<uint8_t, 12> p{};
@@ -386,8 +402,8 @@ void ApplySecurity(const SecurityFiles& files, eprosima::fastdds::dds::DomainPar
       {"private_key", &files.private_key}, {"permissions", &files.permissions}};
   for (const auto& [field, path] : paths) {
     if (path->empty() || path->front() != '/') {
-      throw SecurityError("ApplySecurity: SecurityFiles." + std::string(field) + " = '" + *path + "' (identity " +
-                          files.identity + "): must be an absolute path");
+      throw SecurityError("ApplySecurity: SecurityFiles." + std::string(field) + " = '" + *path +
+                          "' (identity " + files.identity + "): must be an absolute path");
     }
   }
   // Fast DDS takes "file://" and the rest as the path, undecoded: file:///abs/path.

@@ -5,9 +5,10 @@
 int main(int argc, char** argv) {
   using namespace wildfire;
   FireServerOptions o;
-  FlagSet flags("fire_server",
-                "The world clock and the fire: publishes fire tiles, ticks and each agent's radio over\n"
-                "DDS, and runs discovery for the domain.");
+  FlagSet flags(
+      "fire_server",
+      "The world clock and the fire: publishes fire tiles, ticks and each agent's radio over\n"
+      "DDS, and runs discovery for the domain.");
   o.AddTo(&flags);
   return RunProcessMain<FireServerApp>(argc, argv, flags, o);
 }

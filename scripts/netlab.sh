@@ -79,11 +79,18 @@ add_node() {  # lab role id
   ip -n "$ns" link set eth0 up || return 1
   ip -n "$ns" route add 224.0.0.0/4 dev eth0 || return 1
   ip -n "wf$lab-br" link set "$port" master br0 up || return 1
-  # The node's own table: its egress impairments (empty until set).
+  # The node's own table: its egress impairments (empty until set), and RTPS
+  # accepted only from the lab (a mitigation: Fast DDS 2.9.1 parses packets from
+  # anyone before authentication; docs/security.md).
   ip netns exec "$ns" nft -f - <<EOF || return 1
 table inet wildfire {
   chain out {
     type filter hook output priority 0; policy accept;
+  }
+  chain in {
+    type filter hook input priority 0; policy accept;
+    iifname != "lo" meta l4proto udp ip saddr != 198.18.0.0/15 counter drop
+    iifname != "lo" meta nfproto ipv6 counter drop
   }
 }
 EOF

@@ -33,7 +33,7 @@ bin="$root/build/bin"
 
 uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" plots=1 quiet=0
 secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
-usage() { sed -n '2,30p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in

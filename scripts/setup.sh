@@ -3,7 +3,7 @@
 # installed; runs apt-get update once, only when something is missing).
 set -euo pipefail
 packages=(
-  cmake g++ make
+  cmake g++ make clang-format
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libyaml-cpp-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

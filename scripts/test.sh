@@ -10,5 +10,12 @@ if grep -rlE '#include *[<"](fastdds|fastrtps|fastcdr)/' "$root/common"; then
   echo "test: common/ includes a DDS header (the core stays free of DDS; README.md, Layout)" >&2
   exit 1
 fi
+# The house style (.clang-format): every C++ source formatted.
+if ! (cd "$root" && git ls-files '*.cc' '*.h' 2>/dev/null || find common dds fire_server uav_agent ground_station tests \( -name '*.cc' -o -name '*.h' \)) |
+    (cd "$root" && xargs clang-format --dry-run --Werror) 2> "$root/build/clang-format.log"; then
+  head -n 20 "$root/build/clang-format.log" >&2
+  echo "test: unformatted C++ (clang-format -i the files above)" >&2
+  exit 1
+fi
 cd "$root/build"
 ctest --output-on-failure --timeout 300 -j 2 "$@"

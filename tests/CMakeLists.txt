@@ -68,6 +68,11 @@ if(WILDFIRE_WITH_DDS)
   wildfire_warnings(security_test)
   add_test(NAME security_test COMMAND security_test)
   set_tests_properties(security_test PROPERTIES LABELS unit TIMEOUT 120)
+  # The DDS layer's conversions and content filters, and the .npy writer.
+  add_executable(convert_test unit/convert_test.cc)
+  target_link_libraries(convert_test PRIVATE wildfire_dds GTest::gtest_main)
+  wildfire_warnings(convert_test)
+  gtest_discover_tests(convert_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
   add_test(NAME make_keystore COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/make_keystore_test.sh)
   set_tests_properties(make_keystore PROPERTIES LABELS unit TIMEOUT 120 ENVIRONMENT "WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
 

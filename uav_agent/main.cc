@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   return RunProcessMain<UavAgentApp>(argc, argv, flags, o, [&](const Scenario& s) {
     flags.Require("id");
     if (o.id >= s.team.uavs)
-      throw ConfigError("--id = " + std::to_string(o.id) + ": must be in [0, team.uavs = " +
-                        std::to_string(s.team.uavs) + ")");
+      throw ConfigError("--id = " + std::to_string(o.id) +
+                        ": must be in [0, team.uavs = " + std::to_string(s.team.uavs) + ")");
   });
 }

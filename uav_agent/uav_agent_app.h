@@ -27,7 +27,8 @@ struct AgentOptions {
   ModeFlags mode;
   int id = -1;
   std::string interest = "range";
-  double net_delay_ms = 0;  // the network lab's delay, applied to peer states on arrival  // free-running: range (the writer filters by comm range) or none
+  double net_delay_ms = 0;  // the network lab's delay, applied to peer states on arrival  //
+                            // free-running: range (the writer filters by comm range) or none
   bool quiet = false;
 
   void AddTo(FlagSet* flags);

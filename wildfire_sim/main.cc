@@ -1,7 +1,7 @@
 // wildfire_sim: the whole world in one process, no DDS (see sim/world.h).
-#include <csignal>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <string>

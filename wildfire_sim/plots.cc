@@ -25,7 +25,8 @@ std::string ExecutableDir() {
 std::string FindScript() {
   if (const char* env = std::getenv("WILDFIRE_PLOT_SCRIPT"); env && *env) return env;
   const std::string dir = ExecutableDir();
-  for (const std::string& c : {dir + "/../../scripts/plot_run.py", dir + "/../share/wildfire-swarm/plot_run.py"})
+  for (const std::string& c :
+       {dir + "/../../scripts/plot_run.py", dir + "/../share/wildfire-swarm/plot_run.py"})
     if (access(c.c_str(), R_OK) == 0) return c;
   return "";
 }

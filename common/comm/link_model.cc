@@ -10,9 +10,9 @@ bool LinkModel::InRange(const Vec3& a, const Vec3& b) const {
 
 bool LinkModel::Lost(int receiver, int sender, int step) const {
   if (comm_.loss <= 0.0) return false;
-  const uint64_t h = HashWords(seed_ ^ static_cast<uint64_t>(Stream::kLink) << 56,
-                               static_cast<uint64_t>(receiver), static_cast<uint64_t>(sender),
-                               static_cast<uint64_t>(step));
+  const uint64_t h =
+      HashWords(seed_ ^ static_cast<uint64_t>(Stream::kLink) << 56, static_cast<uint64_t>(receiver),
+                static_cast<uint64_t>(sender), static_cast<uint64_t>(step));
   return ToUnit(h) < comm_.loss;
 }
 

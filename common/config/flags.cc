@@ -19,7 +19,8 @@ double ParseNumber(const std::string& flag, const std::string& v) {
   errno = 0;
   char* end = nullptr;
   const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || errno != 0) throw ConfigError("--" + flag + " = " + v + ": must be a number");
+  if (v.empty() || *end != '\0' || errno != 0)
+    throw ConfigError("--" + flag + " = " + v + ": must be a number");
   return d;
 }
 
@@ -65,16 +66,14 @@ void FlagSet::Bool(const std::string& name, bool* target, const std::string& hel
 
 void FlagSet::Int(const std::string& name, int* target, long long lo, long long hi,
                   const std::string& arg, const std::string& help) {
-  Add({name, arg, help, true, [=](const std::string& v) {
-         *target = static_cast<int>(ParseInteger(name, v, lo, hi));
-       }});
+  Add({name, arg, help, true,
+       [=](const std::string& v) { *target = static_cast<int>(ParseInteger(name, v, lo, hi)); }});
 }
 
 void FlagSet::Int(const std::string& name, std::optional<int>* target, long long lo, long long hi,
                   const std::string& arg, const std::string& help) {
-  Add({name, arg, help, true, [=](const std::string& v) {
-         *target = static_cast<int>(ParseInteger(name, v, lo, hi));
-       }});
+  Add({name, arg, help, true,
+       [=](const std::string& v) { *target = static_cast<int>(ParseInteger(name, v, lo, hi)); }});
 }
 
 void FlagSet::Uint64(const std::string& name, std::optional<uint64_t>* target,

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,7 +10,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <algorithm>
 #include <vector>
 
 #include "config/derived.h"
@@ -148,8 +148,7 @@ class Loader {
     const YAML::Node* n = Take(key);
     if (!n) return;
     double v;
-    if (!YAML::convert<double>::decode(*n, v) || IsBool(*n))
-      Fail(key, *n, "must be a number");
+    if (!YAML::convert<double>::decode(*n, v) || IsBool(*n)) Fail(key, *n, "must be a number");
     if (!rule.Holds(v)) Fail(key, *n, rule.Describe());
     field = v;
   }
@@ -157,8 +156,7 @@ class Loader {
     const YAML::Node* n = Take(key);
     if (!n) return;
     long long v;
-    if (!YAML::convert<long long>::decode(*n, v) || IsBool(*n))
-      Fail(key, *n, "must be an integer");
+    if (!YAML::convert<long long>::decode(*n, v) || IsBool(*n)) Fail(key, *n, "must be an integer");
     if (!rule.Holds(static_cast<double>(v)) || v > std::numeric_limits<int>::max() ||
         v < std::numeric_limits<int>::min())
       Fail(key, *n, rule.Describe());
@@ -201,31 +199,37 @@ class Loader {
     for (size_t i = 0; i < n->size(); ++i) {
       const YAML::Node& e = (*n)[i];
       const std::string at = key + "[" + std::to_string(i) + "]";
-      if (!e.IsMap()) throw ConfigError(source_ + ": " + at + ": must be a map {from_s, until_s, groups}");
+      if (!e.IsMap())
+        throw ConfigError(source_ + ": " + at + ": must be a map {from_s, until_s, groups}");
       Partition p;
       for (const auto& kv : e) {
         const std::string k = kv.first.Scalar();
         if (k == "from_s" || k == "until_s") {
           double v;
-          if (!kv.second.IsScalar() || !YAML::convert<double>::decode(kv.second, v) || !std::isfinite(v))
+          if (!kv.second.IsScalar() || !YAML::convert<double>::decode(kv.second, v) ||
+              !std::isfinite(v))
             throw ConfigError(source_ + ": " + at + "." + k + ": must be a number");
           (k == "from_s" ? p.from_s : p.until_s) = v;
         } else if (k == "groups") {
-          if (!kv.second.IsSequence()) throw ConfigError(source_ + ": " + at + ".groups: must be a list of lists of UAV ids");
+          if (!kv.second.IsSequence())
+            throw ConfigError(source_ + ": " + at + ".groups: must be a list of lists of UAV ids");
           for (const auto& g : kv.second) {
-            if (!g.IsSequence()) throw ConfigError(source_ + ": " + at + ".groups: must be a list of lists of UAV ids");
+            if (!g.IsSequence())
+              throw ConfigError(source_ + ": " + at +
+                                ".groups: must be a list of lists of UAV ids");
             std::vector<int> ids;
             for (const auto& id : g) {
               int v;
               if (!id.IsScalar() || !YAML::convert<int>::decode(id, v))
-                throw ConfigError(source_ + ": " + at + ".groups: " + (id.IsScalar() ? id.Scalar() : "?") +
-                                  ": must be a UAV id");
+                throw ConfigError(source_ + ": " + at + ".groups: " +
+                                  (id.IsScalar() ? id.Scalar() : "?") + ": must be a UAV id");
               ids.push_back(v);
             }
             p.groups.push_back(ids);
           }
         } else {
-          throw ConfigError(source_ + ": unknown key '" + at + "." + k + "' (known keys: from_s, until_s, groups)");
+          throw ConfigError(source_ + ": unknown key '" + at + "." + k +
+                            "' (known keys: from_s, until_s, groups)");
         }
       }
       out.push_back(p);
@@ -258,7 +262,8 @@ class Loader {
     for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
     return out;
   }
-  [[noreturn]] void Fail(const std::string& key, const YAML::Node& n, const std::string& rule) const {
+  [[noreturn]] void Fail(const std::string& key, const YAML::Node& n,
+                         const std::string& rule) const {
     throw ConfigError(source_ + ": " + key + " = " + (n.IsScalar() ? n.Scalar() : "<non-scalar>") +
                       ": " + rule);
   }
@@ -267,12 +272,15 @@ class Loader {
     const std::string parent = key.substr(0, key.rfind('.') + 1);
     std::vector<std::string> siblings;
     for (const auto& k : known_) {
-      if (k.compare(0, parent.size(), parent) == 0 && k.find('.', parent.size()) == std::string::npos)
+      if (k.compare(0, parent.size(), parent) == 0 &&
+          k.find('.', parent.size()) == std::string::npos)
         siblings.push_back(k.substr(parent.size()));
     }
     if (siblings.empty()) return " (not a scenario key)";
-    std::string out = " (known keys" + std::string(parent.empty() ? "" : " under '" +
-                      parent.substr(0, parent.size() - 1) + "'") + ": ";
+    std::string out =
+        " (known keys" +
+        std::string(parent.empty() ? "" : " under '" + parent.substr(0, parent.size() - 1) + "'") +
+        ": ";
     for (size_t i = 0; i < siblings.size(); ++i) out += (i ? ", " : "") + siblings[i];
     return out + ")";
   }
@@ -297,7 +305,8 @@ class Validator {
   void Bool(const std::string&, bool&) {}
   void String(const std::string&, std::string&) {}
   void Choice(const std::string& key, std::string& v, const std::vector<std::string>& choices) {
-    if (std::find(choices.begin(), choices.end(), v) == choices.end()) Fail(key, v, "is not a choice");
+    if (std::find(choices.begin(), choices.end(), v) == choices.end())
+      Fail(key, v, "is not a choice");
   }
   void Partitions(const std::string&, std::vector<Partition>&) {}  // checked against the team below
   [[noreturn]] void Fail(const std::string& key, const std::string& value,
@@ -317,12 +326,14 @@ class Dumper {
   void Uint(const std::string& key, uint64_t& v) { Emit(key, std::to_string(v)); }
   void Bool(const std::string& key, bool& v) { Emit(key, v ? "true" : "false"); }
   void String(const std::string& key, std::string& v) { Emit(key, Quote(v)); }
-  void Choice(const std::string& key, std::string& v, const std::vector<std::string>&) { Emit(key, v); }
+  void Choice(const std::string& key, std::string& v, const std::vector<std::string>&) {
+    Emit(key, v);
+  }
   void Partitions(const std::string& key, std::vector<Partition>& v) {
     std::string text = "[";
     for (size_t i = 0; i < v.size(); ++i) {
-      text += std::string(i ? ", " : "") + "{from_s: " + FormatDouble(v[i].from_s) + ", until_s: " +
-              FormatDouble(v[i].until_s) + ", groups: [";
+      text += std::string(i ? ", " : "") + "{from_s: " + FormatDouble(v[i].from_s) +
+              ", until_s: " + FormatDouble(v[i].until_s) + ", groups: [";
       for (size_t g = 0; g < v[i].groups.size(); ++g) {
         text += std::string(g ? ", " : "") + "[";
         for (size_t k = 0; k < v[i].groups[g].size(); ++k)
@@ -384,8 +395,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
   VisitScenario(s, v);
   const double cells_x = s.field.size_x_m / s.field.cell_m;
   const double cells_y = s.field.size_y_m / s.field.cell_m;
-  if (std::fabs(cells_x - std::round(cells_x)) > 1e-9 || std::fabs(cells_y - std::round(cells_y)) > 1e-9)
-    v.Fail("field.cell_m", FormatDouble(s.field.cell_m), "must divide field.size_x_m and field.size_y_m");
+  if (std::fabs(cells_x - std::round(cells_x)) > 1e-9 ||
+      std::fabs(cells_y - std::round(cells_y)) > 1e-9)
+    v.Fail("field.cell_m", FormatDouble(s.field.cell_m),
+           "must divide field.size_x_m and field.size_y_m");
   if (cells_x * cells_y > 1e8)
     v.Fail("field.cell_m", FormatDouble(s.field.cell_m), "gives more than 1e8 cells");
   if (s.camera.i_min >= s.camera.i_max)
@@ -396,15 +409,18 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
   if (s.control.z_max_m <= s.control.z_min_m)
     v.Fail("control.z_max_m", FormatDouble(s.control.z_max_m), "must be > control.z_min_m");
   const double a = s.camera.pixel_area_s1 / (s.camera.focal_b * s.camera.focal_b);
-  const double f_top = a * (s.camera.focal_b - s.control.z_max_m) * (s.camera.focal_b - s.control.z_max_m);
+  const double f_top =
+      a * (s.camera.focal_b - s.control.z_max_m) * (s.camera.focal_b - s.control.z_max_m);
   if (s.camera.w <= f_top)
-    v.Fail("camera.w", FormatDouble(s.camera.w),
-           "must be > f(z_max) = " + FormatDouble(f_top) + " so that covering a point always helps");
+    v.Fail(
+        "camera.w", FormatDouble(s.camera.w),
+        "must be > f(z_max) = " + FormatDouble(f_top) + " so that covering a point always helps");
   auto inside = [&](double x, double y) {
     return x >= 0 && x <= s.field.size_x_m && y >= 0 && y <= s.field.size_y_m;
   };
   if (!inside(s.fire.ignition.x_m, s.fire.ignition.y_m))
-    v.Fail("fire.ignition.x_m", FormatDouble(s.fire.ignition.x_m), "ignition must lie inside the field");
+    v.Fail("fire.ignition.x_m", FormatDouble(s.fire.ignition.x_m),
+           "ignition must lie inside the field");
   if (!inside(s.control.rendezvous.x(), s.control.rendezvous.y()))
     v.Fail("control.rendezvous.x_m", FormatDouble(s.control.rendezvous.x()),
            "rendezvous must lie over the field");
@@ -412,19 +428,23 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
     v.Fail("control.rendezvous.z_m", FormatDouble(s.control.rendezvous.z()),
            "must be in [control.z_min_m, control.z_max_m]");
   if (!inside(s.team.start_x_m, s.team.start_y_m))
-    v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m), "team start must lie inside the field");
+    v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m),
+           "team start must lie inside the field");
   for (size_t i = 0; i < s.network.partitions.size(); ++i) {
     const Partition& p = s.network.partitions[i];
     const std::string key = "network.partitions[" + std::to_string(i) + "]";
     if (!(p.from_s >= 0 && p.until_s > p.from_s))
       v.Fail(key + ".until_s", FormatDouble(p.until_s), "must be > from_s >= 0");
-    if (p.groups.size() < 2) v.Fail(key + ".groups", std::to_string(p.groups.size()) + " groups", "must name at least 2 groups");
+    if (p.groups.size() < 2)
+      v.Fail(key + ".groups", std::to_string(p.groups.size()) + " groups",
+             "must name at least 2 groups");
     std::set<int> seen;
     for (const auto& g : p.groups)
       for (int id : g) {
         if (id < 0 || id >= s.team.uavs)
           v.Fail(key + ".groups", std::to_string(id), "must be a UAV id in [0, team.uavs)");
-        if (!seen.insert(id).second) v.Fail(key + ".groups", std::to_string(id), "is in two groups");
+        if (!seen.insert(id).second)
+          v.Fail(key + ".groups", std::to_string(id), "is in two groups");
       }
   }
   // The start disc grows with the team (control/initial_team.h); grown, it must fit the field.

@@ -17,7 +17,8 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The paper scenario (docs/model.md, and scripts/scenarios/paper.yaml) with this project's documented choices.
+// The paper scenario (docs/model.md, and scripts/scenarios/paper.yaml) with this project's
+// documented choices.
 Scenario DefaultScenario();
 
 // Default overridden by the YAML text; `source` names it in messages.

@@ -1,6 +1,6 @@
 // The scenario: every parameter of a run, as plain structs. The embedded
-// default is the paper's scenario (docs/model.md; scripts/scenarios/paper.yaml); a YAML file overrides
-// any subset (see load_scenario.h). Units are SI unless the suffix says so.
+// default is the paper's scenario (docs/model.md; scripts/scenarios/paper.yaml); a YAML file
+// overrides any subset (see load_scenario.h). Units are SI unless the suffix says so.
 #pragma once
 
 #include <cstdint>
@@ -26,30 +26,30 @@ struct IgnitionConfig {
 };
 
 struct FireConfig {
-  double ros_mps = 2.0;         // uniform steady-state rate of spread R
-  std::string ros_raster;       // optional .npy (float, shape ny x nx, row = y) of R in m/s
+  double ros_mps = 2.0;          // uniform steady-state rate of spread R
+  std::string ros_raster;        // optional .npy (float, shape ny x nx, row = y) of R in m/s
   double wind_speed_mean = 5.0;  // mu_U
   double wind_speed_sd = 2.0;    // sd_U
   double wind_dir_mean_rad = 0.39269908169872414;  // mu_Theta = pi/8, clockwise from +y
   double wind_dir_sd_rad = 1.0;
-  double decay_per_s = 0.01;    // lambda
+  double decay_per_s = 0.01;  // lambda
   double sigma_x_m = 8.0;
   double sigma_y_m = 8.0;
-  double amplitude = 1000.0;    // A, heat release per source
+  double amplitude = 1000.0;     // A, heat release per source
   double truncate_sigmas = 3.0;  // Gaussian stamp cut at this many sigma
-  int publish_every = 10;       // steps between published fire views (camera frames)
+  int publish_every = 10;        // steps between published fire views (camera frames)
   IgnitionConfig ignition;
 };
 
 struct CameraConfig {
-  double focal_b = 10.0;          // b
-  double pixel_area_s1 = 1e-4;    // S1
-  double theta1_deg = 30.0;       // half-angle along x
-  double theta2_deg = 45.0;       // half-angle along y
+  double focal_b = 10.0;        // b
+  double pixel_area_s1 = 1e-4;  // S1
+  double theta1_deg = 30.0;     // half-angle along x
+  double theta2_deg = 45.0;     // half-angle along y
   double i_min = 5.0;
   double i_max = 100.0;
   double kappa = 1e-3;
-  double w = 0.05;                // prior of uncovered points, > f(z_max)
+  double w = 0.05;  // prior of uncovered points, > f(z_max)
 };
 
 struct TeamConfig {
@@ -62,7 +62,7 @@ struct TeamConfig {
 
 struct ControlConfig {
   Vec3 rendezvous = Vec3(500.0, 500.0, 60.0);  // p_r
-  double safe_distance_m = 30.0;        // d
+  double safe_distance_m = 30.0;               // d
   double k_s = 2000.0;
   double k_r = 0.5;
   double k_d = 0.5;
@@ -93,9 +93,9 @@ struct Partition {
 // The emulated network of the lab mode (run_swarm.sh --netns): impairments of
 // real packets between the processes' network namespaces.
 struct NetworkConfig {
-  double loss = 0.0;      // probability a packet is dropped (nftables, per packet)
-  double rate_kbit = 0;   // each agent's outgoing rate limit (tbf), 0: unlimited
-  double delay_ms = 0;    // extra one-way latency of each packet (an NFQUEUE holder)
+  double loss = 0.0;     // probability a packet is dropped (nftables, per packet)
+  double rate_kbit = 0;  // each agent's outgoing rate limit (tbf), 0: unlimited
+  double delay_ms = 0;   // extra one-way latency of each packet (an NFQUEUE holder)
   // agents: between agents only (the fire server is the UAVs' own cameras and
   // the ground station the experimenter's log); all: every packet of the lab.
   std::string scope = "agents";

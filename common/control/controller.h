@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "config/scenario.h"
-#include "types/uav_state.h"
 #include "model/coverage.h"
 #include "model/fire_view.h"
+#include "types/uav_state.h"
 
 namespace wildfire {
 

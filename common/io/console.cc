@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-
 namespace wildfire {
 
 ProgressLine::ProgressLine(bool enabled)
@@ -16,9 +15,9 @@ void ProgressLine::Update(int step, int steps, const TeamMetrics& m) {
   if (now - last_ < std::chrono::milliseconds(100) && step != steps) return;
   last_ = now;
   const double s = std::chrono::duration<double>(now - start_).count();
-  std::fprintf(stderr, "\rstep %6d/%d  cost %.5g  border covered %5.1f%%  alive %d  %.0f steps/s   ",
-               step, steps, m.cost, 100.0 * m.border_covered_frac, m.agents_alive,
-               s > 0 ? step / s : 0.0);
+  std::fprintf(
+      stderr, "\rstep %6d/%d  cost %.5g  border covered %5.1f%%  alive %d  %.0f steps/s   ", step,
+      steps, m.cost, 100.0 * m.border_covered_frac, m.agents_alive, s > 0 ? step / s : 0.0);
   std::fflush(stderr);
 }
 
@@ -32,11 +31,13 @@ void PrintSummaryTable(FILE* out, const RunSummary& sum, double wall_s, const st
   std::fprintf(out, "\n  %-34s %d\n", "steps", sum.last_step);
   std::fprintf(out, "  %-34s %.2f s (%.0f steps/s)\n", "wall time", wall_s,
                wall_s > 0 ? sum.last_step / wall_s : 0.0);
-  std::fprintf(out, "  %-34s %.6g (mean %.6g)\n", "coverage cost, final", sum.final_cost, mean_cost);
+  std::fprintf(out, "  %-34s %.6g (mean %.6g)\n", "coverage cost, final", sum.final_cost,
+               mean_cost);
   std::fprintf(out, "  %-34s %.1f%%", "border covered, mean", 100 * mean_border);
-  if (sum.rows_from) std::fprintf(out, " (from step 1500: %.1f%%)", 100 * sum.border_sum_from / sum.rows_from);
-  std::fprintf(out, "\n  %-34s %.1f m (after step 500: %.1f m)\n", "minimum separation", sum.min_sep_m,
-               sum.min_sep_after_m);
+  if (sum.rows_from)
+    std::fprintf(out, " (from step 1500: %.1f%%)", 100 * sum.border_sum_from / sum.rows_from);
+  std::fprintf(out, "\n  %-34s %.1f m (after step 500: %.1f m)\n", "minimum separation",
+               sum.min_sep_m, sum.min_sep_after_m);
   std::fprintf(out, "  %-34s %d\n", "all UAVs see fire from step", sum.all_see_fire_step);
   std::fprintf(out, "  %-34s", "altitude range");
   for (const auto& [step, r] : sum.altitude_at)
@@ -50,7 +51,8 @@ void PrintSummaryTable(FILE* out, const RunSummary& sum, double wall_s, const st
     else
       std::fprintf(out, ", coverage not back)");
   }
-  std::fprintf(out, "\n  %-34s %ld delivered, %ld dropped\n", "messages", sum.msgs_delivered, sum.msgs_dropped);
+  std::fprintf(out, "\n  %-34s %ld delivered, %ld dropped\n", "messages", sum.msgs_delivered,
+               sum.msgs_dropped);
   std::fprintf(out, "  %-34s %s\n\n", "results", dir.c_str());
 }
 

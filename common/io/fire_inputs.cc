@@ -22,7 +22,8 @@ std::vector<double> LoadRosGrid(const Scenario& s) {
   const GridSpec g = GridSpec::FromConfig(s.field);
   if (a.rows != g.ny || a.cols != g.nx)
     throw ConfigError(key + "shape (" + std::to_string(a.rows) + ", " + std::to_string(a.cols) +
-                      ") must be (ny, nx) = (" + std::to_string(g.ny) + ", " + std::to_string(g.nx) + ")");
+                      ") must be (ny, nx) = (" + std::to_string(g.ny) + ", " +
+                      std::to_string(g.nx) + ")");
   for (double v : a.data)
     if (!std::isfinite(v) || v < 0) throw ConfigError(key + "every R must be finite and >= 0");
   return a.data;

@@ -3,7 +3,10 @@
 namespace wildfire {
 
 RunRecorder::RunRecorder(const std::string& dir, const Scenario& s, bool free_running)
-    : s_(s), cam_(Camera::FromConfig(s.camera)), grid_(GridSpec::FromConfig(s.field)), writer_(dir, s, free_running) {}
+    : s_(s),
+      cam_(Camera::FromConfig(s.camera)),
+      grid_(GridSpec::FromConfig(s.field)),
+      writer_(dir, s, free_running) {}
 
 TeamMetrics RunRecorder::Record(int step, const FireView& view, const std::vector<UavState>& alive,
                                 const FreeRunningColumns* extra) {

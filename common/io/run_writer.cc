@@ -19,7 +19,8 @@ const char* const kMetricsHeader =
     "step,t_s,cost,cost_uncovered,fire_cells,border_cells,fire_covered_frac,border_covered_frac,"
     "phi_covered_frac,min_sep_m,pairs_below_d,agents_alive,comm_components,mean_alt_m,"
     "msgs_delivered,msgs_dropped";
-const char* const kFreeRunningColumns = ",heard_components,neighbor_age_mean_s,neighbor_age_max_s,overruns";
+const char* const kFreeRunningColumns =
+    ",heard_components,neighbor_age_mean_s,neighbor_age_max_s,overruns";
 const char* const kUavsHeader =
     "step,uav_id,x_m,y_m,z_m,zeta,pd_x_m,pd_y_m,pd_z_m,neighbors,sensing_neighbors,vx_mps,vy_mps,"
     "vz_mps,local_cost";
@@ -54,8 +55,9 @@ RunWriter::RunWriter(const std::string& dir, const Scenario& s, bool free_runnin
     cfg << "# resolved scenario of this run (loads back with --config)\n" << DumpScenario(s);
     if (!cfg) throw std::runtime_error(dir_ + "/config.yaml: cannot write");
   }
-  metrics_ = Open(dir_ + "/metrics.csv",
-                  (std::string(kMetricsHeader) + (free_running ? kFreeRunningColumns : "")).c_str());
+  metrics_ =
+      Open(dir_ + "/metrics.csv",
+           (std::string(kMetricsHeader) + (free_running ? kFreeRunningColumns : "")).c_str());
   uavs_ = Open(dir_ + "/uavs.csv", kUavsHeader);
   events_ = Open(dir_ + "/events.csv", "step,kind,uav_id,detail");
 }
@@ -65,7 +67,8 @@ RunWriter::~RunWriter() {
     if (f) std::fclose(f);
 }
 
-void RunWriter::WriteMetrics(int step, double t_s, const TeamMetrics& m, const FreeRunningColumns* x) {
+void RunWriter::WriteMetrics(int step, double t_s, const TeamMetrics& m,
+                             const FreeRunningColumns* x) {
   std::fprintf(metrics_, "%d,%.6g,%.10g,%.10g,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%.6f,%ld,%ld",
                step, t_s, m.cost, m.cost_uncovered, m.fire_cells, m.border_cells,
                m.fire_covered_frac, m.border_covered_frac, m.phi_covered_frac, m.min_sep_m,
@@ -82,7 +85,8 @@ void RunWriter::WriteLinks(const std::vector<LinkRow>& rows) {
   FILE* f = Open(path, "receiver,sender,sent_in_range,heard,delivery_ratio,mean_age_s");
   for (const LinkRow& r : rows)
     std::fprintf(f, "%d,%d,%ld,%ld,%.6f,%.6f\n", r.receiver, r.sender, r.sent_in_range, r.heard,
-                 r.sent_in_range ? static_cast<double>(r.heard) / r.sent_in_range : 0.0, r.mean_age_s);
+                 r.sent_in_range ? static_cast<double>(r.heard) / r.sent_in_range : 0.0,
+                 r.mean_age_s);
   if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed");
 }
 
@@ -154,10 +158,13 @@ nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s) {
   j["mean_cost"] = sum.rows ? sum.cost_sum / sum.rows : 0.0;
   j["mean_border_covered_frac"] = sum.rows ? sum.border_sum / sum.rows : 0.0;
   j["mean_border_covered_frac_from_1500"] =
-      sum.rows_from ? nlohmann::ordered_json(sum.border_sum_from / sum.rows_from) : nlohmann::ordered_json();
+      sum.rows_from ? nlohmann::ordered_json(sum.border_sum_from / sum.rows_from)
+                    : nlohmann::ordered_json();
   // Figures a run did not measure (one UAV has no separation; a short run no
   // "after step 500") are null, never a sentinel that would enter an average.
-  auto measured = [](double v) { return v >= 0 ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+  auto measured = [](double v) {
+    return v >= 0 ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+  };
   j["min_sep_m"] = measured(sum.min_sep_m);
   j["min_sep_after_500_m"] = measured(sum.min_sep_after_m);
   j["safe_distance_m"] = s.control.safe_distance_m;
@@ -168,7 +175,9 @@ nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s) {
   for (const auto& [step, r] : sum.altitude_at) alt[std::to_string(step)] = {r.min_m, r.max_m};
   j["altitude_range_m"] = alt;
   nlohmann::ordered_json lost = nlohmann::ordered_json::array();
-  auto or_null = [](int v) { return v >= 0 ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+  auto or_null = [](int v) {
+    return v >= 0 ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+  };
   for (const auto& l : sum.losses)
     lost.push_back({{"step", l.step},
                     {"uav_id", l.uav_id},

@@ -19,19 +19,19 @@
 #include <vector>
 
 #include "config/scenario.h"
-#include "types/uav_state.h"
 #include "metrics/run_summary.h"
 #include "metrics/team_metrics.h"
 #include "model/fire_view.h"
+#include "types/uav_state.h"
 
 namespace wildfire {
 
 // The metrics columns only the free-running mode has, appended to the others.
 struct FreeRunningColumns {
-  int heard_components = 0;         // of the graph of links that delivered a state within comm.max_age_s
-  double neighbor_age_mean_s = 0;   // age of the neighbour states the agents use [simulated s]
+  int heard_components = 0;  // of the graph of links that delivered a state within comm.max_age_s
+  double neighbor_age_mean_s = 0;  // age of the neighbour states the agents use [simulated s]
   double neighbor_age_max_s = 0;
-  long overruns = 0;                // agent loops that missed their period so far
+  long overruns = 0;  // agent loops that missed their period so far
 };
 
 // One ordered pair of links.csv.
@@ -51,7 +51,8 @@ class RunWriter {
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
 
-  void WriteMetrics(int step, double t_s, const TeamMetrics& m, const FreeRunningColumns* extra = nullptr);
+  void WriteMetrics(int step, double t_s, const TeamMetrics& m,
+                    const FreeRunningColumns* extra = nullptr);
   void WriteLinks(const std::vector<LinkRow>& rows);
   void WriteUavs(const std::vector<UavState>& uavs);
   void WriteFire(int step, const FireView& view);

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "types/uav_state.h"
 #include "metrics/team_metrics.h"
+#include "types/uav_state.h"
 
 namespace wildfire {
 
@@ -22,9 +22,9 @@ class RunSummary {
   // A loss is recorded before the step it happens at.
   struct Loss {
     int step = 0, uav_id = 0;
-    int rejoined_step = -1;   // -1: did not rejoin
+    int rejoined_step = -1;    // -1: did not rejoin
     double border_before = 0;  // border coverage at the step before the loss
-    int recovery_steps = -1;  // steps until border coverage was back within 1 point (-1: never)
+    int recovery_steps = -1;   // steps until border coverage was back within 1 point (-1: never)
   };
 
   void AddStep(int step, const TeamMetrics& m, const std::vector<UavState>& alive);

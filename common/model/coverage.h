@@ -65,8 +65,8 @@ inline Fov FovOf(const Camera& cam, const Vec3& p) {
 struct CoverageResult {
   Vec3 grad = Vec3::Zero();  // dO/dx, dO/dy, dO/dz (eq. 18)
   double grad_z_area = 0.0;  // the resolution term of dO/dz (part of grad.z)
-  double local_cost = 0.0;  // integral over Q cap B_i of h_N phi
-  bool sees_fire = false;   // Q cap B_i is non-empty (zeta, eq. 24)
+  double local_cost = 0.0;   // integral over Q cap B_i of h_N phi
+  bool sees_fire = false;    // Q cap B_i is non-empty (zeta, eq. 24)
   int sensing_neighbors = 0;
 };
 

@@ -60,8 +60,8 @@ void FireModel::Ignite(double x, double y, double t) {
   if (w.empty()) return;
   const double c = grid_.cell_m;
   const double sx = cfg_.sigma_x_m, sy = cfg_.sigma_y_m;
-  const double amp = cfg_.amplitude / (2.0 * M_PI * sx * sy) *
-                     std::exp(cfg_.decay_per_s * (t - t_ref_s_));
+  const double amp =
+      cfg_.amplitude / (2.0 * M_PI * sx * sy) * std::exp(cfg_.decay_per_s * (t - t_ref_s_));
   gx_.resize(w.x1 - w.x0 + 1);
   gy_.resize(w.y1 - w.y0 + 1);
   for (int i = w.x0; i <= w.x1; ++i) {

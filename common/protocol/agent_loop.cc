@@ -151,7 +151,8 @@ std::string AgentLoop::Why() const {
     case Status::kJoining:
       return "waiting to be admitted";
     case Status::kFlying:
-      return inbox_.empty() ? "flying" : "waiting for the fire view: " + view_->Missing(inbox_.front().frame);
+      return inbox_.empty() ? "flying"
+                            : "waiting for the fire view: " + view_->Missing(inbox_.front().frame);
   }
   return "";
 }

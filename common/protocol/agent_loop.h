@@ -61,10 +61,10 @@ class AgentLoop {
   Status status_ = Status::kJoining;
   UavState self_;
   std::deque<RadioMsg> inbox_;
-  StateMsg last_sent_;       // sent again when the clock repeats a radio
+  StateMsg last_sent_;  // sent again when the clock repeats a radio
   double last_sent_s_ = -1;
-  FrameRef join_frame_;      // the frame a pending radio named
-  int view_revision_ = -1;   // the frame our view was complete for while joining
+  FrameRef join_frame_;     // the frame a pending radio named
+  int view_revision_ = -1;  // the frame our view was complete for while joining
   double next_join_s_ = 0;
   double first_poll_s_ = -1;
   double now_s_ = 0;

@@ -19,8 +19,8 @@ int Find(std::vector<int>& parent, int i) {
 
 // --- the fire -------------------------------------------------------------
 
-FreeRunningFire::FreeRunningFire(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& t,
-                                 double speed, ClockOutbox* out)
+FreeRunningFire::FreeRunningFire(const Scenario& s, std::vector<double> ros_grid,
+                                 const ProtocolTimeouts& t, double speed, ClockOutbox* out)
     : s_(s), t_(t), period_s_(s.dt_s / speed), out_(out), fire_(s, std::move(ros_grid)) {}
 
 std::vector<std::string> FreeRunningFire::TakeLog() {
@@ -59,22 +59,27 @@ double FreeRunningFire::Poll(double now_s) {
         missing.push_back("uav " + std::to_string(id) + ": no join heard");
       else if (!matched(ClockEndpoint::kTick, j->second.participant) ||
                !matched(ClockEndpoint::kTile, j->second.participant))
-        missing.push_back("uav " + std::to_string(id) + ": its tick or fire_tile reader has not matched");
+        missing.push_back("uav " + std::to_string(id) +
+                          ": its tick or fire_tile reader has not matched");
     }
     bool station = false;
     for (const auto& [w, st] : stations_) {
       const auto& [participant, status] = st;
-      bool all = status.ready && matched(ClockEndpoint::kTick, participant) && matched(ClockEndpoint::kTile, participant);
+      bool all = status.ready && matched(ClockEndpoint::kTick, participant) &&
+                 matched(ClockEndpoint::kTile, participant);
       for (const auto& [id, from] : joins_)
-        all = all && std::any_of(status.heard.begin(), status.heard.end(),
-                                 [&](const RosterEntry& e) { return e.id == id && e.owner == from.writer; });
+        all =
+            all && std::any_of(status.heard.begin(), status.heard.end(), [&](const RosterEntry& e) {
+              return e.id == id && e.owner == from.writer;
+            });
       station = station || all;
     }
     if (!station) missing.push_back("no ready ground station that heard every join");
     const bool timed_out = now_s - first_poll_s_ >= t_.StartupSeconds(s_.team.uavs);
     if (!missing.empty() && !timed_out) return now_s + 0.05;
     if (!missing.empty()) {
-      std::string line = "start-up after " + std::to_string(static_cast<int>(now_s - first_poll_s_)) + " s without";
+      std::string line = "start-up after " +
+                         std::to_string(static_cast<int>(now_s - first_poll_s_)) + " s without";
       for (const auto& m : missing) line += "; " + m;
       log_.push_back(line);
     }
@@ -83,7 +88,8 @@ double FreeRunningFire::Poll(double now_s) {
   if (phase_ != Phase::kRunning) return now_s + 1.0;
   // Step the fire to the wall clock; a frame goes out every publish_every steps.
   const int due = std::min(s_.steps, static_cast<int>(std::floor((now_s - start_s_) / period_s_)));
-  if (due - fire_.step() > s_.fire.publish_every) late_steps_ += due - fire_.step() - s_.fire.publish_every;
+  if (due - fire_.step() > s_.fire.publish_every)
+    late_steps_ += due - fire_.step() - s_.fire.publish_every;
   while (fire_.step() < due) {
     fire_.Step();
     if (fire_.step() % s_.fire.publish_every != 0 && fire_.step() != s_.steps) continue;
@@ -106,8 +112,9 @@ double FreeRunningFire::Poll(double now_s) {
 void FreeRunningFire::Start(double now_s) {
   start_s_ = now_s;
   phase_ = Phase::kRunning;
-  log_.push_back("starting: " + std::to_string(joins_.size()) + " agents joined, " + std::to_string(s_.steps) +
-                 " steps at " + std::to_string(s_.dt_s / period_s_) + " simulated s per s");
+  log_.push_back("starting: " + std::to_string(joins_.size()) + " agents joined, " +
+                 std::to_string(s_.steps) + " steps at " + std::to_string(s_.dt_s / period_s_) +
+                 " simulated s per s");
   PublishBatch();
   TickMsg tick;
   tick.step = 0;
@@ -121,8 +128,8 @@ void FreeRunningFire::PublishBatch() { frame_ = frames_.Publish(fire_, out_); }
 
 // --- an agent --------------------------------------------------------------
 
-FreeRunningAgent::FreeRunningAgent(const Scenario& s, int id, double speed, const ProtocolTimeouts& t,
-                                   ViewAssembler* view, AgentOutbox* out)
+FreeRunningAgent::FreeRunningAgent(const Scenario& s, int id, double speed,
+                                   const ProtocolTimeouts& t, ViewAssembler* view, AgentOutbox* out)
     : s_(s),
       cam_(Camera::FromConfig(s.camera)),
       id_(id),
@@ -137,7 +144,8 @@ FreeRunningAgent::FreeRunningAgent(const Scenario& s, int id, double speed, cons
 
 void FreeRunningAgent::OnTick(const TickMsg& tick, double now_s) {
   last_tick_s_ = now_s;
-  if (tick.frame.epoch > frame_.epoch || (tick.frame.epoch == frame_.epoch && tick.frame.revision > frame_.revision))
+  if (tick.frame.epoch > frame_.epoch ||
+      (tick.frame.epoch == frame_.epoch && tick.frame.revision > frame_.revision))
     frame_ = tick.frame;
   done_ = done_ || tick.done;
   if (status_ == Status::kJoining && !tick.done) {
@@ -199,7 +207,8 @@ double FreeRunningAgent::Poll(double now_s) {
       out_->SendState(join);
       next_join_s_ = now_s + t_.join_repeat_s;
     }
-    if (now_s - first_poll_s_ > t_.StartupSeconds(s_.team.uavs) + t_.clock_silence_s) status_ = Status::kClockLost;
+    if (now_s - first_poll_s_ > t_.StartupSeconds(s_.team.uavs) + t_.clock_silence_s)
+      status_ = Status::kClockLost;
     return next_join_s_;
   }
   if (status_ != Status::kFlying) return now_s + 1.0;
@@ -220,8 +229,8 @@ double FreeRunningAgent::Poll(double now_s) {
 
 // --- the station -----------------------------------------------------------
 
-FreeRunningStation::FreeRunningStation(const Scenario& s, double speed, RunRecorder* rec, ViewAssembler* view,
-                                       StationOutbox* out)
+FreeRunningStation::FreeRunningStation(const Scenario& s, double speed, RunRecorder* rec,
+                                       ViewAssembler* view, StationOutbox* out)
     : s_(s),
       speed_(speed),
       period_s_(s.dt_s / speed),
@@ -249,8 +258,8 @@ void FreeRunningStation::OnTick(const TickMsg& tick, double now_s) {
     first_s_ = now_s;
     if (rec_)
       rec_->Event(tick.step, "start", -1,
-                  "seed " + std::to_string(s_.seed) + "; free-running at " + std::to_string(speed_) +
-                      " simulated s per s");
+                  "seed " + std::to_string(s_.seed) + "; free-running at " +
+                      std::to_string(speed_) + " simulated s per s");
   }
 }
 
@@ -264,7 +273,8 @@ void FreeRunningStation::OnState(const StateMsg& m, const Sender& from, double n
   }
   // What the sender sent while each other agent was in range.
   for (const auto& [other, a] : agents_)
-    if (other != id && now_s - a.heard_s <= alive_s_ && (a.last.state.p - m.state.p).norm() <= s_.comm.range_m)
+    if (other != id && now_s - a.heard_s <= alive_s_ &&
+        (a.last.state.p - m.state.p).norm() <= s_.comm.range_m)
       ++sent_in_range_[{other, id}];
   Agent& a = agents_[id];
   a.last = m;
@@ -298,9 +308,11 @@ void FreeRunningStation::Record(int step, double now_s) {
       ++ages;
       x.neighbor_age_max_s = std::max(x.neighbor_age_max_s, l.age_s);
       auto j = std::find(ids.begin(), ids.end(), l.sender);
-      if (j != ids.end()) parent[Find(parent, static_cast<int>(i))] = Find(parent, static_cast<int>(j - ids.begin()));
+      if (j != ids.end())
+        parent[Find(parent, static_cast<int>(i))] = Find(parent, static_cast<int>(j - ids.begin()));
     }
-  for (size_t i = 0; i < ids.size(); ++i) x.heard_components += Find(parent, static_cast<int>(i)) == static_cast<int>(i);
+  for (size_t i = 0; i < ids.size(); ++i)
+    x.heard_components += Find(parent, static_cast<int>(i)) == static_cast<int>(i);
   x.neighbor_age_mean_s = ages ? age_sum / ages : 0.0;
   x.overruns = overruns();
   if (rec_) rec_->Record(step, view_->view(), alive, &x);

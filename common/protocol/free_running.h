@@ -48,8 +48,10 @@ struct ModeFlags {
   bool realtime = false;  // free-running (else lockstep)
   double speed = 10.0;    // simulated seconds per wall second
   void AddTo(FlagSet* flags) {
-    flags->Bool("realtime", &realtime, "free-running mode: every process on its own clock, no barrier");
-    flags->Double("speed", &speed, 0.01, 1000, "X", "free-running mode: simulated seconds per wall second (default 10)");
+    flags->Bool("realtime", &realtime,
+                "free-running mode: every process on its own clock, no barrier");
+    flags->Double("speed", &speed, 0.01, 1000, "X",
+                  "free-running mode: simulated seconds per wall second (default 10)");
   }
 };
 
@@ -58,8 +60,8 @@ class FreeRunningFire {
  public:
   enum class Phase { kStarting, kRunning, kFinished, kFailed };
 
-  FreeRunningFire(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& t, double speed,
-                  ClockOutbox* out);
+  FreeRunningFire(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& t,
+                  double speed, ClockOutbox* out);
   void OnState(const StateMsg& m, const Sender& from, double now_s);
   void OnStation(const StationMsg& m, const Sender& from, double now_s);
   void OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched);
@@ -108,8 +110,8 @@ class FreeRunningAgent {
  public:
   enum class Status { kJoining, kFlying, kDone, kClockLost };
 
-  FreeRunningAgent(const Scenario& s, int id, double speed, const ProtocolTimeouts& t, ViewAssembler* view,
-                   AgentOutbox* out);
+  FreeRunningAgent(const Scenario& s, int id, double speed, const ProtocolTimeouts& t,
+                   ViewAssembler* view, AgentOutbox* out);
   // A tick: the start, then each frame (and the end).
   void OnTick(const TickMsg& tick, double now_s);
   // A peer's state as it arrived; `age_s` is how old it was then [wall s].
@@ -156,7 +158,8 @@ class FreeRunningStation {
  public:
   enum class Status { kWaiting, kRecording, kDone };
 
-  FreeRunningStation(const Scenario& s, double speed, RunRecorder* rec, ViewAssembler* view, StationOutbox* out);
+  FreeRunningStation(const Scenario& s, double speed, RunRecorder* rec, ViewAssembler* view,
+                     StationOutbox* out);
   void SetReady(bool ready) { ready_ = ready; }
   void OnTick(const TickMsg& tick, double now_s);
   void OnState(const StateMsg& m, const Sender& from, double now_s);

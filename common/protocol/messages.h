@@ -47,8 +47,8 @@ struct TileMsg {
   int tile_id = 0;
   int revision = 0;
   int epoch = 0;
-  int batch_tiles = 0;   // tiles in this revision's batch
-  int prev_batch = -1;   // revision of the previous non-empty batch (-1: this is the first)
+  int batch_tiles = 0;         // tiles in this revision's batch
+  int prev_batch = -1;         // revision of the previous non-empty batch (-1: this is the first)
   std::vector<float> samples;  // tile_cells^2, row-major, row = y, edge tiles zero-padded
 };
 
@@ -82,9 +82,9 @@ struct RadioMsg {
   int step = 0;
   FrameRef frame;
   RadioStatus status = RadioStatus::kPending;
-  uint64_t owner = 0;              // the writer that owns the id (kMember, kDropped)
-  bool done = false;               // the last step
-  std::optional<UavState> admit;   // on admission: the state of step k to fly on from
+  uint64_t owner = 0;               // the writer that owns the id (kMember, kDropped)
+  bool done = false;                // the last step
+  std::optional<UavState> admit;    // on admission: the state of step k to fly on from
   std::vector<NeighborPose> heard;  // neighbour poses of step k - delay that reached it
   int dropped = 0;                  // neighbour states in range but lost
 };
@@ -92,9 +92,9 @@ struct RadioMsg {
 // One receiver's account of one sender (free-running mode), cumulative.
 struct LinkStat {
   int sender = 0;
-  int heard = 0;           // states that passed the range filter and the seeded loss
+  int heard = 0;             // states that passed the range filter and the seeded loss
   double latency_sum_s = 0;  // of those, the sum of their ages on arrival [simulated s]
-  double age_s = -1;       // age of the sender's latest heard state at the last step (-1: none)
+  double age_s = -1;         // age of the sender's latest heard state at the last step (-1: none)
 };
 // An agent's state of step k + 1 (computed on frame `view_revision`), or, with
 // `join`, a request to enter the roster; for a join `view_revision` is the frame
@@ -109,13 +109,12 @@ struct StateMsg {
   int overruns = 0;
 };
 
-
 // The ground station's status, sent to the clock when it changes.
 struct StationMsg {
-  bool ready = false;       // its readers have matched the clock's writers
+  bool ready = false;              // its readers have matched the clock's writers
   std::vector<RosterEntry> heard;  // the joins it has heard: id and writer (the start-up rule)
-  int held_batch = -1;      // it holds every tile batch up to this revision
-  int recorded_step = -1;   // the last step it has written
+  int held_batch = -1;             // it holds every tile batch up to this revision
+  int recorded_step = -1;          // the last step it has written
 };
 
 }  // namespace wildfire

@@ -19,7 +19,8 @@ void RadioMedium::Deliver(int receiver, int step, const Vec3& self_now,
     for (const UavState& u : states)
       if (u.id == receiver) self_then = u.p;
     int delivered = 0;
-    const std::vector<NeighborPose> got = link_.Receive(receiver, self_then, states, &delivered, dropped);
+    const std::vector<NeighborPose> got =
+        link_.Receive(receiver, self_then, states, &delivered, dropped);
     heard->insert(heard->end(), got.begin(), got.end());
     return;
   }

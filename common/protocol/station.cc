@@ -85,9 +85,11 @@ void Station::Record(const TickMsg& t, std::vector<UavState> alive, double now_s
   if (status_ == Status::kWaiting) {
     status_ = Status::kRecording;
     first_record_s_ = now_s;
-    if (rec_) rec_->Event(k, "start", -1,
-                "seed " + std::to_string(s_.seed) +
-                    (late_ ? "; late station: steps before " + std::to_string(k) + " not recorded" : ""));
+    if (rec_)
+      rec_->Event(
+          k, "start", -1,
+          "seed " + std::to_string(s_.seed) +
+              (late_ ? "; late station: steps before " + std::to_string(k) + " not recorded" : ""));
   }
   // Count the impostors this step had: candidates of roster ids from other writers.
   if (auto at = states_.find(k); at != states_.end())
@@ -157,9 +159,10 @@ void Station::SendStatus(double now_s, bool force) {
   m.held_batch = view_->HeldBatch();
   m.recorded_step = recorded_;
   auto same = [](const std::vector<RosterEntry>& a, const std::vector<RosterEntry>& b) {
-    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const RosterEntry& x, const RosterEntry& y) {
-             return x.id == y.id && x.owner == y.owner;
-           });
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(),
+                                              [](const RosterEntry& x, const RosterEntry& y) {
+                                                return x.id == y.id && x.owner == y.owner;
+                                              });
   };
   const bool changed = m.ready != sent_.ready || !same(m.heard, sent_.heard) ||
                        m.held_batch != sent_.held_batch ||

@@ -79,7 +79,7 @@ class Station {
   int last_tick_ = -1;
   bool late_ = false;  // the first tick heard was past step 0
   std::map<int, std::map<int, std::vector<Candidate>>> states_;  // step -> id -> candidates
-  std::map<int, std::set<uint64_t>> heard_joins_;  // id -> writers that asked for it
+  std::map<int, std::set<uint64_t>> heard_joins_;                // id -> writers that asked for it
   RosterEvents roster_events_;
   int recorded_ = -1;
   double wait_since_s_ = -1;

@@ -68,7 +68,8 @@ bool ViewAssembler::Prepare(const FrameRef& f) {
 bool ViewAssembler::PrepareIfComplete(const FrameRef& f) {
   if (f == prepared_) return true;
   if (After(view_.epoch(), view_.revision(), f.epoch, f.revision)) return false;
-  // The version each tile would hold: the newest pending one not after the frame, else the applied one.
+  // The version each tile would hold: the newest pending one not after the frame, else the applied
+  // one.
   int in_epoch = 0, in_revision = 0;
   for (size_t i = 0; i < revision_.size(); ++i) {
     int e = epoch_[i], r = revision_[i];
@@ -102,8 +103,8 @@ std::string ViewAssembler::Missing(const FrameRef& f) const {
   for (const auto& [id, q] : pending_) pending += q.size();
   return "frame " + std::to_string(f.revision) + ": holds " + std::to_string(in_epoch) + "/" +
          std::to_string(f.tiles_in_epoch) + " tiles of the epoch, " + std::to_string(in_revision) +
-         "/" + std::to_string(f.tiles_in_revision) + " of the revision, " + std::to_string(pending) +
-         " pending";
+         "/" + std::to_string(f.tiles_in_revision) + " of the revision, " +
+         std::to_string(pending) + " pending";
 }
 
 }  // namespace wildfire

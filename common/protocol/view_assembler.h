@@ -46,7 +46,7 @@ class ViewAssembler {
   void Count(const FrameRef& frame, int* in_epoch, int* in_revision) const;
 
   FireView view_;
-  FrameRef prepared_;  // the last frame Prepare completed
+  FrameRef prepared_;                           // the last frame Prepare completed
   std::map<int, std::deque<TileMsg>> pending_;  // by tile id, in version order
   std::vector<int> revision_, epoch_;           // of the applied version per tile (-1: none)
   struct Batch {

@@ -134,7 +134,8 @@ bool WorldClock::AgentReady(int id, std::string* missing) const {
 bool WorldClock::StationReady(const Station& st, std::string* missing) const {
   std::string m;
   if (!st.status.ready) m = "its readers have not matched";
-  if (!Matched(ClockEndpoint::kTick, st.participant)) m += std::string(m.empty() ? "" : "; ") + "tick reader not matched";
+  if (!Matched(ClockEndpoint::kTick, st.participant))
+    m += std::string(m.empty() ? "" : "; ") + "tick reader not matched";
   if (!Matched(ClockEndpoint::kTile, st.participant))
     m += std::string(m.empty() ? "" : "; ") + "fire_tile reader not matched";
   *missing = m;
@@ -194,11 +195,11 @@ void WorldClock::TryStart(double now_s) {
     Log(line);
   }
   if (station) {
-    ready.erase(std::remove_if(ready.begin(), ready.end(),
-                               [&](int id) {
-                                 return std::find(unheard.begin(), unheard.end(), id) != unheard.end();
-                               }),
-                ready.end());
+    ready.erase(
+        std::remove_if(
+            ready.begin(), ready.end(),
+            [&](int id) { return std::find(unheard.begin(), unheard.end(), id) != unheard.end(); }),
+        ready.end());
     for (auto& [w, st] : stations_) {
       std::string why;
       st.attached = StationReady(st, &why);
@@ -206,8 +207,9 @@ void WorldClock::TryStart(double now_s) {
   }
   if (ready.empty()) {
     phase_ = Phase::kFailed;
-    failure_ = "no agent was ready after " + std::to_string(static_cast<int>(now_s - first_poll_s_)) +
-               " s (" + (missing.empty() ? "the ground station has heard none" : missing.front()) + ")";
+    failure_ = "no agent was ready after " +
+               std::to_string(static_cast<int>(now_s - first_poll_s_)) + " s (" +
+               (missing.empty() ? "the ground station has heard none" : missing.front()) + ")";
     return;
   }
   for (int id : ready) {
@@ -323,7 +325,8 @@ void WorldClock::Advance(double now_s) {
       continue;
     }
     Log("dropped uav " + std::to_string(id) + " at step " + std::to_string(k_ + 1) +
-        ": no state within " + std::to_string(static_cast<int>(1000 * Deadline(it->second))) + " ms");
+        ": no state within " + std::to_string(static_cast<int>(1000 * Deadline(it->second))) +
+        " ms");
     dropped_owner_[id] = it->second.owner;
     drop_notice_s_.erase(id);
     TellDropped(id, it->second.owner, now_s);
@@ -343,7 +346,8 @@ void WorldClock::Advance(double now_s) {
   if (batch_due_) {
     for (auto it = claims_.begin(); it != claims_.end();) {
       const int id = it->first;
-      if (roster_.count(id) || it->second.view_revision < 0 || !HeardByStations(id, it->second.from.writer)) {
+      if (roster_.count(id) || it->second.view_revision < 0 ||
+          !HeardByStations(id, it->second.from.writer)) {
         ++it;
         continue;
       }

@@ -133,8 +133,8 @@ class WorldClock {
   std::map<int, uint64_t> dropped_owner_;  // the writer of each id last dropped
   std::map<int, double> drop_notice_s_;    // when it was last told
 
-  FrameRef frame_;            // the frame of tick k
-  FrameRef next_frame_;       // the frame of tick k + 1
+  FrameRef frame_;             // the frame of tick k
+  FrameRef next_frame_;        // the frame of tick k + 1
   bool fire_stepped_ = false;  // the fire is at k + 1
   bool batch_due_ = false, batch_sent_ = false;
   FramePublisher frames_;

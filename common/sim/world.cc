@@ -5,7 +5,9 @@
 namespace wildfire {
 namespace {
 // In-process senders: agent i is writer and participant i + 1; the station is one more.
-Sender AgentSender(int id) { return {static_cast<uint64_t>(id) + 1, static_cast<uint64_t>(id) + 1}; }
+Sender AgentSender(int id) {
+  return {static_cast<uint64_t>(id) + 1, static_cast<uint64_t>(id) + 1};
+}
 constexpr Sender kStationSender{1u << 30, 1u << 30};
 }  // namespace
 
@@ -22,7 +24,9 @@ class World::Wire : public ClockOutbox, public StationOutbox {
     if (radio.receiver >= 0 && radio.receiver < static_cast<int>(w_->agents_.size()))
       w_->agents_[radio.receiver]->OnRadio(radio, 0);
   }
-  void SendStatus(const StationMsg& status) override { w_->clock_.OnStation(status, kStationSender, 0); }
+  void SendStatus(const StationMsg& status) override {
+    w_->clock_.OnStation(status, kStationSender, 0);
+  }
 
  private:
   World* w_;
@@ -44,8 +48,8 @@ World::World(const Scenario& s, std::vector<double> ros_grid, int threads, RunRe
       pool_(threads) {
   for (int i = 0; i < s.team.uavs; ++i) {
     slots_.push_back(std::make_unique<Slot>());
-    agents_.push_back(std::make_unique<AgentLoop>(s, i, AgentSender(i).writer, t_, &view_,
-                                                  slots_.back().get()));
+    agents_.push_back(
+        std::make_unique<AgentLoop>(s, i, AgentSender(i).writer, t_, &view_, slots_.back().get()));
   }
   // Every reader is matched from the start in memory.
   for (ClockEndpoint e : {ClockEndpoint::kTick, ClockEndpoint::kTile, ClockEndpoint::kRadio}) {
@@ -57,7 +61,8 @@ World::World(const Scenario& s, std::vector<double> ros_grid, int threads, RunRe
   Deliver();
   station_.Poll(0);
   clock_.Poll(0);  // the start: frame 0, tick 0, the radios
-  if (clock_.phase() != WorldClock::Phase::kRunning && clock_.phase() != WorldClock::Phase::kFinished)
+  if (clock_.phase() != WorldClock::Phase::kRunning &&
+      clock_.phase() != WorldClock::Phase::kFinished)
     throw std::logic_error("in-process world did not start: " + clock_.failure());
   Settle();
 }

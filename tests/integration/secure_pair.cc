@@ -2,7 +2,8 @@
 //
 //   secure_pair checks  --keystore DIR --domain D
 //   secure_pair latency --keystore DIR|--plain --domain D [--samples N] [--payload-bytes B]
-//   secure_pair probe   --keystore DIR --domain D --identity NAME --writer|--reader TOPIC [--partition P]
+//   secure_pair probe   --keystore DIR --domain D --identity NAME --writer|--reader TOPIC
+//   [--partition P]
 //                       [--no-check]
 //
 // checks: every participant of the run lives in this process, with intraprocess delivery
@@ -65,7 +66,8 @@ constexpr auto kPoll = std::chrono::milliseconds(20);
 
 uint64_t NowNs() {
   return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+          .count());
 }
 
 bool WaitFor(const std::function<bool()>& done, Clock::duration timeout) {
@@ -81,7 +83,8 @@ bool WaitFor(const std::function<bool()>& done, Clock::duration timeout) {
 class Participant {
  public:
   // files == nullptr: an unsecured participant. participant() is null when Fast DDS refused it.
-  Participant(int domain, const wildfire::SecurityFiles* files, const std::string& name) : name_(name) {
+  Participant(int domain, const wildfire::SecurityFiles* files, const std::string& name)
+      : name_(name) {
     dds::DomainParticipantQos qos;
     qos.name(name);
     if (files != nullptr) wildfire::ApplySecurity(*files, &qos);
@@ -127,7 +130,8 @@ class Participant {
   dds::Topic* Topic(const std::string& name) {
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    dds::Topic* topic = participant_->create_topic(name, type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    dds::Topic* topic =
+        participant_->create_topic(name, type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (topic == nullptr) throw std::runtime_error(name_ + ": cannot create topic " + name);
     topics_[name] = topic;
     return topic;
@@ -190,11 +194,12 @@ class Report {
 };
 
 // A peer that must get nothing from fire_server's tick writer `w`: prints how it was kept out.
-void ExpectShutOut(Report* report, int domain, const wildfire::SecurityFiles* files, const std::string& label,
-                   dds::DataWriter* w) {
+void ExpectShutOut(Report* report, int domain, const wildfire::SecurityFiles* files,
+                   const std::string& label, dds::DataWriter* w) {
   Participant intruder(domain, files, label);
   if (intruder.participant() == nullptr) {
-    report->Check(true, label + ": create_participant returned null (Fast DDS refused the local identity)");
+    report->Check(
+        true, label + ": create_participant returned null (Fast DDS refused the local identity)");
     return;
   }
   dds::DataReader* r = intruder.Reader("wildfire/tick", "");
@@ -203,15 +208,19 @@ void ExpectShutOut(Report* report, int domain, const wildfire::SecurityFiles* fi
     return;
   }
   const int got = WriteFor(w, r, kQuietPeriod);
-  report->Check(got == 0 && Matched(r) == 0,
-                label + ": participant and reader made; in " +
-                    std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kQuietPeriod).count()) +
-                    " s of writing: matched " + std::to_string(Matched(r)) + ", received " + std::to_string(got));
+  report->Check(
+      got == 0 && Matched(r) == 0,
+      label + ": participant and reader made; in " +
+          std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kQuietPeriod).count()) +
+          " s of writing: matched " + std::to_string(Matched(r)) + ", received " +
+          std::to_string(got));
 }
 
 int RunChecks(const std::string& keystore, int domain) {
   Report report;
-  auto files = [&](const std::string& identity) { return wildfire::CheckKeystore(keystore, identity); };
+  auto files = [&](const std::string& identity) {
+    return wildfire::CheckKeystore(keystore, identity);
+  };
   const wildfire::SecurityFiles fire_files = files("fire_server");
   const wildfire::SecurityFiles station_files = files("ground_station");
 
@@ -226,11 +235,15 @@ int RunChecks(const std::string& keystore, int domain) {
                "fire_server tick writer and ground_station tick reader created");
   if (tick_w == nullptr || tick_r == nullptr) return 1;
   const auto t0 = Clock::now();
-  const bool matched = WaitFor([&] { return Matched(tick_w) == 1 && Matched(tick_r) == 1; }, kMatchTimeout);
-  const auto match_ms = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0).count();
-  report.Check(matched, "secured tick writer and reader matched in " + std::to_string(match_ms) + " ms");
+  const bool matched =
+      WaitFor([&] { return Matched(tick_w) == 1 && Matched(tick_r) == 1; }, kMatchTimeout);
+  const auto match_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0).count();
+  report.Check(matched,
+               "secured tick writer and reader matched in " + std::to_string(match_ms) + " ms");
   const int got = WriteFor(tick_w, tick_r, kMatchTimeout, kSamplesWanted);
-  report.Check(got >= kSamplesWanted, "secured: ground_station received " + std::to_string(got) + " tick samples");
+  report.Check(got >= kSamplesWanted,
+               "secured: ground_station received " + std::to_string(got) + " tick samples");
 
   // The wrong ones: none may receive anything.
   ExpectShutOut(&report, domain, nullptr, "unsecured participant", tick_w);
@@ -257,21 +270,26 @@ int RunChecks(const std::string& keystore, int domain) {
   const wildfire::SecurityFiles foreign_own_ca =
       unchecked("bad_foreign", (dir / "identities/bad_foreign/identity_ca.pem").string());
   ExpectShutOut(&report, domain, &foreign_own_ca, "foreign identity trusting its own CA", tick_w);
-  const wildfire::SecurityFiles foreign_real_ca = unchecked("bad_foreign", station_files.identity_ca);
-  ExpectShutOut(&report, domain, &foreign_real_ca, "foreign identity given the real identity CA", tick_w);
+  const wildfire::SecurityFiles foreign_real_ca =
+      unchecked("bad_foreign", station_files.identity_ca);
+  ExpectShutOut(&report, domain, &foreign_real_ca, "foreign identity given the real identity CA",
+                tick_w);
 
   // The partition binding of uav_2.
   const wildfire::SecurityFiles uav_files = files("uav_2");
   Participant uav(domain, &uav_files, "uav_2");
   report.Check(uav.participant() != nullptr, "secured uav_2 participant created");
   if (uav.participant() == nullptr) return 1;
-  report.Check(uav.Writer("wildfire/uav_state", "uav_3") == nullptr,
-               "uav_2: uav_state writer in partition uav_3 refused (create_datawriter returned null)");
+  report.Check(
+      uav.Writer("wildfire/uav_state", "uav_3") == nullptr,
+      "uav_2: uav_state writer in partition uav_3 refused (create_datawriter returned null)");
   report.Check(uav.Writer("wildfire/uav_state", "") == nullptr,
                "uav_2: uav_state writer in the default partition refused");
-  report.Check(uav.Writer("wildfire/tick", "") == nullptr, "uav_2: tick writer refused (not granted)");
-  report.Check(station.Reader("wildfire/uav_state", "") == nullptr,
-               "ground_station: uav_state reader in the default partition refused (granted uav_* only)");
+  report.Check(uav.Writer("wildfire/tick", "") == nullptr,
+               "uav_2: tick writer refused (not granted)");
+  report.Check(
+      station.Reader("wildfire/uav_state", "") == nullptr,
+      "ground_station: uav_state reader in the default partition refused (granted uav_* only)");
   dds::DataWriter* state_w = uav.Writer("wildfire/uav_state", "uav_2");
   report.Check(state_w != nullptr, "uav_2: uav_state writer in partition uav_2 created");
   dds::DataReader* state_r = station.Reader("wildfire/uav_state", "uav_*");
@@ -279,10 +297,12 @@ int RunChecks(const std::string& keystore, int domain) {
   dds::DataReader* tick_uav = uav.Reader("wildfire/tick", "");
   report.Check(tick_uav != nullptr, "uav_2: tick reader in the default partition created");
   if (state_w == nullptr || state_r == nullptr || tick_uav == nullptr) return 1;
-  report.Check(WaitFor([&] { return Matched(state_w) == 1 && Matched(state_r) == 1; }, kMatchTimeout),
-               "uav_2's writer (uav_2) and ground_station's reader (uav_*) matched");
+  report.Check(
+      WaitFor([&] { return Matched(state_w) == 1 && Matched(state_r) == 1; }, kMatchTimeout),
+      "uav_2's writer (uav_2) and ground_station's reader (uav_*) matched");
   const int states = WriteFor(state_w, state_r, kMatchTimeout, kSamplesWanted);
-  report.Check(states >= kSamplesWanted, "ground_station received " + std::to_string(states) + " uav_state samples");
+  report.Check(states >= kSamplesWanted,
+               "ground_station received " + std::to_string(states) + " uav_state samples");
   report.Check(WaitFor([&] { return Matched(tick_w) == 2; }, kMatchTimeout),
                "fire_server's tick writer matched ground_station and uav_2");
   std::printf("%d failed\n", report.failures());
@@ -293,8 +313,10 @@ int RunChecks(const std::string& keystore, int domain) {
 int RunLatency(const std::string& keystore, int domain, int samples, int payload_bytes) {
   std::unique_ptr<wildfire::SecurityFiles> ping_files, echo_files;
   if (!keystore.empty()) {
-    ping_files = std::make_unique<wildfire::SecurityFiles>(wildfire::CheckKeystore(keystore, "fire_server"));
-    echo_files = std::make_unique<wildfire::SecurityFiles>(wildfire::CheckKeystore(keystore, "ground_station"));
+    ping_files =
+        std::make_unique<wildfire::SecurityFiles>(wildfire::CheckKeystore(keystore, "fire_server"));
+    echo_files = std::make_unique<wildfire::SecurityFiles>(
+        wildfire::CheckKeystore(keystore, "ground_station"));
   }
   Participant ping(domain, ping_files.get(), "fire_server");
   Participant echo(domain, echo_files.get(), "ground_station");
@@ -311,7 +333,10 @@ int RunLatency(const std::string& keystore, int domain, int samples, int payload
     return 1;
   }
   if (!WaitFor(
-          [&] { return Matched(ping_w) == 1 && Matched(ping_r) == 1 && Matched(echo_w) == 1 && Matched(echo_r) == 1; },
+          [&] {
+            return Matched(ping_w) == 1 && Matched(ping_r) == 1 && Matched(echo_w) == 1 &&
+                   Matched(echo_r) == 1;
+          },
           kMatchTimeout)) {
     std::fprintf(stderr, "secure_pair: the pair did not match in 30 s\n");
     return 1;
@@ -365,12 +390,15 @@ int RunLatency(const std::string& keystore, int domain, int samples, int payload
     return 1;
   }
   std::sort(rtt_us.begin(), rtt_us.end());
-  auto pct = [&](double p) { return rtt_us[static_cast<size_t>(p * static_cast<double>(rtt_us.size() - 1))]; };
+  auto pct = [&](double p) {
+    return rtt_us[static_cast<size_t>(p * static_cast<double>(rtt_us.size() - 1))];
+  };
   std::printf(
-      "latency %s, %d-byte payload: %zu round trips, lost %d; rtt p50 %.0f us, p90 %.0f us, p99 %.0f us; "
+      "latency %s, %d-byte payload: %zu round trips, lost %d; rtt p50 %.0f us, p90 %.0f us, p99 "
+      "%.0f us; "
       "%.0f round trips/s\n",
-      keystore.empty() ? "unsecured" : "secured", payload_bytes, rtt_us.size(), lost, pct(0.5), pct(0.9), pct(0.99),
-      static_cast<double>(warmup + samples) / wall_s);
+      keystore.empty() ? "unsecured" : "secured", payload_bytes, rtt_us.size(), lost, pct(0.5),
+      pct(0.9), pct(0.99), static_cast<double>(warmup + samples) / wall_s);
   return 0;
 }
 
@@ -395,9 +423,10 @@ int RunProbe(const std::string& keystore, int domain, const std::string& identit
     std::printf("%s: create_participant refused\n", identity.c_str());
     return 1;
   }
-  const bool made = writer ? p.Writer(topic, partition) != nullptr : p.Reader(topic, partition) != nullptr;
-  std::printf("%s %s %s partition '%s': %s\n", identity.c_str(), writer ? "writer" : "reader", topic.c_str(),
-              partition.c_str(), made ? "created" : "refused");
+  const bool made =
+      writer ? p.Writer(topic, partition) != nullptr : p.Reader(topic, partition) != nullptr;
+  std::printf("%s %s %s partition '%s': %s\n", identity.c_str(), writer ? "writer" : "reader",
+              topic.c_str(), partition.c_str(), made ? "created" : "refused");
   return made ? 0 : 1;
 }
 
@@ -435,13 +464,16 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if ((mode != "checks" && mode != "latency" && mode != "probe") || domain < 0 || domain > 232 || samples < 1 ||
-      payload_bytes < 0 || payload_bytes > (1 << 20) || (keystore.empty() != plain) || (mode != "latency" && plain) ||
+  if ((mode != "checks" && mode != "latency" && mode != "probe") || domain < 0 || domain > 232 ||
+      samples < 1 || payload_bytes < 0 || payload_bytes > (1 << 20) ||
+      (keystore.empty() != plain) || (mode != "latency" && plain) ||
       (mode == "probe" && (identity.empty() || topic.empty()))) {
     std::fprintf(stderr,
                  "usage: secure_pair checks --keystore DIR --domain D\n"
-                 "       secure_pair latency --keystore DIR|--plain --domain D [--samples N] [--payload-bytes B]\n"
-                 "       secure_pair probe --keystore DIR --domain D --identity NAME --writer|--reader TOPIC "
+                 "       secure_pair latency --keystore DIR|--plain --domain D [--samples N] "
+                 "[--payload-bytes B]\n"
+                 "       secure_pair probe --keystore DIR --domain D --identity NAME "
+                 "--writer|--reader TOPIC "
                  "[--partition P] [--no-check]\n");
     return 2;
   }
@@ -451,8 +483,10 @@ int main(int argc, char** argv) {
   library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   try {
-    if (mode == "probe") return RunProbe(keystore, domain, identity, writer, topic, partition, check);
-    return mode == "checks" ? RunChecks(keystore, domain) : RunLatency(keystore, domain, samples, payload_bytes);
+    if (mode == "probe")
+      return RunProbe(keystore, domain, identity, writer, topic, partition, check);
+    return mode == "checks" ? RunChecks(keystore, domain)
+                            : RunLatency(keystore, domain, samples, payload_bytes);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "secure_pair: %s\n", e.what());
     return 1;

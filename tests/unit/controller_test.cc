@@ -47,7 +47,8 @@ TEST(ControllerTest, ZetaFlipsExactlyWhenFovMeetsQ) {
   HalfPlaneView view;
   const double z = 20;  // half-width 20 m along x
   EXPECT_FALSE(EvaluateCoverage(cam, view, {39.999, 100, z}, {}).sees_fire);
-  EXPECT_TRUE(EvaluateCoverage(cam, view, {40.0, 100, z}, {}).sees_fire) << "edge at x = 60 touches Q";
+  EXPECT_TRUE(EvaluateCoverage(cam, view, {40.0, 100, z}, {}).sees_fire)
+      << "edge at x = 60 touches Q";
   EXPECT_TRUE(EvaluateCoverage(cam, view, {40.001, 100, z}, {}).sees_fire);
 }
 
@@ -72,7 +73,8 @@ TEST(ControllerTest, StepSetsZetaAndStartsPdAtThePosition) {
   const UavState b = StepUav(s, cam, u, {}, fire);
   EXPECT_EQ(b.zeta, 1);
   ASSERT_TRUE(b.has_pd);
-  EXPECT_LE(Norm({b.pd.x() - u.p.x(), b.pd.y() - u.p.y(), b.pd.z() - u.p.z()}), s.control.max_pd_step_m + 1e-12);
+  EXPECT_LE(Norm({b.pd.x() - u.p.x(), b.pd.y() - u.p.y(), b.pd.z() - u.p.z()}),
+            s.control.max_pd_step_m + 1e-12);
 }
 
 TEST(ControllerTest, SpeedAndAltitudeLimitsHold) {
@@ -89,8 +91,9 @@ TEST(ControllerTest, SpeedAndAltitudeLimitsHold) {
                       : s.control.z_min_m * rng.Uniform()};
     std::vector<NeighborPose> nb;
     for (int k = 0; k < 3; ++k)  // close neighbours: huge repulsion
-      nb.push_back({k + 1, {u.p.x() + 2 * (rng.Uniform() - 0.5), u.p.y() + 2 * (rng.Uniform() - 0.5),
-                            u.p.z() + 2 * (rng.Uniform() - 0.5)}});
+      nb.push_back({k + 1,
+                    {u.p.x() + 2 * (rng.Uniform() - 0.5), u.p.y() + 2 * (rng.Uniform() - 0.5),
+                     u.p.z() + 2 * (rng.Uniform() - 0.5)}});
     const UavState n = StepUav(s, cam, u, nb, view);
     const Vec3 step{n.p.x() - u.p.x(), n.p.y() - u.p.y(), n.p.z() - u.p.z()};
     EXPECT_LE(Norm(step), s.control.max_speed_mps * s.dt_s + 1e-9);
@@ -126,7 +129,8 @@ TEST(ControllerTest, InitialTeamIsSpacedOnTheGroundAndSeeded) {
     EXPECT_EQ(a[i].p.z(), 0.0);
     EXPECT_EQ(a[i].p.x(), b[i].p.x());
     for (size_t j = 0; j < i; ++j)
-      EXPECT_GE(std::hypot(a[i].p.x() - a[j].p.x(), a[i].p.y() - a[j].p.y()), s.team.start_min_spacing_m);
+      EXPECT_GE(std::hypot(a[i].p.x() - a[j].p.x(), a[i].p.y() - a[j].p.y()),
+                s.team.start_min_spacing_m);
   }
   EXPECT_NE(a[0].p.x(), c[0].p.x());
 }
@@ -148,7 +152,8 @@ TEST(ControllerTest, StartDiscGrowsWithTheTeamAndKeepsThePaperDefault) {
     ASSERT_EQ(static_cast<int>(team.size()), n);
     double farthest = 0;
     for (size_t i = 0; i < team.size(); ++i) {
-      farthest = std::max(farthest, std::hypot(team[i].p.x() - s.team.start_x_m, team[i].p.y() - s.team.start_y_m));
+      farthest = std::max(
+          farthest, std::hypot(team[i].p.x() - s.team.start_x_m, team[i].p.y() - s.team.start_y_m));
       for (size_t j = 0; j < i; ++j)
         ASSERT_GE(std::hypot(team[i].p.x() - team[j].p.x(), team[i].p.y() - team[j].p.y()),
                   s.team.start_min_spacing_m);

@@ -25,7 +25,8 @@ struct FunctionField {
     g = GridSpec::FromConfig(fc);
     cells.resize(g.cells());
     for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) cells[g.Index(i, j)] = intensity((i + 0.5) * cell_m, (j + 0.5) * cell_m);
+      for (int i = 0; i < g.nx; ++i)
+        cells[g.Index(i, j)] = intensity((i + 0.5) * cell_m, (j + 0.5) * cell_m);
   }
   const GridSpec& grid() const { return g; }
   double Intensity(int ix, int iy) const { return cells[g.Index(ix, iy)]; }
@@ -46,7 +47,8 @@ TEST(CoverageTest, OneUavOverUniformImportance) {
   const double phi = cam.kappa * (cam.i_max - 50.0);
   const double f = cam.a * (cam.b - p.z()) * (cam.b - p.z());
   const double h = 1.0 / (1.0 / f + 1.0 / cam.w);
-  const double wx = 2 * p.z() * std::tan(30 * M_PI / 180), wy = 2 * p.z() * std::tan(45 * M_PI / 180);
+  const double wx = 2 * p.z() * std::tan(30 * M_PI / 180),
+               wy = 2 * p.z() * std::tan(45 * M_PI / 180);
   EXPECT_TRUE(r.sees_fire);
   EXPECT_NEAR(r.local_cost, h * phi * wx * wy, 1e-9 * r.local_cost);
   // Uniform field: moving sideways changes nothing.
@@ -152,8 +154,9 @@ double OracleObjective(const Camera& cam, const std::function<double(double, dou
         for (int j = 0; j < ny; ++j)
           for (int u = 0; u < 4; ++u)
             for (int v = 0; v < 4; ++v)
-              integral += gw[u] * gw[v] * phi(xs[a] + (i + 0.5 + 0.5 * gx[u]) * dx,
-                                              ys[b] + (j + 0.5 + 0.5 * gx[v]) * dy);
+              integral +=
+                  gw[u] * gw[v] *
+                  phi(xs[a] + (i + 0.5 + 0.5 * gx[u]) * dx, ys[b] + (j + 0.5 + 0.5 * gx[v]) * dy);
       total += hw * integral * dx * dy / 4;
     }
   return total;
@@ -197,7 +200,8 @@ class GradientCheck : public ::testing::Test {
     std::vector<GradCase> cases;
     for (int c = 0; c < 24; ++c) {
       GradCase gc;
-      gc.poses.push_back({70 + 60 * rng.Uniform(), 70 + 60 * rng.Uniform(), 18 + 30 * rng.Uniform()});
+      gc.poses.push_back(
+          {70 + 60 * rng.Uniform(), 70 + 60 * rng.Uniform(), 18 + 30 * rng.Uniform()});
       const int neighbours = c % 3;  // 0, 1 or 2 overlapping neighbours
       for (int n = 0; n < neighbours; ++n)
         gc.poses.push_back({gc.poses[0].x() + 50 * (rng.Uniform() - 0.5),
@@ -217,7 +221,9 @@ class GradientCheck : public ::testing::Test {
       double* pm[3] = {&minus[0].x(), &minus[0].y(), &minus[0].z()};
       *pp[k] += h;
       *pm[k] -= h;
-      *comp[k] = (OracleObjective(cam_, phi, plus, kSize) - OracleObjective(cam_, phi, minus, kSize)) / (2 * h);
+      *comp[k] =
+          (OracleObjective(cam_, phi, plus, kSize) - OracleObjective(cam_, phi, minus, kSize)) /
+          (2 * h);
     }
     return fd;
   }

@@ -71,14 +71,18 @@ void ExpectMatchesBruteForce(const Scenario& s, int steps) {
       }
       peak = std::max(peak, brute);
       const double inc = f.Intensity(ix, iy);
-      if (brute > 1e-12) max_rel = std::max(max_rel, std::fabs(inc - brute) / brute);
-      else EXPECT_LT(std::fabs(inc), 1e-9);
+      if (brute > 1e-12)
+        max_rel = std::max(max_rel, std::fabs(inc - brute) / brute);
+      else
+        EXPECT_LT(std::fabs(inc), 1e-9);
     }
   EXPECT_GT(peak, 1.0);
   EXPECT_LT(max_rel, 1e-9);
 }
 
-TEST(FireModelTest, IncrementalIntensityEqualsBruteForceSum) { ExpectMatchesBruteForce(SmallFire(5), 400); }
+TEST(FireModelTest, IncrementalIntensityEqualsBruteForceSum) {
+  ExpectMatchesBruteForce(SmallFire(5), 400);
+}
 
 TEST(FireModelTest, IncrementalIntensityEqualsBruteForceAcrossRebase) {
   Scenario s = SmallFire(5);

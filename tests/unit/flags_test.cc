@@ -30,7 +30,8 @@ TEST(FlagsTest, ScenarioFlagsOverrideTheFile) {
   ScenarioFlags sf;
   FlagSet f("prog", "test");
   sf.AddTo(&f);
-  std::vector<std::string> args = {"prog", "--config", path, "--steps", "20", "--loss=0.25", "--uavs", "4"};
+  std::vector<std::string> args = {"prog", "--config",    path,     "--steps",
+                                   "20",   "--loss=0.25", "--uavs", "4"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   ASSERT_TRUE(f.Parse(static_cast<int>(argv.size()), argv.data()));

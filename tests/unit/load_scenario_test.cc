@@ -4,7 +4,6 @@
 
 #include <fstream>
 
-
 namespace wildfire {
 namespace {
 
@@ -22,7 +21,8 @@ TEST(LoadScenarioTest, EmptyFileGivesTheDefault) {
 }
 
 TEST(LoadScenarioTest, OverridesAnySubset) {
-  const Scenario s = LoadScenarioFromString("seed: 9\ncamera:\n  w: 0.07\ncontrol:\n  rendezvous:\n    z_m: 70\n", "x");
+  const Scenario s = LoadScenarioFromString(
+      "seed: 9\ncamera:\n  w: 0.07\ncontrol:\n  rendezvous:\n    z_m: 70\n", "x");
   EXPECT_EQ(s.seed, 9u);
   EXPECT_DOUBLE_EQ(s.camera.w, 0.07);
   EXPECT_DOUBLE_EQ(s.control.rendezvous.z(), 70);
@@ -56,7 +56,8 @@ TEST(LoadScenarioTest, UnknownKeyNamesTheKeyAndItsSiblings) {
 }
 
 TEST(LoadScenarioTest, WrongTypeNamesKeyValueAndRule) {
-  EXPECT_EQ(ErrorOf("camera:\n  theta1_deg: abc\n"), "test.yaml: camera.theta1_deg = abc: must be a number");
+  EXPECT_EQ(ErrorOf("camera:\n  theta1_deg: abc\n"),
+            "test.yaml: camera.theta1_deg = abc: must be a number");
   EXPECT_EQ(ErrorOf("steps: 2.5\n"), "test.yaml: steps = 2.5: must be an integer");
   EXPECT_EQ(ErrorOf("output:\n  plots: 3\n"), "test.yaml: output.plots = 3: must be true or false");
   EXPECT_EQ(ErrorOf("steps: true\n"), "test.yaml: steps = true: must be an integer");
@@ -65,7 +66,8 @@ TEST(LoadScenarioTest, WrongTypeNamesKeyValueAndRule) {
 }
 
 TEST(LoadScenarioTest, OutOfRangeNamesKeyValueAndRule) {
-  EXPECT_EQ(ErrorOf("camera:\n  theta1_deg: -3\n"), "test.yaml: camera.theta1_deg = -3: must be in (0, 90)");
+  EXPECT_EQ(ErrorOf("camera:\n  theta1_deg: -3\n"),
+            "test.yaml: camera.theta1_deg = -3: must be in (0, 90)");
   EXPECT_EQ(ErrorOf("comm:\n  loss: 1.5\n"), "test.yaml: comm.loss = 1.5: must be in [0, 1]");
   EXPECT_EQ(ErrorOf("steps: 0\n"), "test.yaml: steps = 0: must be >= 1");
   EXPECT_EQ(ErrorOf("dt_s: .nan\n"), "test.yaml: dt_s = .nan: must be in (0, 10)");

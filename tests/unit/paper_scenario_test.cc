@@ -55,7 +55,8 @@ TEST(PaperScenarioTest, DeploysCoversTheBorderKeepsDistanceAndSpreadsAltitudes) 
   EXPECT_LE(all_see_fire, 1000) << "every UAV sees fire by step 1000";
   EXPECT_GE(border_sum / border_rows, 0.90) << "border coverage from step 1500";
   EXPECT_GE(min_sep_after_500, 0.8 * s.control.safe_distance_m);
-  for (const auto& [k, r] : alt) std::printf("altitude at %d: %.1f .. %.1f m\n", k, r.first, r.second);
+  for (const auto& [k, r] : alt)
+    std::printf("altitude at %d: %.1f .. %.1f m\n", k, r.first, r.second);
   EXPECT_GT(alt[6000].second - alt[6000].first, alt[1000].second - alt[1000].first - 1e-9)
       << "altitudes spread as the fire grows";
   EXPECT_GT(alt[6000].second - alt[6000].first, 30.0);

@@ -48,8 +48,10 @@ class SecurityTest : public ::testing::Test {
     keystore_ = root_ / "ks";
     const std::string log = " >> '" + (root_ / "make.log").string() + "' 2>&1";
     RunShell("bash '" WILDFIRE_MAKE_KEYSTORE "' '" + keystore_.string() + "' --uavs 3" + log);
-    for (const char* kind : {"expired", "foreign", "wrong-signer", "other-subject", "expired-grant"}) {
-      RunShell("bash '" WILDFIRE_MAKE_BAD_IDENTITY "' '" + keystore_.string() + "' " + kind + " bad_" + kind + log);
+    for (const char* kind :
+         {"expired", "foreign", "wrong-signer", "other-subject", "expired-grant"}) {
+      RunShell("bash '" WILDFIRE_MAKE_BAD_IDENTITY "' '" + keystore_.string() + "' " + kind +
+               " bad_" + kind + log);
     }
   }
   static void TearDownTestSuite() {
@@ -66,7 +68,8 @@ class SecurityTest : public ::testing::Test {
   }
 
   // The message CheckKeystore throws, or "" if it accepts the identity.
-  static std::string Refusal(const fs::path& dir, const std::string& identity, std::time_t now_s = std::time(nullptr)) {
+  static std::string Refusal(const fs::path& dir, const std::string& identity,
+                             std::time_t now_s = std::time(nullptr)) {
     try {
       CheckKeystore(dir.string(), identity, now_s);
     } catch (const SecurityError& e) {
@@ -76,12 +79,14 @@ class SecurityTest : public ::testing::Test {
   }
 
   // The message names the file (as the keystore was named), the identity and the rule.
-  static void ExpectRefused(const fs::path& dir, const std::string& identity, const std::string& file,
-                            const std::string& rule, std::time_t now_s = std::time(nullptr)) {
+  static void ExpectRefused(const fs::path& dir, const std::string& identity,
+                            const std::string& file, const std::string& rule,
+                            std::time_t now_s = std::time(nullptr)) {
     const std::string message = Refusal(dir, identity, now_s);
     const std::string prefix = (dir / file).string() + " (identity " + identity + "): ";
     EXPECT_EQ(message.substr(0, prefix.size()), prefix) << message;
-    EXPECT_NE(message.find(rule, prefix.size()), std::string::npos) << "rule '" << rule << "' in: " << message;
+    EXPECT_NE(message.find(rule, prefix.size()), std::string::npos)
+        << "rule '" << rule << "' in: " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
 
@@ -104,9 +109,10 @@ class SecurityTest : public ::testing::Test {
     if (pid == 0) {
       close(fds[0]);
       const gid_t nobody = 65534;
-      const std::string message = setgroups(0, nullptr) == 0 && setgid(nobody) == 0 && setuid(nobody) == 0
-                                      ? Refusal(dir, identity)
-                                      : "cannot become nobody";
+      const std::string message =
+          setgroups(0, nullptr) == 0 && setgid(nobody) == 0 && setuid(nobody) == 0
+              ? Refusal(dir, identity)
+              : "cannot become nobody";
       const ssize_t written = write(fds[1], message.data(), message.size());
       _exit(written == static_cast<ssize_t>(message.size()) ? 0 : 1);
     }
@@ -114,7 +120,8 @@ class SecurityTest : public ::testing::Test {
     std::string message;
     char buffer[512];
     ssize_t n = 0;
-    while ((n = read(fds[0], buffer, sizeof buffer)) > 0) message.append(buffer, static_cast<size_t>(n));
+    while ((n = read(fds[0], buffer, sizeof buffer)) > 0)
+      message.append(buffer, static_cast<size_t>(n));
     close(fds[0]);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -167,9 +174,9 @@ TEST_F(SecurityTest, IdentityMustBeAPlainName) {
 }
 
 TEST_F(SecurityTest, EachMissingFileIsNamed) {
-  for (const std::string file :
-       {"ca/identity_ca.pem", "ca/permissions_ca.pem", "governance.p7s", "identities/uav_1/cert.pem",
-        "identities/uav_1/key.pem", "identities/uav_1/permissions.p7s"}) {
+  for (const std::string file : {"ca/identity_ca.pem", "ca/permissions_ca.pem", "governance.p7s",
+                                 "identities/uav_1/cert.pem", "identities/uav_1/key.pem",
+                                 "identities/uav_1/permissions.p7s"}) {
     const fs::path ks = Copy("missing");
     ASSERT_TRUE(fs::remove(ks / file)) << file;
     ExpectRefused(ks, "uav_1", file, "missing");
@@ -192,7 +199,8 @@ TEST_F(SecurityTest, UnreadableFileIsRefused) {
   const fs::path key = ks / "identities/uav_1/key.pem";
   ASSERT_EQ(chmod(key.c_str(), 0), 0);
   EXPECT_EQ(RefusalUnprivileged(ks, "uav_1"),
-            (ks / "identities/uav_1/key.pem").string() + " (identity uav_1): cannot be read: Permission denied");
+            (ks / "identities/uav_1/key.pem").string() +
+                " (identity uav_1): cannot be read: Permission denied");
 }
 
 TEST_F(SecurityTest, UnreachableDirectoryIsNotMistakenForMissing) {
@@ -201,7 +209,8 @@ TEST_F(SecurityTest, UnreachableDirectoryIsNotMistakenForMissing) {
   const fs::path dir = ks / "identities/uav_1";
   ASSERT_EQ(chmod(dir.c_str(), 0), 0);
   EXPECT_EQ(RefusalUnprivileged(ks, "uav_1"),
-            (ks / "identities/uav_1/cert.pem").string() + " (identity uav_1): cannot be read: Permission denied");
+            (ks / "identities/uav_1/cert.pem").string() +
+                " (identity uav_1): cannot be read: Permission denied");
   ASSERT_EQ(chmod(dir.c_str(), 0700), 0);
 }
 
@@ -215,7 +224,8 @@ TEST_F(SecurityTest, GarbageInsteadOfPemIsRefused) {
 
 TEST_F(SecurityTest, ForeignCaCertificateIsRefused) {
   ExpectRefused(keystore_, "bad_foreign", "identities/bad_foreign/cert.pem",
-                "certificate not signed by the identity CA " + (keystore_ / "ca/identity_ca.pem").string() +
+                "certificate not signed by the identity CA " +
+                    (keystore_ / "ca/identity_ca.pem").string() +
                     " (its issuer is CN=foreign CA,O=wildfire-swarm,C=US)");
 }
 
@@ -227,7 +237,8 @@ TEST_F(SecurityTest, ExpiredCertificateIsRefused) {
 TEST_F(SecurityTest, TheCheckIsAtTheGivenTime) {
   // The CAs and the certificates live 10 years from today and the CAs are checked first:
   // 11 years on the identity CA has expired, a year ago it was not yet valid.
-  ExpectRefused(keystore_, "uav_0", "ca/identity_ca.pem", "identity CA expired on", std::time(nullptr) + 11 * kYear_s);
+  ExpectRefused(keystore_, "uav_0", "ca/identity_ca.pem", "identity CA expired on",
+                std::time(nullptr) + 11 * kYear_s);
   ExpectRefused(keystore_, "uav_0", "ca/identity_ca.pem", "identity CA is not valid before",
                 std::time(nullptr) - kYear_s);
   EXPECT_EQ(Refusal(keystore_, "uav_0", std::time(nullptr) + 9 * kYear_s), "");
@@ -235,14 +246,17 @@ TEST_F(SecurityTest, TheCheckIsAtTheGivenTime) {
 
 TEST_F(SecurityTest, KeyOfAnotherIdentityIsRefused) {
   const fs::path ks = Copy("wrong_key");
-  fs::copy_file(ks / "identities/uav_0/key.pem", ks / "identities/uav_1/key.pem", fs::copy_options::overwrite_existing);
-  ExpectRefused(ks, "uav_1", "identities/uav_1/key.pem",
-                "private key does not match the certificate " + (ks / "identities/uav_1/cert.pem").string());
+  fs::copy_file(ks / "identities/uav_0/key.pem", ks / "identities/uav_1/key.pem",
+                fs::copy_options::overwrite_existing);
+  ExpectRefused(
+      ks, "uav_1", "identities/uav_1/key.pem",
+      "private key does not match the certificate " + (ks / "identities/uav_1/cert.pem").string());
 }
 
 TEST_F(SecurityTest, PermissionsSignedByTheWrongCaAreRefused) {
   ExpectRefused(keystore_, "bad_wrong-signer", "identities/bad_wrong-signer/permissions.p7s",
-                "not signed by the permissions CA " + (keystore_ / "ca/permissions_ca.pem").string() +
+                "not signed by the permissions CA " +
+                    (keystore_ / "ca/permissions_ca.pem").string() +
                     ", signed by CN=wildfire-swarm identity CA,O=wildfire-swarm,C=US");
 }
 
@@ -263,7 +277,8 @@ TEST_F(SecurityTest, PermissionsEditedAfterSigningAreRefused) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, from.size(), "<partition>uav_3</partition>");
   WriteText(p7s, text);
-  ExpectRefused(ks, "uav_1", "identities/uav_1/permissions.p7s", "not signed by the permissions CA");
+  ExpectRefused(ks, "uav_1", "identities/uav_1/permissions.p7s",
+                "not signed by the permissions CA");
 }
 
 TEST_F(SecurityTest, PermissionsOfAnotherSubjectAreRefused) {
@@ -279,9 +294,10 @@ TEST_F(SecurityTest, PermissionsOfAnotherSubjectAreRefused) {
 }
 
 TEST_F(SecurityTest, ExpiredGrantIsRefused) {
-  ExpectRefused(keystore_, "bad_expired-grant", "identities/bad_expired-grant/permissions.p7s",
-                "grant for CN=bad_expired-grant,O=wildfire-swarm,C=US is valid from 2020-01-01T00:00:00 to "
-                "2021-01-01T00:00:00 (local time), not now");
+  ExpectRefused(
+      keystore_, "bad_expired-grant", "identities/bad_expired-grant/permissions.p7s",
+      "grant for CN=bad_expired-grant,O=wildfire-swarm,C=US is valid from 2020-01-01T00:00:00 to "
+      "2021-01-01T00:00:00 (local time), not now");
 }
 
 TEST_F(SecurityTest, ApplySecuritySetsThePluginsWithFileUris) {
@@ -305,12 +321,15 @@ TEST_F(SecurityTest, ApplySecuritySetsThePluginsWithFileUris) {
   const std::string ks = "file://" + keystore_.string();
   EXPECT_EQ(value("dds.sec.auth.plugin"), "builtin.PKI-DH");
   EXPECT_EQ(value("dds.sec.auth.builtin.PKI-DH.identity_ca"), ks + "/ca/identity_ca.pem");
-  EXPECT_EQ(value("dds.sec.auth.builtin.PKI-DH.identity_certificate"), ks + "/identities/uav_2/cert.pem");
+  EXPECT_EQ(value("dds.sec.auth.builtin.PKI-DH.identity_certificate"),
+            ks + "/identities/uav_2/cert.pem");
   EXPECT_EQ(value("dds.sec.auth.builtin.PKI-DH.private_key"), ks + "/identities/uav_2/key.pem");
   EXPECT_EQ(value("dds.sec.access.plugin"), "builtin.Access-Permissions");
-  EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.permissions_ca"), ks + "/ca/permissions_ca.pem");
+  EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.permissions_ca"),
+            ks + "/ca/permissions_ca.pem");
   EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.governance"), ks + "/governance.p7s");
-  EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.permissions"), ks + "/identities/uav_2/permissions.p7s");
+  EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.permissions"),
+            ks + "/identities/uav_2/permissions.p7s");
   EXPECT_EQ(value("dds.sec.crypto.plugin"), "builtin.AES-GCM-GMAC");
 }
 
@@ -322,9 +341,10 @@ TEST_F(SecurityTest, ApplySecurityRefusesRelativePathsAndNullQos) {
     ApplySecurity(files, &qos);
     ADD_FAILURE() << "accepted a relative path";
   } catch (const SecurityError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "ApplySecurity: SecurityFiles.private_key = 'identities/uav_2/key.pem' (identity uav_2): "
-              "must be an absolute path");
+    EXPECT_EQ(
+        std::string(e.what()),
+        "ApplySecurity: SecurityFiles.private_key = 'identities/uav_2/key.pem' (identity uav_2): "
+        "must be an absolute path");
   }
   EXPECT_THROW(ApplySecurity(CheckKeystore(keystore_.string(), "uav_2"), nullptr), SecurityError);
 }

@@ -61,7 +61,8 @@ TEST(TeamMetricsTest, NoUavMeansUncoveredCostAndSplitGraph) {
   EXPECT_DOUBLE_EQ(none.cost, none.cost_uncovered);
   EXPECT_TRUE(std::isnan(none.min_sep_m));
   s.comm.range_m = 10;
-  const TeamMetrics apart = ComputeTeamMetrics(s, cam, view.grid(), stats, {{10, 10, 0}, {90, 90, 0}, {91, 90, 0}});
+  const TeamMetrics apart =
+      ComputeTeamMetrics(s, cam, view.grid(), stats, {{10, 10, 0}, {90, 90, 0}, {91, 90, 0}});
   EXPECT_EQ(apart.comm_components, 2);
   EXPECT_EQ(apart.agents_alive, 3);
 }

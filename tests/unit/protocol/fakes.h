@@ -44,7 +44,8 @@ struct FakeStationOutbox : StationOutbox {
   std::vector<StationMsg> sent;
 };
 
-// A 256 m field (16 tiles of 64 cells at 1 m... here 4 x 4 tiles), 3 UAVs, 40 steps, a frame every 5.
+// A 256 m field (16 tiles of 64 cells at 1 m... here 4 x 4 tiles), 3 UAVs, 40 steps, a frame
+// every 5.
 inline Scenario SmallScenario(int uavs = 3, int steps = 40) {
   Scenario s;
   s.field.size_x_m = s.field.size_y_m = 256;

@@ -114,7 +114,8 @@ TEST_F(StationTest, ALateStationRecordsFromTheFirstStepItCanAssemble) {
   station_.Poll(0);
   EXPECT_EQ(station_.recorded_step(), 8);
   EXPECT_EQ(Rows(), 1);
-  EXPECT_NE(Events().find("8,start,-1,seed 1; late station: steps before 8 not recorded"), std::string::npos)
+  EXPECT_NE(Events().find("8,start,-1,seed 1; late station: steps before 8 not recorded"),
+            std::string::npos)
       << Events();
 }
 

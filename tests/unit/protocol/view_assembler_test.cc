@@ -36,7 +36,8 @@ TEST(ViewAssemblerTest, AFrameIsReadyOnlyWithAllItsTilesAndLaterTilesWait) {
   ViewAssembler v(Grid());
   v.Offer(Tile(0, 0, 1.0f, 2, -1));
   EXPECT_FALSE(v.Prepare(Frame(0, 2, 2)));
-  EXPECT_NE(v.Missing(Frame(0, 2, 2)).find("holds 1/2 tiles"), std::string::npos) << v.Missing(Frame(0, 2, 2));
+  EXPECT_NE(v.Missing(Frame(0, 2, 2)).find("holds 1/2 tiles"), std::string::npos)
+      << v.Missing(Frame(0, 2, 2));
   v.Offer(Tile(3, 0, 2.0f, 2, -1));
   v.Offer(Tile(0, 10, 5.0f, 1, 0));  // the next frame's tile, ahead of its tick
   ASSERT_TRUE(v.Prepare(Frame(0, 2, 2, 0, 0.5)));

@@ -69,7 +69,8 @@ class ClockTest : public ::testing::Test {
     clock_->OnStation(m, StationSender(), now);
   }
   bool LogHas(const std::vector<std::string>& log, const std::string& text) {
-    return std::any_of(log.begin(), log.end(), [&](const std::string& l) { return l.find(text) != std::string::npos; });
+    return std::any_of(log.begin(), log.end(),
+                       [&](const std::string& l) { return l.find(text) != std::string::npos; });
   }
 
   Scenario s_;
@@ -160,7 +161,10 @@ TEST_F(ClockTest, AMemberThatMissesItsDeadlineIsDroppedExactlyOnce) {
   for (const auto& r : out_.radios) drops += r.status == RadioStatus::kDropped;
   EXPECT_EQ(drops, 1);
   const auto log = clock_->TakeLog();
-  EXPECT_EQ(std::count_if(log.begin(), log.end(), [](const std::string& l) { return l.find("dropped uav 1") != std::string::npos; }), 1);
+  EXPECT_EQ(std::count_if(
+                log.begin(), log.end(),
+                [](const std::string& l) { return l.find("dropped uav 1") != std::string::npos; }),
+            1);
   EXPECT_GT(clock_->step(), 10);
 }
 
@@ -214,7 +218,8 @@ TEST_F(ClockTest, WhenNobodyAnswersTheClockWaitsLongerBeforeDropping) {
   EXPECT_TRUE(LogHas(clock_->TakeLog(), "may have stalled"));
   clock_->Poll(11.0);
   EXPECT_TRUE(clock_->Roster().empty()) << "10 s later they are dropped after all";
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kFinished) << "with nobody to wait for, the clock runs to the end";
+  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kFinished)
+      << "with nobody to wait for, the clock runs to the end";
 }
 
 TEST_F(ClockTest, LateDuplicateOutOfOrderAndForeignStates) {
@@ -224,7 +229,7 @@ TEST_F(ClockTest, LateDuplicateOutOfOrderAndForeignStates) {
   clock_->OnState(StateOf(0, 0), AgentSender(0), 0.1);  // late (step 0)
   clock_->OnState(StateOf(0, 5), AgentSender(0), 0.1);  // from the future
   clock_->OnState(StateOf(1, 1), AgentSender(2), 0.1);  // uav 1 from uav 2's writer
-  StateMsg bad = StateOf(7, 1);                          // outside the team
+  StateMsg bad = StateOf(7, 1);                         // outside the team
   clock_->OnState(bad, AgentSender(0), 0.1);
   EXPECT_EQ(clock_->dropped(), before + 3) << clock_->last_drop();
   StateMsg first = StateOf(0, 1);
@@ -309,7 +314,8 @@ TEST_F(ClockTest, ARejoinFliesOnFromTheLastKnownStateAndASecondClaimIsHeld) {
     StationKeepsUp(t);
     clock_->Poll(t);
   }
-  EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 2})) << "not before the station hears the new writer";
+  EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 2}))
+      << "not before the station hears the new writer";
   extra_heard_.push_back({1, restarted.writer});
   for (double t = 1.6; clock_->step() < 10; t += 0.01) {
     Answer({0, 2}, t);

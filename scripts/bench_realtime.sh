@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Free-running figures on this machine: for each team size N and speed X, one run
+# of the paper scenario (K simulated steps) with the range filter and, with
+# --compare, one without (--interest none), and:
+#   overruns   agent loops that missed their period, % of agent steps run
+#   steps      agent steps run, % of the steps due (a loop that overran skips ahead)
+#   recv/step  peer states an agent received per step it ran (after the writers' range filter)
+#   heard      % of received states the radio rule accepted (in range, not lost)
+#   cpu        user + system CPU seconds of all processes per wall second
+#
+#   scripts/bench_realtime.sh [--steps K] [--compare] N:X ...    (default 10:10 30:10 30:5 30:2)
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+steps=1500 compare=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps="$2"; shift 2 ;;
+    --compare) compare=1; shift ;;
+    *) break ;;
+  esac
+done
+cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(10:10 30:10 30:5 30:2)
+[ -x "$root/build/bin/uav_agent" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+work="$(mktemp -d /tmp/wildfire_rt.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+echo "== $(nproc) cores, $(uname -m), $(date -u +%F), $steps steps per run, the paper scenario"
+printf '%6s %6s %8s %10s %8s %10s %7s %6s %7s\n' agents speed interest overruns steps recv/step heard cpu wall_s
+for c in "${cases[@]}"; do
+  n="${c%%:*}" x="${c##*:}"
+  interests=(range); [ $compare -eq 1 ] && interests+=(none)
+  for interest in "${interests[@]}"; do
+    out="$work/n$n-x$x-$interest"
+    t0=$(date +%s.%N)
+    bash "$root/scripts/run_swarm.sh" --realtime --uavs "$n" --speed "$x" --interest "$interest" --steps "$steps" \
+      --no-plots --quiet --out "$out" > "$out.log" 2>&1
+    rc=$?
+    wall=$(echo "$(date +%s.%N) - $t0" | bc)
+    # Children's CPU (the run's processes were waited for by run_swarm, a child of ours).
+    cpu=$(awk -v t="$(getconf CLK_TCK)" '{print ($16 + $17) / t}' /proc/$$/stat)
+    [ $rc -eq 0 ] || { printf '%6s %6s %8s  FAILED: %s\n' "$n" "$x" "$interest" "$(tail -1 "$out.log")"; continue; }
+    python3 - "$out" "$n" "$x" "$interest" "$steps" "$wall" "$cpu" "${prev_cpu:-0}" <<'PY'
+import glob, re, sys
+out, n, x, interest, steps, wall, cpu, prev = sys.argv[1:]
+ran = over = recv = heard = 0
+for f in glob.glob(out + "/logs/uav_agent_*.log"):
+    for line in open(f):
+        m = re.search(r"(\d+) steps, (\d+) overruns; heard (\d+) of (\d+) peer states", line)
+        if m:
+            ran += int(m[1]); over += int(m[2]); heard += int(m[3]); recv += int(m[4])
+due = int(n) * int(steps)
+cpu_s = float(cpu) - float(prev)
+print("%6s %6s %8s %9.2f%% %7.1f%% %10.1f %6.1f%% %6.2f %7.1f" % (
+    n, x, interest, 100.0 * over / max(1, ran), 100.0 * ran / due, recv / max(1, ran),
+    100.0 * heard / max(1, recv), cpu_s / float(wall), float(wall)))
+PY
+    prev_cpu="$cpu"
+  done
+done
