@@ -5,7 +5,7 @@
 #   scripts/netlab.sh up LAB --agents N [--config FILE]   namespaces, links, rules
 #   scripts/netlab.sh cut [--print] LAB 'A,B,..;C,D,..'   a partition: no packet between the groups
 #   scripts/netlab.sh heal [--print] LAB                  every partition healed
-#                                                         (--print: the commands, to fire later)
+#                                                         (--print: the nft statement, to fire later)
 #   scripts/netlab.sh exec LAB ROLE [ID] -- CMD...         run CMD in a node's namespace
 #   scripts/netlab.sh addr LAB ROLE [ID]                   the node's address
 #   scripts/netlab.sh status [LAB]                         what exists
@@ -173,7 +173,7 @@ EOF
       "loss $loss, rate ${rate} kbit (0: unlimited), delay ${delay} ms (by the receiving agents), scope $scope"
     ;;
   cut)
-    # --print: the command only, for a caller that fires it on time.
+    # --print: the nft statement only, for a caller that fires it on time (lab_schedule.py).
     print=0; [ "${1:-}" = "--print" ] && { print=1; shift; }
     lab="${1:-}"; lab_ok "$lab"; spec="${2:-}"
     [[ "$spec" =~ ^[0-9,]+(\;[0-9,]+)+$ ]] || die "cut: groups '$spec': must be like '0,1,2;3,4'"
@@ -190,14 +190,14 @@ EOF
       done
     done
     for i in ${spec//[,;]/ }; do [ "$i" -le 126 ] || die "cut: agent id $i: must be in [0, 126]"; done
-    c=(ip netns exec "wf$lab-br" nft add element bridge wildfire cut "{ ${elems%, } }")
-    if [ $print -eq 1 ]; then printf '%q ' "${c[@]}"; echo; else "${c[@]}" || die "cut: the bridge refused the rule"; fi
+    stmt="add element bridge wildfire cut { ${elems%, } }"
+    if [ $print -eq 1 ]; then echo "$stmt"; else ip netns exec "wf$lab-br" nft "$stmt" || die "cut: the bridge refused the rule"; fi
     ;;
   heal)
     print=0; [ "${1:-}" = "--print" ] && { print=1; shift; }
     lab="${1:-}"; lab_ok "$lab"
-    c=(ip netns exec "wf$lab-br" nft flush set bridge wildfire cut)
-    if [ $print -eq 1 ]; then printf '%q ' "${c[@]}"; echo; else "${c[@]}" || die "heal: the bridge refused"; fi
+    stmt="flush set bridge wildfire cut"
+    if [ $print -eq 1 ]; then echo "$stmt"; else ip netns exec "wf$lab-br" nft "$stmt" || die "heal: the bridge refused"; fi
     ;;
   exec)
     lab="${1:-}"; lab_ok "$lab"; role="${2:-}"; shift 2 || die "exec LAB ROLE [ID] -- CMD"

@@ -229,36 +229,10 @@ for ((i = 0; i < n; i++)); do
 done
 [ $quiet -eq 1 ] || echo "run_swarm: $n agents, fire server and ground station on DDS domain $domain; results in $out" >&2
 # Scheduled partitions, on the run's simulated time (the station's last row):
-# cut at from_s, healed at until_s, one after another; logged to partitions.csv.
+# cut at from_s, healed at until_s, logged to partitions.csv (scripts/lab_schedule.py).
 scheduler_pid=""
 if [ $netns -eq 1 ] && [ "$net_parts" != "-" ]; then
-  (
-    # step, t_s: when it was fired (the station's last row); in_effect_step: the
-    # station's last row once every rule was in place.
-    echo "step,t_s,action,groups,in_effect_step" > "$out/partitions.csv"
-    IFS=';' read -r -a plan <<< "$net_parts"
-    for p in "${plan[@]}"; do
-      IFS=/ read -r from until groups <<< "$p"
-      spec="${groups//|/;}"
-      for phase in cut heal; do
-        at=$from; [ $phase = heal ] && at=$until
-        # Prepared before the moment, fired at once in every namespace.
-        if [ $phase = cut ]; then cmd="$(bash "$root/scripts/netlab.sh" cut --print "$domain" "$spec")"
-        else cmd="$(bash "$root/scripts/netlab.sh" heal --print "$domain")"; fi
-        # Bounded: at most the run's steps, polled every 20 ms (the run ends it sooner).
-        for _ in $(seq 1 $(( ${steps:-$(printf '%s\n' "$resolved" | awk '/^steps:/{print $2; exit}')} * 10 + 30000 ))); do
-          rows=$(( $(wc -l < "$out/metrics.csv" 2>/dev/null || echo 1) - 1 ))
-          awk -v r="$rows" -v dt="$dt" -v a="$at" 'BEGIN { exit !(r * dt >= a) }' && break
-          sleep 0.02
-        done
-        asked=$rows
-        eval "$cmd"
-        rows=$(( $(wc -l < "$out/metrics.csv" 2>/dev/null || echo 1) - 1 ))  # the step it took effect
-        echo "$phase: due at step $asked, in effect at step $rows"
-        echo "$asked,$(awk -v r="$asked" -v dt="$dt" 'BEGIN { printf "%g", r * dt }'),$phase,${spec//,/ },$rows" >> "$out/partitions.csv"
-      done
-    done
-  ) > "$out/logs/partitions.log" 2>&1 &
+  python3 "$root/scripts/lab_schedule.py" "$out" "$domain" "$dt" "$net_parts" > "$out/logs/partitions.log" 2>&1 &
   scheduler_pid=$!
 fi
 
