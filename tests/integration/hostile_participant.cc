@@ -190,6 +190,14 @@ int main(int argc, char** argv) {
     }
     std::printf("hostile: sent %ld bad samples up to step %d\n", sent.load(), step.load());
     std::fflush(stdout);
+    // Stay, silent, until the run's last tick: a participant that leaves or dies
+    // mid-run disturbs the team (measured, secured: its removal stalled three
+    // agents past their deadline; its death, one), which is agent_killed's
+    // subject, not this tool's. Bounded by the watchdog above.
+    while (!done) {
+      take_ticks();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     std::_Exit(0);  // a test tool: skip the participant teardown (see the watchdog)
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hostile: %s\n", e.what());

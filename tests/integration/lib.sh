@@ -23,8 +23,8 @@ trap cleanup EXIT
 # On failure, show the last lines of every log the test's runs wrote.
 fail() {
   echo "FAIL: $*" >&2
-  find "$WORK" -name '*.log' -newer "$WORK" 2>/dev/null | sort | while read -r f; do
-    echo "--- ${f#$WORK/}" >&2; tail -n 4 "$f" >&2; done
+  find "$WORK" \( -name '*.log' -o -name events.csv -o -name partitions.csv \) 2>/dev/null | sort | head -n 60 |
+    while read -r f; do echo "--- ${f#$WORK/}" >&2; tail -n 4 "$f" >&2; done
   exit 1
 }
 ok() { echo "ok: $*"; }

@@ -60,6 +60,8 @@ plain="$WORK/plain"
 "$ROOT/scripts/run_swarm.sh" --steps 6000 --uavs 4 --domain $DOMAIN --out "$plain" --no-plots --quiet > "$WORK/plain.log" 2>&1 ||
   { cat "$WORK/plain.log"; fail "the unsecured run failed"; }
 for f in uavs.csv metrics.csv events.csv fire/6000.npy; do
-  cmp "$plain/$f" "$out/$f" || fail "$f of the secured run differs from the unsecured run"
+  cmp "$plain/$f" "$out/$f" ||
+    { diff <(cut -d, -f1-2 "$plain/events.csv") <(cut -d, -f1-2 "$out/events.csv") >&2
+      fail "$f of the secured run differs from the unsecured run"; }
 done
 ok "secured run equals the unsecured one; outsiders read and injected nothing; forged states dropped"
