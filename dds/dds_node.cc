@@ -332,6 +332,11 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
   } else {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->sendBufferSize = udp->receiveBufferSize = 4u << 20;
+    // One datagram per Ethernet frame: a 16 KiB tile is then sent as RTPS
+    // fragments, each repaired on its own, not as 11 IP fragments of which any
+    // lost one loses the whole datagram (at 10% loss, 31% of tile datagrams got
+    // through and a lockstep agent once missed its deadline in the lab).
+    udp->maxMessageSize = 1400;
     udp->interfaceWhiteList.push_back(o.Interface());
     transport.user_transports.push_back(udp);
   }
