@@ -16,6 +16,21 @@ namespace {
 
 using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
+// A serialized sample as its writer sent it; false when it does not parse.
+template <class Msg>
+bool Parse(const dds::IContentFilter::SerializedPayload& payload, Msg* m) {
+  try {
+    eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(payload.data), payload.length);
+    eprosima::fastcdr::Cdr cdr(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                               eprosima::fastcdr::Cdr::DDS_CDR);
+    cdr.read_encapsulation();
+    m->deserialize(cdr);
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  }
+  return true;
+}
+
 class RangeFilter final : public dds::IContentFilter {
  public:
   RangeFilter(const Vec3& centre, double radius) : centre_(centre), radius2_(radius * radius) {}
@@ -25,15 +40,7 @@ class RangeFilter final : public dds::IContentFilter {
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&,
                 const GUID_t&) const override {
     msg::PeerState m;
-    try {
-      eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(payload.data), payload.length);
-      eprosima::fastcdr::Cdr cdr(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
-                                 eprosima::fastcdr::Cdr::DDS_CDR);
-      cdr.read_encapsulation();
-      m.deserialize(cdr);
-    } catch (const eprosima::fastcdr::exception::Exception&) {
-      return false;
-    }
+    if (!Parse(payload, &m)) return false;
     const Vec3 p(m.p().x_m(), m.p().y_m(), m.p().z_m());
     if (!p.allFinite()) return false;
     return (p - centre_).squaredNorm() <= radius2_;
@@ -50,15 +57,7 @@ class JoinFilter final : public dds::IContentFilter {
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&,
                 const GUID_t&) const override {
     msg::StateSample m;
-    try {
-      eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(payload.data), payload.length);
-      eprosima::fastcdr::Cdr cdr(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
-                                 eprosima::fastcdr::Cdr::DDS_CDR);
-      cdr.read_encapsulation();
-      m.deserialize(cdr);
-    } catch (const eprosima::fastcdr::exception::Exception&) {
-      return false;
-    }
+    if (!Parse(payload, &m)) return false;
     return m.join();
   }
 };
