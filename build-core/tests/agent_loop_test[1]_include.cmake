@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/agent_loop_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/agent_loop_test[1]_tests.cmake")
-else()
-  add_test(agent_loop_test_NOT_BUILT agent_loop_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/coverage_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/coverage_test[1]_tests.cmake")
-else()
-  add_test(coverage_test_NOT_BUILT coverage_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/fire_model_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/fire_model_test[1]_tests.cmake")
-else()
-  add_test(fire_model_test_NOT_BUILT fire_model_test_NOT_BUILT)
-endif()

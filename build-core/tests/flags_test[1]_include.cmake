@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/flags_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/flags_test[1]_tests.cmake")
-else()
-  add_test(flags_test_NOT_BUILT flags_test_NOT_BUILT)
-endif()

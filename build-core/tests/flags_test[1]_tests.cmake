@@ -1,7 +1,0 @@
-add_test([=[FlagsTest.ScenarioFlagsOverrideTheFile]=]  /work/main/build-core/bin/flags_test [==[--gtest_filter=FlagsTest.ScenarioFlagsOverrideTheFile]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[FlagsTest.ScenarioFlagsOverrideTheFile]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[FlagsTest.BadFlagsAreNamedWithTheRule]=]  /work/main/build-core/bin/flags_test [==[--gtest_filter=FlagsTest.BadFlagsAreNamedWithTheRule]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[FlagsTest.BadFlagsAreNamedWithTheRule]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[FlagsTest.DefaultsStayRequiredAndHelpWork]=]  /work/main/build-core/bin/flags_test [==[--gtest_filter=FlagsTest.DefaultsStayRequiredAndHelpWork]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[FlagsTest.DefaultsStayRequiredAndHelpWork]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-set(  flags_test_TESTS FlagsTest.ScenarioFlagsOverrideTheFile FlagsTest.BadFlagsAreNamedWithTheRule FlagsTest.DefaultsStayRequiredAndHelpWork)

@@ -1,7 +1,0 @@
-add_test([=[LinkModelTest.RangeIsSymmetricAndInclusive]=]  /work/main/build-core/bin/link_model_test [==[--gtest_filter=LinkModelTest.RangeIsSymmetricAndInclusive]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[LinkModelTest.RangeIsSymmetricAndInclusive]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[LinkModelTest.LossRateWithinThreeSigmaAndDeterministic]=]  /work/main/build-core/bin/link_model_test [==[--gtest_filter=LinkModelTest.LossRateWithinThreeSigmaAndDeterministic]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[LinkModelTest.LossRateWithinThreeSigmaAndDeterministic]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[LinkModelTest.ReceiveFiltersRangeAndLossAndCounts]=]  /work/main/build-core/bin/link_model_test [==[--gtest_filter=LinkModelTest.ReceiveFiltersRangeAndLossAndCounts]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[LinkModelTest.ReceiveFiltersRangeAndLossAndCounts]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-set(  link_model_test_TESTS LinkModelTest.RangeIsSymmetricAndInclusive LinkModelTest.LossRateWithinThreeSigmaAndDeterministic LinkModelTest.ReceiveFiltersRangeAndLossAndCounts)

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/load_scenario_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/load_scenario_test[1]_tests.cmake")
-else()
-  add_test(load_scenario_test_NOT_BUILT load_scenario_test_NOT_BUILT)
-endif()

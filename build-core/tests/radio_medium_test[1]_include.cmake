@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/radio_medium_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/radio_medium_test[1]_tests.cmake")
-else()
-  add_test(radio_medium_test_NOT_BUILT radio_medium_test_NOT_BUILT)
-endif()

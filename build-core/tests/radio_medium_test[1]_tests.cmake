@@ -1,5 +1,0 @@
-add_test([=[RadioMediumTest.DeliversTheStatesOfStepKMinusDelayInRangeOfTheReceiverThen]=]  /work/main/build-core/bin/radio_medium_test [==[--gtest_filter=RadioMediumTest.DeliversTheStatesOfStepKMinusDelayInRangeOfTheReceiverThen]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[RadioMediumTest.DeliversTheStatesOfStepKMinusDelayInRangeOfTheReceiverThen]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[RadioMediumTest.LossIsTheLinkModelsSeededDecision]=]  /work/main/build-core/bin/radio_medium_test [==[--gtest_filter=RadioMediumTest.LossIsTheLinkModelsSeededDecision]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[RadioMediumTest.LossIsTheLinkModelsSeededDecision]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-set(  radio_medium_test_TESTS RadioMediumTest.DeliversTheStatesOfStepKMinusDelayInRangeOfTheReceiverThen RadioMediumTest.LossIsTheLinkModelsSeededDecision)

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/spread_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/spread_test[1]_tests.cmake")
-else()
-  add_test(spread_test_NOT_BUILT spread_test_NOT_BUILT)
-endif()

@@ -1,7 +1,0 @@
-add_test([=[SpreadTest.CalmWindGivesNoOffset]=]  /work/main/build-core/bin/spread_test [==[--gtest_filter=SpreadTest.CalmWindGivesNoOffset]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[SpreadTest.CalmWindGivesNoOffset]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[SpreadTest.NegativeWindIsClampedNotNaN]=]  /work/main/build-core/bin/spread_test [==[--gtest_filter=SpreadTest.NegativeWindIsClampedNotNaN]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[SpreadTest.NegativeWindIsClampedNotNaN]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[SpreadTest.OffsetOverRateMatchesModelOracles]=]  /work/main/build-core/bin/spread_test [==[--gtest_filter=SpreadTest.OffsetOverRateMatchesModelOracles]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[SpreadTest.OffsetOverRateMatchesModelOracles]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-set(  spread_test_TESTS SpreadTest.CalmWindGivesNoOffset SpreadTest.NegativeWindIsClampedNotNaN SpreadTest.OffsetOverRateMatchesModelOracles)

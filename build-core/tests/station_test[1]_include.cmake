@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/station_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/station_test[1]_tests.cmake")
-else()
-  add_test(station_test_NOT_BUILT station_test_NOT_BUILT)
-endif()

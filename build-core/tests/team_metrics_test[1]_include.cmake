@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/team_metrics_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/team_metrics_test[1]_tests.cmake")
-else()
-  add_test(team_metrics_test_NOT_BUILT team_metrics_test_NOT_BUILT)
-endif()

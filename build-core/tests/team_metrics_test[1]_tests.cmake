@@ -1,5 +1,0 @@
-add_test([=[TeamMetricsTest.CostsFractionsAndTeamGeometryByHand]=]  /work/main/build-core/bin/team_metrics_test [==[--gtest_filter=TeamMetricsTest.CostsFractionsAndTeamGeometryByHand]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[TeamMetricsTest.CostsFractionsAndTeamGeometryByHand]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-add_test([=[TeamMetricsTest.NoUavMeansUncoveredCostAndSplitGraph]=]  /work/main/build-core/bin/team_metrics_test [==[--gtest_filter=TeamMetricsTest.NoUavMeansUncoveredCostAndSplitGraph]==] --gtest_also_run_disabled_tests)
-set_tests_properties([=[TeamMetricsTest.NoUavMeansUncoveredCostAndSplitGraph]=]  PROPERTIES WORKING_DIRECTORY /work/main/build-core/tests SKIP_REGULAR_EXPRESSION [==[\[  SKIPPED \]]==] LABELS unit)
-set(  team_metrics_test_TESTS TeamMetricsTest.CostsFractionsAndTeamGeometryByHand TeamMetricsTest.NoUavMeansUncoveredCostAndSplitGraph)

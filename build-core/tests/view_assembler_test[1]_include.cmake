@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/view_assembler_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/view_assembler_test[1]_tests.cmake")
-else()
-  add_test(view_assembler_test_NOT_BUILT view_assembler_test_NOT_BUILT)
-endif()

@@ -1,5 +1,0 @@
-if(EXISTS "/work/main/build-core/tests/world_clock_test[1]_tests.cmake")
-  include("/work/main/build-core/tests/world_clock_test[1]_tests.cmake")
-else()
-  add_test(world_clock_test_NOT_BUILT world_clock_test_NOT_BUILT)
-endif()
