@@ -106,6 +106,7 @@ msg::StateSample ToMsg(const StateMsg& s, const Camera& cam) {
   m.state(ToMsg(s.state));
   m.view_revision(s.view_revision);
   m.join(s.join);
+  m.waiting_view(s.waiting_view);
   const Fov f = FovOf(cam, s.state.p);
   m.fov_half_x_m(0.5 * (f.x1 - f.x0));
   m.fov_half_y_m(0.5 * (f.y1 - f.y0));
@@ -135,6 +136,11 @@ bool FromMsg(const msg::StateSample& m, int team_size, StateMsg* out, std::strin
   }
   s.view_revision = m.view_revision();
   s.join = m.join();
+  s.waiting_view = m.waiting_view();
+  if (s.join && s.waiting_view) {
+    *why = "a state sample from uav " + std::to_string(m.uav_id()) + " both joins and waits";
+    return false;
+  }
   if (m.links().size() > static_cast<size_t>(team_size) || m.overruns() < 0) {
     *why = "a malformed link report from uav " + std::to_string(m.uav_id());
     return false;

@@ -1,29 +1,57 @@
 #!/usr/bin/env bash
-# Measures the failure rate: runs the main job (the paper scenario, distributed,
-# --no-plots) K times, then the integration test suite M times, one after the
-# other, and prints the successes, each failure with its cause (the process and
-# its last log line) and the spread of wall times.
+# Measures the failure rate and keeps every failure for diagnosis: runs the main
+# job (the paper scenario, distributed, --no-plots) K times, then the integration
+# suite M times (or one test R times), one after the other. Every failure is kept
+# under OUT/failures/: a failed paper run's run directory and log, and for a
+# failed test what it printed (OUT/failures/<where>/<test>.output.log) and its
+# scratch directory with the run directories it made (<test>.<pid>/). It ends
+# with a census: test, failure signature (the first line that says why), count.
 #
-#   scripts/stress.sh [--runs K] [--suites M] [--out DIR]     (defaults 20, 3)
+#   scripts/stress.sh [--runs K] [--suites M] [--test NAME --repeat R] [--out DIR]
+#   (defaults: --runs 20 --suites 3; --test runs `ctest -R '^NAME$'` R times, default 10)
+# Exit 0 only if everything passed.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-runs=20 suites=3 out=""
+runs=20 suites=3 out="" test="" repeat=10
 while [ $# -gt 0 ]; do
   case "$1" in
-    --runs) runs="$2"; shift 2 ;;
-    --suites) suites="$2"; shift 2 ;;
-    --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --runs) runs="${2:-}"; shift 2 ;;
+    --suites) suites="${2:-}"; shift 2 ;;
+    --test) test="${2:-}"; shift 2 ;;
+    --repeat) repeat="${2:-}"; shift 2 ;;
+    --out) out="${2:-}"; shift 2 ;;
+    -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "stress: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-for v in runs suites; do [[ "${!v}" =~ ^[0-9]+$ ]] || { echo "stress: --$v must be a count" >&2; exit 2; }; done
+for v in runs suites repeat; do
+  [[ "${!v}" =~ ^[0-9]+$ ]] || { echo "stress: --$v must be a count, not '${!v}'" >&2; exit 2; }
+done
+if [ -n "$test" ]; then
+  [[ "$test" =~ ^[A-Za-z0-9_.]+$ ]] || { echo "stress: --test must be a test name, not '$test'" >&2; exit 2; }
+  runs=0 suites=0
+fi
 [ -x "$root/build/bin/fire_server" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+if [ -n "$test" ] && ! (cd "$root/build" && ctest -N -R "^$test\$" | grep -q "Test *#"); then
+  echo "stress: no test named '$test' (ctest -N lists them)" >&2; exit 2
+fi
 [ -n "$out" ] || out="$(mktemp -d /tmp/wildfire_stress.XXXXXX)"
-mkdir -p "$out"
-echo "stress: $runs paper runs, then $suites integration suites; logs in $out"
+mkdir -p "$out/failures"
+census="$out/failures/census.tsv"
+: > "$census"
+echo "stress: $runs paper runs, $suites integration suites${test:+, $test $repeat times}; logs in $out"
 
-ok=0 failed=0 times=()
+# What a failure says first: the first FAIL: line, else a FAILED/error line, else the last line.
+signature() {  # log
+  local s
+  s="$(grep -m1 -E '^FAIL:' "$1")" ||
+    s="$(grep -m1 -E 'FAILED|[Ee]rror|Timeout|terminate|Assertion|Segmentation' "$1")" ||
+    s="$(grep -v '^\s*$' "$1" | tail -n 1)"
+  # Numbers that change from run to run (pids, steps, times) do not make a new signature.
+  printf '%s' "$s" | sed -E 's/^ +//; s/[0-9]+(\.[0-9]+)?/N/g' | cut -c1-160
+}
+
+ok=0 times=()
 for i in $(seq 1 "$runs"); do
   dir="$out/run_$i"
   t0=$(date +%s.%N)
@@ -32,28 +60,68 @@ for i in $(seq 1 "$runs"); do
   t=$(echo "$(date +%s.%N) - $t0" | bc)
   if [ $rc -eq 0 ]; then
     ok=$((ok + 1)); times+=("$t")
-    rm -rf "$dir/fire"  # 35 MB a run
+    rm -rf "$dir" "$out/run_$i.log"  # 35 MB a run; only failures are kept
   else
-    failed=$((failed + 1))
-    echo "stress: run $i FAILED (exit $rc, $t s): $(grep -m1 'FAILED' "$out/run_$i.log" || tail -n 1 "$out/run_$i.log")"
+    mv "$dir" "$out/failures/run_$i" 2>/dev/null
+    mv "$out/run_$i.log" "$out/failures/run_$i.log"
+    sig="$(signature "$out/failures/run_$i.log")"
+    printf 'paper_run\t%s\n' "$sig" >> "$census"
+    echo "stress: run $i FAILED (exit $rc, $t s): $sig (kept in $out/failures/run_$i)"
   fi
 done
-spread=$([ ${#times[@]} -gt 0 ] && printf '%s\n' "${times[@]}" | sort -n | awk '{a[NR]=$1} END{if (NR) printf "min %.1f s, median %.1f s, max %.1f s", a[1], a[int((NR+1)/2)], a[NR]}')
-echo "stress: paper runs: $ok of $runs completed${spread:+ ($spread)}"
+spread() { [ $# -gt 0 ] && printf '%s\n' "$@" | sort -n |
+  awk '{a[NR]=$1} END{if (NR) printf "min %.1f s, median %.1f s, max %.1f s", a[1], a[int((NR+1)/2)], a[NR]}'; }
+[ "$runs" -eq 0 ] || echo "stress: paper runs: $ok of $runs completed ($(spread "${times[@]}"))"
 
-sok=0 stimes=()
-for i in $(seq 1 "$suites"); do
+# One ctest invocation; failed tests' output and scratch directories are kept.
+ctest_once() {  # name args...
+  local name="$1"; shift
+  local keep="$out/failures/$name" log="$out/$name.log" rc t0 t
   t0=$(date +%s.%N)
-  (cd "$root/build" && ctest -L integration --output-on-failure --timeout 300) > "$out/suite_$i.log" 2>&1
+  (cd "$root/build" && WILDFIRE_KEEP_FAILED="$keep" ctest --output-on-failure --timeout 300 "$@") > "$log" 2>&1
   rc=$?
   t=$(echo "$(date +%s.%N) - $t0" | bc)
   if [ $rc -eq 0 ]; then
-    sok=$((sok + 1)); stimes+=("$t")
-  else
-    echo "stress: suite $i FAILED ($t s): $(grep -E '^\s+[0-9]+ - ' "$out/suite_$i.log" | sed 's/^ *//' | tr '\n' ' ')"
-    grep -E '^FAIL:' "$out/suite_$i.log" | sed 's/^/stress:   /'
+    rm -f "$log"; rm -rf "$keep"; LAST_T="$t"; return 0
   fi
+  mkdir -p "$keep"
+  mv "$log" "$keep/ctest.log"
+  local failed
+  failed="$(sed -n '/The following tests FAILED/,$p' "$keep/ctest.log" | grep -oE '^\s+[0-9]+ - [^ ]+' | awk '{print $3}')"
+  [ -n "$failed" ] || failed="(ctest)"
+  for f in $failed; do
+    # The test's section of the log: from its result line to the next test's.
+    awk -v t="$f" '$0 ~ ("Test +#[0-9]+: " t " ") {on=1; print; next}
+                   on && /^ *([0-9]+\/[0-9]+ Test|Start) +#?[0-9]+/ {on=0} on' "$keep/ctest.log" > "$keep/$f.output.log"
+    [ -s "$keep/$f.output.log" ] || cp "$keep/ctest.log" "$keep/$f.output.log"
+    local sig; sig="$(signature "$keep/$f.output.log")"
+    printf '%s\t%s\n' "$f" "$sig" >> "$census"
+    echo "stress: $name: $f FAILED ($t s): $sig"
+  done
+  echo "stress:   kept in $keep"
+  LAST_T="$t"
+  return 1
+}
+
+sok=0 stimes=()
+for i in $(seq 1 "$suites"); do
+  if ctest_once "suite_$i" -L integration; then sok=$((sok + 1)); stimes+=("$LAST_T"); fi
 done
-spread=$([ ${#stimes[@]} -gt 0 ] && printf '%s\n' "${stimes[@]}" | sort -n | awk '{a[NR]=$1} END{if (NR) printf "min %.0f s, median %.0f s, max %.0f s", a[1], a[int((NR+1)/2)], a[NR]}')
-echo "stress: integration suites: $sok of $suites passed${spread:+ ($spread)}"
-[ $ok -eq "$runs" ] && [ $sok -eq "$suites" ]
+[ "$suites" -eq 0 ] || echo "stress: integration suites: $sok of $suites passed ($(spread "${stimes[@]}"))"
+
+tok=0 ttimes=()
+if [ -n "$test" ]; then
+  for i in $(seq 1 "$repeat"); do
+    if ctest_once "${test}_$i" -R "^$test\$"; then tok=$((tok + 1)); ttimes+=("$LAST_T"); fi
+  done
+  echo "stress: $test: $tok of $repeat passed ($(spread "${ttimes[@]}"))"
+fi
+
+echo "stress: failure census (test, count, signature):"
+if [ -s "$census" ]; then
+  sort "$census" | uniq -c | sort -rn | sed -E 's/^ *([0-9]+) /\1\t/' |
+    awk -F'\t' '{printf "  %-26s %5d  %s\n", $2, $1, $3}'
+else
+  echo "  (none)"
+fi
+[ $ok -eq "$runs" ] && [ $sok -eq "$suites" ] && [ $tok -eq "$( [ -n "$test" ] && echo "$repeat" || echo 0)" ]

@@ -70,6 +70,7 @@ void AgentLoop::StepOn(const RadioMsg& m) {
 double AgentLoop::Poll(double now_s) {
   now_s_ = now_s;
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
+  waiting_view_ = false;
   while (!inbox_.empty() && (status_ == Status::kJoining || status_ == Status::kFlying)) {
     const RadioMsg& m = inbox_.front();
     if (m.admit) {  // admitted (or readmitted after a drop): fly on from the clock's state
@@ -93,12 +94,23 @@ double AgentLoop::Poll(double now_s) {
     }
     if (!view_->Prepare(m.frame)) {  // the frame's tiles are still on their way
       if (++view_waits_ % 200 == 0) Log("waiting for the fire view: " + view_->Missing(m.frame));
+      // Tell the clock we are alive and waiting for the network, not gone.
+      if (wait_notice_step_ != m.step || now_s >= wait_notice_s_ + t_.view_wait_notice_s) {
+        StateMsg w;
+        w.state = self_;
+        w.view_revision = m.frame.revision;
+        w.waiting_view = true;
+        out_->SendState(w);
+        wait_notice_step_ = m.step;
+        wait_notice_s_ = now_s;
+      }
+      waiting_view_ = true;
       break;
     }
     StepOn(m);
     inbox_.pop_front();
   }
-  double wake = kNever;
+  double wake = waiting_view_ ? wait_notice_s_ + t_.view_wait_notice_s : kNever;
   if (status_ == Status::kJoining) {
     if (join_frame_.revision >= 0 && view_revision_ < join_frame_.revision &&
         view_->Prepare(join_frame_)) {

@@ -7,7 +7,9 @@
 // claim_timeout_s it gives up (kRefused). A repeated radio (the clock did not
 // get the answer) is answered with the same state again; an agent that has
 // heard nothing for a second sends its last state again, which tells a clock
-// that dropped it to say so again.
+// that dropped it to say so again. A member whose radio names a frame it does
+// not yet hold whole says so (StateMsg::waiting_view) every
+// view_wait_notice_s: the clock then waits for it rather than dropping it.
 #pragma once
 
 #include <cstdint>
@@ -71,6 +73,9 @@ class AgentLoop {
   double last_radio_s_ = -1;
   double foreign_since_s_ = -1;  // another process flies our id since
   long view_waits_ = 0;
+  bool waiting_view_ = false;  // the last Poll stopped at a radio whose frame is incomplete
+  int wait_notice_step_ = -1;  // the step of the radio we last said we wait on
+  double wait_notice_s_ = -1;  // when we said it
   std::vector<std::string> log_;
 };
 

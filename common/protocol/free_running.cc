@@ -265,7 +265,7 @@ void FreeRunningStation::OnTick(const TickMsg& tick, double now_s) {
 
 void FreeRunningStation::OnState(const StateMsg& m, const Sender& from, double now_s) {
   const int id = m.state.id;
-  if (id < 0 || id >= s_.team.uavs) return;
+  if (id < 0 || id >= s_.team.uavs || m.waiting_view) return;  // waiting_view: lockstep only
   if (m.join) {
     auto& w = joins_[id];
     if (w.size() < 4) w.insert(from.writer);

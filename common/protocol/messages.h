@@ -98,11 +98,15 @@ struct LinkStat {
 };
 // An agent's state of step k + 1 (computed on frame `view_revision`), or, with
 // `join`, a request to enter the roster; for a join `view_revision` is the frame
-// its view is complete for (-1: none yet).
+// its view is complete for (-1: none yet). With `waiting_view`, a member's word
+// that it holds radio k but not yet every tile of frame `view_revision`: it is
+// alive, and the network is still repairing its view (`state` is its state of
+// step k; lockstep only).
 struct StateMsg {
   UavState state;
   int view_revision = -1;
   bool join = false;
+  bool waiting_view = false;
   // Free-running mode only: what the agent's radio delivered from each sender
   // so far, and how many of its loops missed their period.
   std::vector<LinkStat> links;

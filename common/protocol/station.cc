@@ -45,6 +45,7 @@ void Station::OnState(const StateMsg& m, const Sender& from, double now_s) {
     if (writers.size() < kMaxCandidates || writers.count(from.writer)) writers.insert(from.writer);
     return;
   }
+  if (m.waiting_view) return;  // for the clock: the member's state of this step came before
   const int step = m.state.step;
   if (step <= recorded_) return;  // late
   if (step > recorded_ + 2 * t_.station_window_steps + 2) {

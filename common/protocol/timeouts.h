@@ -13,6 +13,14 @@ struct ProtocolTimeouts {
   // just started page in code and data and compete for the cores.
   double startup_deadline_s = 10.0;
   int startup_grace_steps = 50;
+  // A member that holds its radio but not yet every tile of the frame it names
+  // says so every view_wait_notice_s; each notice moves its deadline to
+  // deadline_s after it, up to view_wait_s after the tick. A frame the network
+  // is still repairing (a lost fragment waits for the tile writer's heartbeat)
+  // must not make a healthy agent look dead; an agent that stops saying so
+  // is dropped deadline_s after its last notice.
+  double view_wait_notice_s = 0.25;
+  double view_wait_s = 10.0;
   // Longest wait before step 0 for every process to be ready (joined, and its
   // readers matched); then the run starts with the ready ones and names the rest.
   // Negative: 30 s + 0.3 s per agent.

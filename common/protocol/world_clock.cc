@@ -101,12 +101,24 @@ void WorldClock::OnState(const StateMsg& m, const Sender& from, double now_s) {
     Drop("a second writer claims uav " + std::to_string(id));
     return;
   }
+  if (m.waiting_view) {  // alive, its view of this step's frame is still on the way
+    if (phase_ == Phase::kRunning && m.state.step == k_ && !next_.count(id)) {
+      if (member->second.waiting_s < tick_sent_s_) ++view_waits_;
+      member->second.waiting_s = now_s;
+    }
+    return;
+  }
   if (phase_ != Phase::kRunning || m.state.step <= k_) return;  // late or repeated
   if (m.state.step > k_ + 1) {
     Drop("state of uav " + std::to_string(id) + " for step " + std::to_string(m.state.step) +
          " at step " + std::to_string(k_));
     return;
   }
+  if (member->second.waiting_s >= tick_sent_s_ && now_s - tick_sent_s_ > t_.deadline_s)
+    Log("uav " + std::to_string(id) + " answered step " + std::to_string(k_ + 1) + " after " +
+        std::to_string(static_cast<int>(1000 * (now_s - tick_sent_s_))) +
+        " ms: its view of frame " + std::to_string(frame_.revision) +
+        " took that long to arrive (it said so, and was waited for)");
   next_.emplace(id, m.state);
 }
 
@@ -247,6 +259,13 @@ double WorldClock::Deadline(const Member& m) const {
   return k_ < m.grace_until ? t_.startup_deadline_s : t_.deadline_s;
 }
 
+double WorldClock::Due(const Member& m) const {
+  double due = tick_sent_s_ + Deadline(m);
+  if (m.waiting_s >= tick_sent_s_)  // it said it waits for its view of this step's frame
+    due = std::max(due, std::min(m.waiting_s + t_.deadline_s, tick_sent_s_ + t_.view_wait_s));
+  return due;
+}
+
 bool WorldClock::StationsAllow(bool batch, double now_s, double* wake_s) {
   bool allow = true;
   for (auto& [w, st] : stations_) {
@@ -324,9 +343,14 @@ void WorldClock::Advance(double now_s) {
       ++it;
       continue;
     }
+    const Member& m = it->second;
     Log("dropped uav " + std::to_string(id) + " at step " + std::to_string(k_ + 1) +
-        ": no state within " + std::to_string(static_cast<int>(1000 * Deadline(it->second))) +
-        " ms");
+        ": no state within " + std::to_string(static_cast<int>(1000 * Deadline(m))) + " ms" +
+        (m.waiting_s >= tick_sent_s_
+             ? " (it waited for its view of frame " + std::to_string(frame_.revision) +
+                   "; last said so " +
+                   std::to_string(static_cast<int>(1000 * (now_s - m.waiting_s))) + " ms ago)"
+             : std::string()));
     dropped_owner_[id] = it->second.owner;
     drop_notice_s_.erase(id);
     TellDropped(id, it->second.owner, now_s);
@@ -403,7 +427,7 @@ double WorldClock::Poll(double now_s) {
         m.radio_s = now_s;
       }
       wake = std::min(wake, m.radio_s + t_.resend_s);
-      double due = tick_sent_s_ + Deadline(m);
+      double due = Due(m);
       if (!any_answer) due += t_.startup_deadline_s;  // nobody answered: a stalled machine
       if (now_s < due) {
         waiting = true;

@@ -16,8 +16,10 @@
 //   every member has answered or missed its deadline, and never more than
 //   station_window_steps ahead of an attached station's last recorded step.
 // Deadlines. A member that misses its deadline is dropped, once, and told so
-//   (RadioStatus::kDropped); its last state is kept. If no member answered at
-//   all, the machine stalled: the clock waits startup_deadline_s more first.
+//   (RadioStatus::kDropped); its last state is kept. A member that says it
+//   waits for its view of the step's frame (StateMsg::waiting_view) is alive:
+//   each notice moves its deadline to deadline_s after it, up to view_wait_s. If no member answered
+//   at all, the machine stalled: the clock waits startup_deadline_s more first.
 // Joins. A join for an id nobody flies is admitted at the next frame step once
 //   the joiner's view is complete (view_revision >= 0), and attached stations
 //   heard it: it flies on from the id's last known state (a rejoin: a UAV whose
@@ -67,6 +69,8 @@ class WorldClock {
   int step() const { return k_; }
   const FireModel& fire() const { return fire_; }
   uint64_t dropped() const { return dropped_; }
+  // Member-steps in which a member said it waited for its view (a slow repair).
+  long view_waits() const { return view_waits_; }
   const std::string& last_drop() const { return last_drop_; }
   // Whether every attached station has recorded the last step (the clock's
   // process waits for it before it goes, so nothing is lost at shutdown).
@@ -79,9 +83,10 @@ class WorldClock {
  private:
   struct Member {
     uint64_t owner = 0, participant = 0;
-    int grace_until = 0;  // the startup deadline applies before this step
-    RadioMsg radio;       // its radio of step k, sent again if its state is late
-    double radio_s = 0;   // when it was last sent
+    int grace_until = 0;    // the startup deadline applies before this step
+    RadioMsg radio;         // its radio of step k, sent again if its state is late
+    double radio_s = 0;     // when it was last sent
+    double waiting_s = -1;  // when it last said it waits for its view (StateMsg::waiting_view)
   };
   struct Claim {
     Sender from;
@@ -108,6 +113,9 @@ class WorldClock {
   void SendRadios(const std::set<int>& admitted_now, double now_s);
   void TellDropped(int id, uint64_t owner, double now_s);
   double Deadline(const Member& m) const;
+  // When the member of step k is dropped if its state has not arrived: its
+  // deadline after the tick, moved on by its notices that it waits for its view.
+  double Due(const Member& m) const;
   // Whether attached stations let the clock go on; detaches a silent blocker.
   bool StationsAllow(bool batch, double now_s, double* wake_s);
 
@@ -142,6 +150,7 @@ class WorldClock {
   bool stall_logged_ = false;
 
   uint64_t dropped_ = 0;
+  long view_waits_ = 0;
   std::string last_drop_;
   std::vector<std::string> log_;
 };

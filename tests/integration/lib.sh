@@ -1,14 +1,19 @@
 # Helpers for the multi-process tests: a DDS domain per test derived from the
 # process id, a scratch directory, and a trap that kills every process the
 # test started and removes their Fast DDS shared-memory files, even on failure.
+# With WILDFIRE_KEEP_FAILED=DIR, a failed test's scratch directory (its run
+# directories and their logs) is copied to DIR/<test>.<pid> before it is removed
+# (scripts/stress.sh sets it, and keeps what the test printed beside it).
 set -uo pipefail
 BIN="${WILDFIRE_BIN:?set WILDFIRE_BIN to build/bin}"
 ROOT="${WILDFIRE_ROOT:?set WILDFIRE_ROOT to the source tree}"
 DOMAIN=$(( ($$ % 180) + 30 ))
 WORK="$(mktemp -d /tmp/wildfire_it.XXXXXX)"
+TEST_NAME="$(basename "$0" .sh)"
 SHM_BEFORE="$(ls /dev/shm 2>/dev/null | sort)"
 PIDS=()
 cleanup() {
+  local rc=$?
   for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
   pkill -KILL -f -- "--domain $DOMAIN( |$)" 2>/dev/null
   wait 2>/dev/null
@@ -17,7 +22,12 @@ cleanup() {
   in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sed 's|/dev/shm/||' | sort -u)"
   comm -13 <(printf '%s\n' "$SHM_BEFORE") <(ls /dev/shm 2>/dev/null | sort) | grep -E 'fastrtps|fastdds' |
     while read -r f; do printf '%s\n' "$in_use" | grep -qxF "${f#sem.}" || rm -f "/dev/shm/$f"; done
+  if [ $rc -ne 0 ] && [ -n "${WILDFIRE_KEEP_FAILED:-}" ]; then
+    mkdir -p "$WILDFIRE_KEEP_FAILED" && cp -a "$WORK" "$WILDFIRE_KEEP_FAILED/$TEST_NAME.$$" 2>/dev/null &&
+      echo "kept: $WILDFIRE_KEEP_FAILED/$TEST_NAME.$$" >&2
+  fi
   [ "${KEEP_WORK:-0}" = 1 ] || rm -rf "$WORK"
+  return $rc
 }
 trap cleanup EXIT
 # On failure, show the last lines of every log the test's runs wrote.

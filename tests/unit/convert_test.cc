@@ -93,6 +93,14 @@ TEST(ConvertTest, StateRoundTripsEveryField) {
   EXPECT_EQ(out.links[1].latency_sum_s, 1.0);
   EXPECT_EQ(out.links[1].age_s, -1.0);
   EXPECT_EQ(out.overruns, 6);
+  EXPECT_FALSE(out.waiting_view);
+  StateMsg waiting = in;
+  waiting.join = false;
+  waiting.waiting_view = true;
+  ASSERT_TRUE(FromMsg(ToMsg(waiting, Camera::FromConfig(CameraConfig{})), kTeam, &out, &why))
+      << why;
+  EXPECT_TRUE(out.waiting_view);
+  EXPECT_FALSE(out.join);
 }
 
 TEST(ConvertTest, StateRejections) {
@@ -126,6 +134,9 @@ TEST(ConvertTest, StateRejections) {
   bad = m;
   bad.view_revision(-2);
   refused(bad, "view_revision out of range");
+  bad = m;
+  bad.waiting_view(true);  // m is a join
+  refused(bad, "both joins and waits");
   bad = m;
   bad.links()[0].sender(kTeam);
   refused(bad, "malformed link report");

@@ -99,19 +99,31 @@ TEST_F(AgentLoopTest, WaitsForTheFramesTilesBeforeStepping) {
   RadioMsg r = Radio(0, RadioStatus::kMember);
   r.admit = InitialTeam(s_)[1];
   agent_->OnRadio(r, 0);
-  agent_->Poll(0);
+  const double wake = agent_->Poll(0);
   EXPECT_EQ(agent_->status(), AgentLoop::Status::kFlying);
   EXPECT_EQ(Joins(), 0) << "admitted before its first poll: no join needed";
-  EXPECT_TRUE(out_.sent.empty()) << "the frame's tile has not arrived";
   EXPECT_NE(agent_->Why().find("waiting for the fire view"), std::string::npos);
+  // The frame's tile has not arrived: no state, but a word to the clock that it waits.
+  ASSERT_EQ(out_.sent.size(), 1u);
+  EXPECT_TRUE(out_.sent[0].waiting_view);
+  EXPECT_FALSE(out_.sent[0].join);
+  EXPECT_EQ(out_.sent[0].state.step, 0) << "its state of the radio's step";
+  EXPECT_EQ(out_.sent[0].view_revision, 0) << "the frame it waits for";
+  EXPECT_LE(wake, TestTimeouts().view_wait_notice_s + 1e-9) << "wakes to say it again";
+  agent_->Poll(0.1);
+  EXPECT_EQ(out_.sent.size(), 1u) << "not again before view_wait_notice_s";
+  agent_->Poll(0.3);
+  ASSERT_EQ(out_.sent.size(), 2u);
+  EXPECT_TRUE(out_.sent[1].waiting_view) << "still waiting: said again";
   TileMsg t;
   t.tile_id = 5;
   t.batch_tiles = 1;
   t.samples.assign(64 * 64, 0.0f);
   view_.Offer(t);
-  agent_->Poll(0.1);
-  ASSERT_EQ(out_.sent.size(), 1u);
-  EXPECT_EQ(out_.sent[0].state.step, 1);
+  agent_->Poll(0.35);
+  ASSERT_EQ(out_.sent.size(), 3u);
+  EXPECT_FALSE(out_.sent[2].waiting_view);
+  EXPECT_EQ(out_.sent[2].state.step, 1);
 }
 
 TEST_F(AgentLoopTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJoin) {

@@ -168,6 +168,61 @@ TEST_F(ClockTest, AMemberThatMissesItsDeadlineIsDroppedExactlyOnce) {
   EXPECT_GT(clock_->step(), 10);
 }
 
+TEST_F(ClockTest, AMemberWaitingForItsViewIsWaitedForUntilItStopsSayingSo) {
+  ProtocolTimeouts t = TestTimeouts();
+  t.view_wait_s = 3.0;
+  Make(SmallScenario(), t);
+  StartAll();
+  auto waiting = [](int id, int step) {
+    StateMsg m = StateOf(id, step);
+    m.waiting_view = true;
+    return m;
+  };
+  // Step 0 -> 1: uav 1 says it waits for its view every 0.25 s; it is not dropped at 1 s.
+  Answer({0, 2}, 0.1);
+  for (double now = 0.2; now < 2.0; now += 0.25) {
+    clock_->OnState(waiting(1, 0), AgentSender(1), now);
+    clock_->Poll(now);
+  }
+  clock_->Poll(2.0);
+  EXPECT_EQ(clock_->step(), 0) << "uav 1 is alive, waiting for the network";
+  EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 1, 2}));
+  clock_->OnState(waiting(1, 0), StationSender(), 2.05);  // not the owner: no word for uav 1
+  clock_->OnState(StateOf(1, 1), AgentSender(1), 2.1);
+  StationKeepsUp(2.1);
+  clock_->Poll(2.1);
+  EXPECT_EQ(clock_->step(), 1) << "its answer came: on to step 1, nobody lost";
+  EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(LogHas(clock_->TakeLog(), "was waited for"));
+  EXPECT_EQ(clock_->view_waits(), 1);
+  // Step 1 -> 2: a word for the step before does not count; one that stops is dropped
+  // deadline_s after its last notice.
+  Answer({0, 2}, 2.2);
+  clock_->OnState(waiting(1, 0), AgentSender(1), 2.2);
+  clock_->Poll(3.15);
+  EXPECT_EQ(clock_->step(), 2) << "a stale notice does not hold the clock";
+  EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 2}));
+  // Step 2 -> 3: uav 0 waits, says so once at 3.5, then nothing: dropped at 4.5.
+  clock_->TakeLog();
+  Answer({2}, 3.2);
+  clock_->OnState(waiting(0, 2), AgentSender(0), 3.5);
+  clock_->Poll(4.4);
+  EXPECT_EQ(clock_->step(), 2);
+  clock_->Poll(4.5);
+  EXPECT_EQ(clock_->step(), 3);
+  EXPECT_EQ(clock_->Roster(), (std::vector<int>{2}));
+  EXPECT_TRUE(LogHas(clock_->TakeLog(), "it waited for its view"));
+  // Step 3 -> 4: waiting is bounded: at view_wait_s after the tick it is dropped anyway.
+  Make(SmallScenario(), t);
+  StartAll();
+  Answer({0, 2}, 0.1);
+  for (double now = 0.2; now < 5.0; now += 0.25) {
+    clock_->OnState(waiting(1, 0), AgentSender(1), now);
+    clock_->Poll(now);
+  }
+  EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 2})) << "dropped at view_wait_s";
+}
+
 TEST_F(ClockTest, ALateStateGetsItsRadioAgainAndADroppedMemberIsToldAgain) {
   Make(SmallScenario());
   StartAll();
