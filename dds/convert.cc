@@ -195,7 +195,7 @@ msg::Tick ToMsg(const TickMsg& t) {
     e.owner(r.owner);
     m.roster().push_back(e);
   }
-  for (const UavState& u : t.admitted) m.admitted().push_back(ToMsg(u));
+  for (const UavState& u : t.states) m.states().push_back(ToMsg(u));
   m.done(t.done);
   m.dropped_samples(t.dropped_samples);
   return m;
@@ -210,8 +210,7 @@ bool FromMsg(const msg::Tick& m, int team_size, const GridSpec& grid, TickMsg* o
     return false;
   }
   if (!FromMsg(m.frame(), t.step, grid, &t.frame, why)) return false;
-  if (m.roster().size() > static_cast<size_t>(team_size) ||
-      m.admitted().size() > m.roster().size()) {
+  if (m.roster().size() > static_cast<size_t>(team_size) || m.states().size() > m.roster().size()) {
     *why = "a tick with a roster larger than the team";
     return false;
   }
@@ -224,16 +223,16 @@ bool FromMsg(const msg::Tick& m, int team_size, const GridSpec& grid, TickMsg* o
     last = e.uav_id();
     t.roster.push_back({static_cast<int>(e.uav_id()), e.owner()});
   }
-  for (const auto& a : m.admitted()) {
+  for (const auto& a : m.states()) {
     UavState u;
     if (!FromMsg(a, team_size, &u, why)) return false;
     bool member = false;
     for (const RosterEntry& r : t.roster) member |= r.id == u.id;
     if (!member || u.step != t.step) {
-      *why = "a tick admitting uav " + std::to_string(u.id) + " outside its roster or step";
+      *why = "a tick with a state of uav " + std::to_string(u.id) + " outside its roster or step";
       return false;
     }
-    t.admitted.push_back(u);
+    t.states.push_back(u);
   }
   t.done = m.done();
   t.dropped_samples = m.dropped_samples();

@@ -23,7 +23,7 @@ bool FromMsg(const msg::PeerState& m, int team_size, StateMsg* out, std::string*
 msg::Tick ToMsg(const TickMsg& t);
 // Valid: a frame no newer than the step, a positive finite decay scale, tile
 // counts within the grid, a roster of distinct ascending ids in the team, and
-// admitted states of roster members.
+// states of roster members at the tick's step.
 bool FromMsg(const msg::Tick& m, int team_size, const GridSpec& grid, TickMsg* out,
              std::string* why);
 

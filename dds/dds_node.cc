@@ -146,9 +146,11 @@ void DdsOptions::AddTo(FlagSet* f) {
   f->String("discovery", &discovery, "ADDR",
             "IPv4 address of the fire server, which runs discovery (fire_server: the address it "
             "listens on; default 127.0.0.1)");
-  f->Choice("transport", &transport, {"shm", "udp"},
-            "shm: shared memory + UDP on loopback (default, one host); udp: UDPv4 only, shared "
-            "memory and data sharing off (network lab, several hosts)");
+  f->Choice("transport", &transport, {"udp", "shm"},
+            "udp: UDPv4 only, shared memory and data sharing off (the default: one host on "
+            "loopback, the network lab, several hosts); shm: Fast DDS shared memory (one host, "
+            "about 10% faster, but a process killed or frozen while it holds a port's lock "
+            "stalls every process that sends to that port: docs/protocol.md, Faults)");
   f->String("interface", &interface, "ADDR",
             "the local IPv4 address UDP uses (default: 127.0.0.1, "
             "or with --transport udp the --discovery address)");
@@ -336,7 +338,12 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
     // fragments, each repaired on its own, not as 11 IP fragments of which any
     // lost one loses the whole datagram (at 10% loss, 31% of tile datagrams got
     // through and a lockstep agent once missed its deadline in the lab).
-    udp->maxMessageSize = 1400;
+    // On loopback (MTU 64 KiB) nothing is fragmented at all: Fast DDS 2.9.1
+    // asserts on a keyed sample reassembled from fragments that reached a reader
+    // out of order (DataReaderHistory::update_instance_nts; fixed upstream in
+    // 2.10.x / 2.14.x, eProsima/Fast-DDS#4261), which a frozen agent hit on
+    // resume (docs/protocol.md, "Faults").
+    udp->maxMessageSize = o.Interface() == "127.0.0.1" ? 65000 : 1400;
     udp->interfaceWhiteList.push_back(o.Interface());
     transport.user_transports.push_back(udp);
   }

@@ -49,7 +49,7 @@ struct DdsOptions {
   int domain = -1;
   std::string discovery =
       "127.0.0.1";                // the fire server's address (the fire server: where it listens)
-  std::string transport = "shm";  // shm: shared memory + UDP on loopback; udp: UDPv4 only
+  std::string transport = "udp";  // udp: UDPv4 only (default); shm: Fast DDS shared memory
   std::string interface;  // UDP interface address (default: 127.0.0.1, or --discovery with udp)
   bool secure = false;    // DDS Security: authentication, access control, encryption
   std::string keystore;   // made by scripts/make_keystore.sh (required with --secure)

@@ -298,7 +298,14 @@ if [ ! -f "$summary" ]; then echo "run_swarm: FAILED: no summary.json written" >
 line=$(/usr/bin/python3 - "$summary" "$wall" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); wall = float(sys.argv[2])
-lost = ", ".join(str(a["uav_id"]) for a in s["agents_lost"]) or "none"
+# Every loss, and whether the agent came back: "lost: 1, all back (uav 2 at step 191, back at 200)".
+losses = s["agents_lost"]
+def loss(a):
+    back = a.get("rejoined_step")
+    return "uav %d at step %d, %s" % (a["uav_id"], a["step"], "back at %d" % back if back is not None else "not back")
+gone = sum(1 for a in losses if a.get("rejoined_step") is None)
+lost = "none" if not losses else "%d, %s (%s)" % (
+    len(losses), "all back" if not gone else "%d not back" % gone, "; ".join(loss(a) for a in losses))
 b = s.get("mean_border_covered_frac_from_1500")
 b = "%.1f%%" % (100 * b) if b is not None else "n/a"
 sep = s.get("min_sep_m")

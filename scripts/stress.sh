@@ -32,7 +32,7 @@ if [ -n "$test" ]; then
   runs=0 suites=0
 fi
 [ -x "$root/build/bin/fire_server" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
-if [ -n "$test" ] && ! (cd "$root/build" && ctest -N -R "^$test\$" | grep -q "Test *#"); then
+if [ -n "$test" ] && ! (cd "$root/build" && ctest -N -R "^$test\$" | grep -c "Test *#" > /dev/null); then
   echo "stress: no test named '$test' (ctest -N lists them)" >&2; exit 2
 fi
 [ -n "$out" ] || out="$(mktemp -d /tmp/wildfire_stress.XXXXXX)"

@@ -37,6 +37,12 @@ if(WILDFIRE_WITH_DDS)
     set_tests_properties(${t} PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE
       ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # Faults as a user makes them (kill and restart, freeze), one run per mode.
+  foreach(m lockstep realtime secure)
+    add_test(NAME faults_${m} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/faults.sh ${m})
+    set_tests_properties(faults_${m} PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE
+      ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
+  endforeach()
 endif()
 
 add_test(NAME plot_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/plot_run_test.sh)

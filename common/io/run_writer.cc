@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -185,6 +186,10 @@ nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s) {
                     {"border_covered_before", l.border_before},
                     {"recovery_steps", or_null(l.recovery_steps)}});
   j["agents_lost"] = lost;
+  // Losses at a glance: how many, and how many of them never came back.
+  j["losses"] = sum.losses.size();
+  j["losses_not_back"] = std::count_if(sum.losses.begin(), sum.losses.end(),
+                                       [](const auto& l) { return l.rejoined_step < 0; });
   return j;
 }
 

@@ -2,7 +2,7 @@
 // them to and from the IDL types in one place). Who sends what:
 //
 //   clock -> all       TileMsg   a tile of a camera frame (fire intensity, undecayed units)
-//   clock -> all       TickMsg   step k: the frame to use, the roster, who was admitted
+//   clock -> all       TickMsg   step k: the frame to use, the roster and its states
 //   clock -> agent i   RadioMsg  step k as agent i's radio heard it (range, loss, delay applied)
 //   agent -> clock     StateMsg  its state of step k + 1, or a join request
 //   station -> clock   StationMsg  what the ground station holds (flow control, start-up)
@@ -59,13 +59,14 @@ struct RosterEntry {
 };
 
 // Tick k: the world clock. The roster is every member whose state of step k
-// counts (ascending id); `admitted` holds the step-k states of members that
-// entered at k (the others published theirs).
+// counts (ascending id); `states` holds those states, as the clock used them
+// (the station records them: a member that dies just after its state reached
+// the clock cannot leave the station without its row).
 struct TickMsg {
   int step = 0;
   FrameRef frame;
   std::vector<RosterEntry> roster;
-  std::vector<UavState> admitted;
+  std::vector<UavState> states;
   bool done = false;             // the last step: nothing follows
   uint64_t dropped_samples = 0;  // bad or unauthorised samples the clock dropped so far
 };

@@ -67,7 +67,7 @@ bool Station::Complete(const TickMsg& t, std::vector<UavState>* alive) const {
   auto at = states_.find(t.step);
   for (const RosterEntry& r : t.roster) {
     const UavState* u = nullptr;
-    for (const UavState& a : t.admitted)
+    for (const UavState& a : t.states)  // the clock's: the station needs nothing else
       if (a.id == r.id) u = &a;
     if (!u && at != states_.end()) {
       auto it = at->second.find(r.id);

@@ -305,7 +305,7 @@ void WorldClock::SendRadios(const std::set<int>& admitted_now, double now_s) {
   tick.done = k_ >= s_.steps;
   for (const auto& [id, m] : roster_) {
     tick.roster.push_back({id, m.owner});
-    if (admitted_now.count(id)) tick.admitted.push_back(states_.at(id));
+    tick.states.push_back(states_.at(id));
   }
   tick.dropped_samples = dropped_;
   out_->SendTick(tick);

@@ -17,6 +17,8 @@ lost_step=$(awk -F, '$2=="agent_lost" && $3==2 {print $1}' "$out/events.csv")
 [ -n "$lost_step" ] || fail "events.csv does not record agent 2 lost"
 /usr/bin/python3 -c "import json,sys; s=json.load(open('$out/summary.json')); sys.exit(0 if [a['uav_id'] for a in s['agents_lost']]==[2] else 1)" ||
   { grep -v '^0,' "$out/events.csv"; tail -n 3 "$out"/logs/*.log; fail "summary.json does not list only agent 2 as lost"; }
+grep -qF "lost: 1, 1 not back (uav 2 at step $lost_step, not back)" "$WORK/swarm.log" ||
+  { tail -n 2 "$WORK/swarm.log"; fail "the summary line does not say uav 2 was lost for good"; }
 alive_end=$(tail -1 "$out/metrics.csv" | cut -d, -f12)
 [ "$alive_end" -eq 3 ] || fail "agents_alive at the end is $alive_end, expected 3"
 # The world stalled once, for about the deadline (1 s), not for the 20 s lease.

@@ -53,6 +53,10 @@ loss = [a for a in s["agents_lost"] if a["uav_id"] == 2][0]
 assert loss["step"] == lost and loss["rejoined_step"] == back, loss
 assert loss["recovery_steps"] is not None, loss
 assert s["dropped_samples"]["fire_server"] >= 1, s["dropped_samples"]
+assert (s["losses"], s["losses_not_back"]) == (1, 0), (s["losses"], s["losses_not_back"])
 print("uav 2 lost at %d, rejoined at %d, coverage back in %d steps" % (lost, back, loss["recovery_steps"]))
 PY
+# The one-line summary says the agent came back (it used to say "lost: 2": the id, read as a count).
+grep -qF "lost: 1, all back (uav 2 at step $lost, back at $back)" "$WORK/swarm.log" ||
+  { tail -n 2 "$WORK/swarm.log"; fail "the summary line does not say uav 2 was lost and came back"; }
 ok "agent 2 rejoined; the duplicate of uav 1 was refused"

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "config/flags.h"
 #include "control/initial_team.h"
@@ -68,9 +69,12 @@ int main(int argc, char** argv) {
     };
     wildfire::dds::DataWriter *state = nullptr, *tile = nullptr, *tick = nullptr, *radio = nullptr;
     wildfire::dds::DataReader* ticks = nullptr;
-    // (Re)creates the participant and its endpoints (the old ones go with it).
+    // (Re)creates the participant and its endpoints. An old participant is kept,
+    // not deleted: a secured participant that leaves mid-run can stall the team
+    // (docs/security.md), and the process ends with _Exit anyway.
+    std::vector<std::unique_ptr<DdsNode>> retired;
     auto open = [&] {
-      node_ptr.reset();
+      if (node_ptr) retired.push_back(std::move(node_ptr));
       node_ptr = std::make_unique<DdsNode>(o.dds, Role::kObserver, "hostile", s, o.pose_as);
       DdsNode& node = *node_ptr;
       state = make([&] { return node.CreateStateWriter(); });
@@ -117,20 +121,38 @@ int main(int argc, char** argv) {
     const double wait_s = std::min(60.0, o.seconds + 20);
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
     // Secured, its participant may be one Fast DDS 2.9.1 leaves without key
-    // material (DiscoveryWatchdog): a new one, as the team's processes do.
+    // material (DiscoveryWatchdog), in either direction: it hears no tick, or
+    // its state writer never matches the fire server's or the station's reader
+    // (seen: the forged states reached the fire server and not the station).
+    // Then a new participant, as the team's processes do. It attacks once it
+    // hears ticks and its state writer reaches both readers.
+    auto state_readers = [&] {
+      wildfire::dds::PublicationMatchedStatus st;
+      return state && state->get_publication_matched_status(st) == ReturnCode_t::RETCODE_OK
+                 ? st.current_count
+                 : 0;
+    };
+    auto ready = [&] { return step > 0 && (!state || state_readers() >= 2); };
     auto opened = std::chrono::steady_clock::now();
-    for (int participants = 1; step == 0 && std::chrono::steady_clock::now() < give_up;) {
+    for (int participants = 1; !ready() && std::chrono::steady_clock::now() < give_up;) {
       take_ticks();
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      if (o.dds.secure && step == 0 && participants < DiscoveryWatchdog::kMaxParticipants &&
+      if (o.dds.secure && !ready() && participants < DiscoveryWatchdog::kMaxParticipants &&
           std::chrono::steady_clock::now() - opened >
               std::chrono::duration<double>(DiscoveryWatchdog::Seconds(s.team.uavs))) {
-        std::printf("hostile: no tick yet; a new participant\n");
+        std::printf("hostile: %s; a new participant\n",
+                    step == 0 ? "no tick yet"
+                              : ("its state writer matched " + std::to_string(state_readers()) +
+                                 " of 2 readers")
+                                    .c_str());
         open();
         opened = std::chrono::steady_clock::now();
         ++participants;
       }
     }
+    if (step > 0 && !ready())
+      std::printf("hostile: its state writer matched %d of 2 readers; attacking anyway\n",
+                  state_readers());
     if (step == 0) {
       std::printf("hostile: heard no tick of the run in %.0f s\n", wait_s);
       std::fflush(stdout);

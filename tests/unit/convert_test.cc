@@ -177,7 +177,7 @@ TickMsg SomeTick() {
   t.step = 200;
   t.frame = {190, 2, 0.875, 3, 12};
   t.roster = {{1, 111}, {3, 333}, {7, 777}};
-  t.admitted = {SomeState(3, 200)};
+  t.states = {SomeState(3, 200)};
   t.done = true;
   t.dropped_samples = 42;
   return t;
@@ -193,8 +193,8 @@ TEST(ConvertTest, TickRoundTripsEveryField) {
   ASSERT_EQ(out.roster.size(), 3u);
   EXPECT_EQ(out.roster[2].id, 7);
   EXPECT_EQ(out.roster[2].owner, 777u);
-  ASSERT_EQ(out.admitted.size(), 1u);
-  ExpectSame(in.admitted[0], out.admitted[0]);
+  ASSERT_EQ(out.states.size(), 1u);
+  ExpectSame(in.states[0], out.states[0]);
   EXPECT_TRUE(out.done);
   EXPECT_EQ(out.dropped_samples, 42u);
 }
@@ -229,10 +229,10 @@ TEST(ConvertTest, TickRejections) {
   for (int i = 0; i <= kTeam; ++i) t.roster.push_back({i, 1});
   refused(t, "roster larger than the team");
   t = SomeTick();
-  t.admitted = {SomeState(5, 200)};  // not in the roster
+  t.states = {SomeState(5, 200)};  // not in the roster
   refused(t, "outside its roster or step");
   t = SomeTick();
-  t.admitted = {SomeState(3, 199)};  // another step
+  t.states = {SomeState(3, 199)};  // another step
   refused(t, "outside its roster or step");
 }
 

@@ -33,7 +33,7 @@ class StationTest : public ::testing::Test {
     t.step = step;
     t.frame.revision = 0;
     for (int id : roster) t.roster.push_back({id, AgentSender(id).writer});
-    for (int id : admitted) t.admitted.push_back(StateOf(id, step).state);
+    for (int id : admitted) t.states.push_back(StateOf(id, step).state);
     t.done = step == s_.steps;
     return t;
   }
@@ -76,6 +76,19 @@ TEST_F(StationTest, RecordsAStepOnceItHoldsTheTickAndEveryOwnersState) {
   std::ifstream uavs(dir_ + "/uavs.csv");
   std::string all((std::istreambuf_iterator<char>(uavs)), {});
   EXPECT_EQ(all.find(",9,9,9,"), std::string::npos);
+}
+
+TEST_F(StationTest, TheTicksStatesAreEnoughWhenAMemberDiesAfterItsStateReachedTheClock) {
+  // uav 1 was killed just after its state of step 1 reached the clock: the
+  // station never gets its own copy, and records the row from the tick.
+  station_.OnTick(Tick(0, {0, 1}, {0, 1}), 0);
+  station_.OnTick(Tick(1, {0, 1}, {0, 1}), 0.1);
+  station_.OnTick(Tick(2, {0}, {0}), 1.2);
+  station_.Poll(1.2);
+  EXPECT_EQ(station_.recorded_step(), 2);
+  EXPECT_EQ(Rows(), 3);
+  const std::string ev = Events();
+  EXPECT_NE(ev.find("2,agent_lost,1,"), std::string::npos) << ev;
 }
 
 TEST_F(StationTest, RosterChangesBecomeEventsAndLossesGetARecoveryFigure) {

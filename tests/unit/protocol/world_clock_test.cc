@@ -6,6 +6,7 @@
 #include <set>
 
 #include "config/load_scenario.h"
+#include "control/initial_team.h"
 #include "protocol/fakes.h"
 
 namespace wildfire {
@@ -98,7 +99,7 @@ TEST_F(ClockTest, NothingIsPublishedBeforeEveryoneIsReady) {
   ASSERT_EQ(clock_->phase(), WorldClock::Phase::kRunning);
   ASSERT_EQ(out_.ticks.size(), 1u);
   EXPECT_EQ(out_.ticks[0].step, 0);
-  EXPECT_EQ(out_.ticks[0].admitted.size(), 3u) << "tick 0 carries the start states";
+  EXPECT_EQ(out_.ticks[0].states.size(), 3u) << "tick 0 carries the start states";
   EXPECT_FALSE(out_.tiles.empty());
   EXPECT_EQ(out_.tiles[0].prev_batch, -1);
   for (int i = 0; i < 3; ++i) {
@@ -334,9 +335,10 @@ TEST_F(ClockTest, JoinAfterTheStartEntersAtAFrameStepWithItsViewComplete) {
   EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 1, 2})) << "admitted at the frame step 10";
   const TickMsg& tick = out_.ticks.back();
   EXPECT_EQ(tick.step, 10);
-  ASSERT_EQ(tick.admitted.size(), 1u);
-  EXPECT_EQ(tick.admitted[0].id, 2);
-  EXPECT_EQ(tick.admitted[0].step, 10);
+  ASSERT_EQ(tick.states.size(), 3u) << "every member's state of step 10";
+  EXPECT_EQ(tick.states[2].id, 2);
+  EXPECT_EQ(tick.states[2].step, 10);
+  EXPECT_EQ(tick.states[2].p, InitialTeam(s_)[2].p) << "the joiner starts where the team starts";
   EXPECT_TRUE(LogHas(clock_->TakeLog(), "uav 2 joined at step 10"));
 }
 
@@ -380,10 +382,11 @@ TEST_F(ClockTest, ARejoinFliesOnFromTheLastKnownStateAndASecondClaimIsHeld) {
   }
   EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 1, 2}));
   const TickMsg& tick = out_.ticks.back();
-  ASSERT_EQ(tick.admitted.size(), 1u);
-  EXPECT_EQ(tick.admitted[0].id, 1);
-  EXPECT_EQ(tick.admitted[0].p, StateOf(1, 3).state.p) << "where it was at its last state";
-  EXPECT_EQ(tick.admitted[0].step, 10);
+  ASSERT_EQ(tick.states.size(), 3u);
+  EXPECT_EQ(tick.states[1].id, 1);
+  EXPECT_EQ(tick.states[1].p, StateOf(1, 3).state.p) << "where it was at its last state";
+  EXPECT_EQ(tick.states[1].step, 10);
+  EXPECT_EQ(tick.states[0].p, StateOf(0, 10).state.p) << "the others' as they sent them";
   for (const auto& r : tick.roster) {
     if (r.id == 1) {
       EXPECT_EQ(r.owner, restarted.writer);
