@@ -8,7 +8,7 @@
 #
 #   faults.sh lockstep   kill+restart uav 1, then uav 3, then freeze uav 4 (5 agents)
 #   faults.sh realtime   free-running: freeze uav 2, then kill+restart uav 1 (4 agents)
-#   faults.sh secure     lockstep under DDS Security: kill+restart uav 2 (4 agents)
+#   faults.sh secure     lockstep under DDS Security: kill+restart uav 2 (10 agents)
 source "$(dirname "$0")/lib.sh"
 mode="${1:?lockstep, realtime or secure}"
 TEST_NAME="faults_$mode"
@@ -18,7 +18,7 @@ case "$mode" in
   lockstep) n=5 steps=20000 ;;
   realtime) n=4 steps=1500 flags=(--realtime --speed 10) ;;
   secure)
-    n=4 steps=6000
+    n=10 steps=6000
     bash "$ROOT/scripts/make_keystore.sh" "$WORK/ks" --uavs $n > "$WORK/ks.log" 2>&1 || { cat "$WORK/ks.log"; fail "make_keystore.sh"; }
     flags=(--secure --keystore "$WORK/ks") ;;
   *) fail "unknown mode '$mode'" ;;

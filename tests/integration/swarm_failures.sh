@@ -40,4 +40,22 @@ wait $swarm; rc=$?
 [ $rc -ne 0 ] || fail "run_swarm.sh exited 0 after the fire server died"
 grep -q "FAILED: fire_server (pid $server)" "$WORK/dead.log" || { cat "$WORK/dead.log"; fail "run_swarm.sh did not name the fire server"; }
 no_leftovers "$out"
-ok "dead fire server: named, everything stopped, exit $rc"
+# Every step recorded before the death is kept, whole: consecutive rows, each
+# complete, the same steps in uavs.csv (3 UAVs a step), a summary that says so.
+/usr/bin/python3 - "$out" <<'PY' || fail "the dead fire server's run lost or broke rows"
+import csv, json, sys
+out = sys.argv[1]
+raw = open(out + "/metrics.csv").read()
+assert raw.endswith("\n"), "metrics.csv ends in a partial row"
+rows = list(csv.DictReader(open(out + "/metrics.csv")))
+steps = [int(r["step"]) for r in rows]
+assert len(steps) >= 100 and steps == list(range(len(steps))), "rows are not consecutive from 0"
+assert all(None not in r.values() and "" not in r.values() for r in rows), "an incomplete row"
+u = list(csv.DictReader(open(out + "/uavs.csv")))
+assert sorted({int(r["step"]) for r in u}) == steps, "uavs.csv and metrics.csv disagree"
+assert all(sum(1 for r in u if int(r["step"]) == k) == 3 for k in steps[-5:]), "a step without its 3 UAVs"
+s = json.load(open(out + "/summary.json"))
+assert s["completed"] is False and s["steps"] == steps[-1], (s["completed"], s["steps"], steps[-1])
+print("ok: %d rows kept, 0..%d" % (len(steps), steps[-1]))
+PY
+ok "dead fire server: named, everything stopped, every completed row kept, exit $rc"
