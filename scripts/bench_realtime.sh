@@ -38,7 +38,7 @@ for c in "${cases[@]}"; do
     # Children's CPU (the run's processes were waited for by run_swarm, a child of ours).
     cpu=$(awk -v t="$(getconf CLK_TCK)" '{print ($16 + $17) / t}' /proc/$$/stat)
     [ $rc -eq 0 ] || { printf '%6s %6s %8s  FAILED: %s\n' "$n" "$x" "$interest" "$(tail -1 "$out.log")"; continue; }
-    python3 - "$out" "$n" "$x" "$interest" "$steps" "$wall" "$cpu" "${prev_cpu:-0}" <<'PY'
+    /usr/bin/python3 - "$out" "$n" "$x" "$interest" "$steps" "$wall" "$cpu" "${prev_cpu:-0}" <<'PY'
 import glob, re, sys
 out, n, x, interest, steps, wall, cpu, prev = sys.argv[1:]
 ran = over = recv = heard = 0

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The network lab's partition schedule (run_swarm.sh --netns runs it).
 
   lab_schedule.py RUN_DIR LAB DT_S PLAN

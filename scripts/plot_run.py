@@ -20,7 +20,12 @@ import math
 import os
 import sys
 
-import matplotlib
+try:
+    import matplotlib
+    import numpy  # noqa: F401
+except ImportError as e:  # another python3 than Debian's, or the packages are missing
+    sys.exit("plot_run.py: %s in %s: install Debian's python3-matplotlib and python3-numpy "
+             "(scripts/setup.sh) and run it with /usr/bin/python3" % (e, sys.executable))
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

@@ -100,7 +100,7 @@ common=("${scenario[@]}" --domain "$domain")
 case "$interest" in ""|range|none) ;; *) echo "run_swarm: --interest $interest: must be range or none" >&2; exit 2 ;; esac
 case "$transport" in ""|shm|udp) ;; *) echo "run_swarm: --transport $transport: must be shm or udp" >&2; exit 2 ;; esac
 # The network: section (the lab's impairments): only with --netns.
-read -r net_loss net_rate net_delay net_scope net_parts < <(printf '%s\n' "$resolved" | python3 -c '
+read -r net_loss net_rate net_delay net_scope net_parts < <(printf '%s\n' "$resolved" | /usr/bin/python3 -c '
 import sys, yaml
 n = yaml.safe_load(sys.stdin)["network"]
 parts = ";".join("%s/%s/%s" % (p["from_s"], p["until_s"], "|".join(",".join(str(i) for i in g) for g in p["groups"]))
@@ -232,7 +232,7 @@ done
 # cut at from_s, healed at until_s, logged to partitions.csv (scripts/lab_schedule.py).
 scheduler_pid=""
 if [ $netns -eq 1 ] && [ "$net_parts" != "-" ]; then
-  python3 "$root/scripts/lab_schedule.py" "$out" "$domain" "$dt" "$net_parts" > "$out/logs/partitions.log" 2>&1 &
+  /usr/bin/python3 "$root/scripts/lab_schedule.py" "$out" "$domain" "$dt" "$net_parts" > "$out/logs/partitions.log" 2>&1 &
   scheduler_pid=$!
 fi
 
@@ -321,7 +321,7 @@ if [ "$(printf '%s\n' "$line" | tail -1)" != "completed" ]; then
   echo "run_swarm: FAILED: the run did not complete ($out)" >&2; exit 1
 fi
 if [ $plots -eq 1 ] && [ -f "$root/scripts/plot_run.py" ]; then
-  python3 "$root/scripts/plot_run.py" "$out" > "$out/logs/plots.log" 2>&1 &&
+  /usr/bin/python3 "$root/scripts/plot_run.py" "$out" > "$out/logs/plots.log" 2>&1 &&
     { [ $quiet -eq 1 ] || echo "run_swarm: figures in $out/figures"; } ||
     echo "run_swarm: plotting failed (see $out/logs/plots.log)" >&2
 fi

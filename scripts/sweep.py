@@ -38,7 +38,11 @@ import sys
 import tempfile
 import time
 
-import yaml
+try:
+    import yaml
+except ImportError as e:  # another python3 than Debian's, or the package is missing
+    sys.exit("sweep.py: %s in %s: install Debian's python3-yaml (scripts/setup.sh) and run it "
+             "with /usr/bin/python3" % (e, sys.executable))
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODES = ("inprocess", "lockstep", "realtime", "realtime-netns")

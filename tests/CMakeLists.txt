@@ -46,7 +46,8 @@ if(WILDFIRE_WITH_DDS)
 endif()
 
 add_test(NAME plot_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/plot_run_test.sh)
-set_tests_properties(plot_run PROPERTIES LABELS unit TIMEOUT 120
+# RUN_SERIAL: it also runs the main job's plotting through run_swarm.sh (a DDS run).
+set_tests_properties(plot_run PROPERTIES LABELS unit TIMEOUT 120 RUN_SERIAL TRUE
   ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
 
 # The lockstep protocol's own tests: fake transport, fake time.

@@ -27,3 +27,21 @@ if /usr/bin/python3 "$ROOT/scripts/plot_run.py" "$work" 2> "$work/err"; then ech
 grep -q "not a run directory" "$work/err" || { cat "$work/err"; exit 1; }
 if /usr/bin/python3 "$ROOT/scripts/plot_run.py" "$work/run" --times 1,2 2> "$work/err"; then echo "FAIL: accepted 2 times"; exit 1; fi
 grep -q "must be four" "$work/err" || { cat "$work/err"; exit 1; }
+# Another python3 first on PATH (a virtualenv, pyenv, conda: no numpy, no matplotlib):
+# the main job's plotting still uses Debian's interpreter and makes the figures.
+mkdir -p "$work/badpy"
+printf '#!/bin/sh\necho "ModuleNotFoundError: No module named numpy (the wrong python3)" >&2\nexit 1\n' > "$work/badpy/python3"
+chmod +x "$work/badpy/python3"
+PATH="$work/badpy:$PATH" python3 -c 'pass' 2> /dev/null && { echo "FAIL: the stand-in python3 is not first on PATH"; exit 1; }
+out="$work/swarm"
+PATH="$work/badpy:$PATH" bash "$ROOT/scripts/run_swarm.sh" --uavs 3 --steps 60 --domain $(( 30 + $$ % 180 )) --out "$out" --quiet \
+  > "$work/swarm.log" 2>&1 || { cat "$work/swarm.log"; echo "FAIL: run_swarm.sh with another python3 first on PATH"; exit 1; }
+grep -q "plotting failed" "$work/swarm.log" && { cat "$out/logs/plots.log"; echo "FAIL: plotting used the wrong python3"; exit 1; }
+for f in fire fov altitude final trajectories metrics; do
+  [ -s "$out/figures/$f.png" ] || { echo "FAIL: no $f.png with another python3 first on PATH"; exit 1; }
+done
+PATH="$work/badpy:$PATH" "$ROOT/scripts/plot_run.py" "$out" --no-animation > /dev/null || { echo "FAIL: plot_run.py by its shebang"; exit 1; }
+# An interpreter without the packages gets a message naming the Debian packages.
+msg="$(/usr/bin/python3 -S -I "$ROOT/scripts/plot_run.py" "$out" 2>&1)" && { echo "FAIL: plot_run.py ran without site-packages"; exit 1; }
+grep -q "python3-matplotlib" <<< "$msg" || { echo "FAIL: the message does not name the package: $msg"; exit 1; }
+echo "ok: figures made with another python3 first on PATH; a missing module names its Debian package"
