@@ -420,6 +420,17 @@ void WriterPartitions::on_publisher_discovery(
     partition_[info.info.guid()] = names.size() == 1 ? names[0] : "";
 }
 
+bool WriterPartitions::Known(const GUID_t& writer) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return partition_.count(writer) > 0;
+}
+
+bool DdsNode::WriterKnown(const dds::SampleInfo& info) const {
+  if (e_->partitions.Known(info.sample_identity.writer_guid())) return true;
+  ++unverified_;
+  return false;
+}
+
 std::string WriterPartitions::Of(const GUID_t& writer) const {
   std::lock_guard<std::mutex> lock(mu_);
   auto it = partition_.find(writer);

@@ -13,6 +13,7 @@
 // real hosts (no shared memory, no data sharing).
 #pragma once
 
+#include <atomic>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -80,6 +81,9 @@ class WriterPartitions : public dds::DomainParticipantListener {
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
   // The writer's single partition, or "" if it has none or several, or was not discovered.
   std::string Of(const GUID_t& writer) const;
+  // Whether discovery has told this participant of the writer yet (a sample
+  // can arrive before the listener has been told of its writer).
+  bool Known(const GUID_t& writer) const;
 
  private:
   mutable std::mutex mu_;
@@ -149,6 +153,10 @@ class DdsNode {
   // Whether a state sample's writer may speak for `uav_id` (it writes in
   // partition uav_<id>); if not, `why` says what was found instead.
   bool SpeaksFor(const dds::SampleInfo& info, int uav_id, std::string* why = nullptr) const;
+  // Whether the sample's writer is discovered yet; if not, counts it: such a
+  // sample cannot be checked, and is ignored rather than counted as bad.
+  bool WriterKnown(const dds::SampleInfo& info) const;
+  uint64_t unverified() const { return unverified_; }
   dds::GuardCondition& wake() { return wake_; }
 
  private:
@@ -168,6 +176,7 @@ class DdsNode {
   int uav_id_;
   std::string identity_, permissions_;
   GuidPrefix_t clock_prefix_;
+  mutable std::atomic<uint64_t> unverified_{0};
   RangeFilterFactory range_filter_;  // outlives the participant (declared before e_)
   dds::GuardCondition wake_;
   std::unique_ptr<Entities> e_;  // last: released first

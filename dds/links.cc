@@ -103,6 +103,8 @@ void ClockLink::DrainInto(Clock* clock, double now_s) {
                               std::string why;
                               if (!FromMsg(m, s_.team.uavs, &s, &why))
                                 clock->CountDropped(why);
+                              else if (!node_.WriterKnown(info))
+                                return;  // not checkable yet: ignored, not counted as bad
                               else if (!node_.SpeaksFor(info, s.state.id, &why))
                                 clock->CountDropped("a state of " + why);
                               else
@@ -218,6 +220,8 @@ void AgentLink::Drain(FreeRunningAgent* agent, ViewAssembler* view, double now_s
     std::string why;
     if (!FromMsg(m, s_.team.uavs, &s, &why))
       drops_.Add(why);
+    else if (!node_.WriterKnown(info))
+      return;  // not checkable yet: ignored, not counted as bad
     else if (!node_.SpeaksFor(info, s.state.id, &why))
       drops_.Add("a peer state of " + why);
     else if (net_delay_s_ > 0)
@@ -307,6 +311,8 @@ void StationLink::DrainInto(S* station, ViewAssembler* view, double now_s) {
                               std::string why;
                               if (!FromMsg(m, s_.team.uavs, &s, &why))
                                 drops_.Add(why);
+                              else if (!node_.WriterKnown(info))
+                                return;  // not checkable yet: ignored, not counted as bad
                               else if (!node_.SpeaksFor(info, s.state.id, &why))
                                 drops_.Add("a state of " + why);
                               else

@@ -27,6 +27,10 @@ template <class App, class Options>
 int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
                    const std::function<void(const Scenario&)>& check = nullptr) {
   const std::string name = flags.program();
+  bool check_only = false;
+  flags.Bool("check", &check_only,
+             "check every flag and the scenario, then exit (0, or 2 with the message) without "
+             "starting anything (run_swarm.sh checks what it passes on this way)");
   try {
     if (!flags.Parse(argc, argv)) {
       std::fputs(flags.Usage().c_str(), stdout);
@@ -39,6 +43,7 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
     }
     o.dds.Check(flags);
     if (check) check(s);
+    if (check_only) return 0;
     sigset_t signals;
     sigemptyset(&signals);
     sigaddset(&signals, SIGINT);

@@ -70,6 +70,15 @@ void GroundStationApp::Finish(bool completed, double wall, int step, uint64_t cl
       {"completed", completed},
       {"dropped_samples",
        {{"fire_server", clock_dropped}, {"ground_station", own_dropped + link_->drops().count}}}};
+  if (link_->drops().count)
+    std::fprintf(stderr, "ground_station: dropped %llu bad samples (last: %s)\n",
+                 static_cast<unsigned long long>(link_->drops().count),
+                 link_->drops().last.c_str());
+  if (node_->unverified())
+    std::fprintf(stderr,
+                 "ground_station: ignored %llu states that arrived before their writer was "
+                 "discovered\n",
+                 static_cast<unsigned long long>(node_->unverified()));
   if (o_.mode.realtime) {
     extra["speed"] = o_.mode.speed;
     extra["overruns"] = overruns;

@@ -127,6 +127,21 @@ if [ $realtime -eq 1 ]; then
   [ -n "$speed" ] && common+=(--speed "$speed")
 fi
 
+# Every value passed on is checked once, up front, by the programs themselves
+# (--check: the same message and exit 2 as a real start), before anything starts.
+server_args=("${common[@]}")
+[ -n "$deadline" ] && server_args+=(--deadline-ms "$deadline")
+[ -n "$startup" ] && server_args+=(--startup-s "$startup")
+for check in "fire_server ${server_args[*]@Q}" "ground_station ${common[*]@Q} --out ${out@Q}" \
+             "uav_agent ${common[*]@Q}${interest:+ --interest $interest} --id 0"; do
+  eval "set -- $check"
+  prog="$1"; shift
+  if ! msg="$("$bin/$prog" "$@" --check 2>&1)"; then
+    echo "run_swarm: ${msg#$prog: }" >&2; exit 2
+  fi
+done
+set --
+
 mkdir -p "$out/logs" || { echo "run_swarm: cannot create $out" >&2; exit 1; }
 if [ $secure -eq 1 ]; then
   if [ -z "$keystore" ]; then

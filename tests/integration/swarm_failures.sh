@@ -59,3 +59,26 @@ assert s["completed"] is False and s["steps"] == steps[-1], (s["completed"], s["
 print("ok: %d rows kept, 0..%d" % (len(steps), steps[-1]))
 PY
 ok "dead fire server: named, everything stopped, every completed row kept, exit $rc"
+
+# 3. Bad values are refused up front, by the programs' own checks (--check), with their
+# message and exit 2, before any process, keystore or lab exists.
+refuse() {  # expected-text -- run_swarm args...
+  local want="$1"; shift 2
+  local d="$WORK/refused"; rm -rf "$d"
+  msg="$("$ROOT/scripts/run_swarm.sh" "$@" --domain $DOMAIN --out "$d" --no-plots --quiet 2>&1)"; local rc=$?
+  [ $rc -eq 2 ] || fail "run_swarm.sh $* exited $rc, expected 2: $msg"
+  grep -qF -- "$want" <<< "$msg" || fail "run_swarm.sh $*: '$msg' does not say '$want'"
+  [ "$(grep -c . <<< "$msg")" -eq 1 ] || fail "run_swarm.sh $*: not one line: $msg"
+  [ ! -e "$d/processes.txt" ] || fail "run_swarm.sh $* started processes"
+  pgrep -f -- "--domain $DOMAIN( |$)" > /dev/null && fail "run_swarm.sh $* left a process"
+  return 0
+}
+refuse "--speed = -1: must be in [0.01, 1000]" -- --realtime --speed -1
+refuse "--speed = fast: must be a number" -- --realtime --speed fast
+refuse "--deadline-ms = 0: must be in [1, 1e+07]" -- --deadline-ms 0
+refuse "--startup-s = -3" -- --startup-s -3
+refuse "--uavs = 0: must be an integer in [1, 1000]" -- --uavs 0
+refuse "--loss = 1.5: must be in [0, 1]" -- --loss 1.5
+refuse "--interest sideways: must be range or none" -- --realtime --interest sideways
+refuse "--speed takes effect only with --realtime" -- --speed 5
+ok "bad values refused up front: one line, exit 2, nothing started"
