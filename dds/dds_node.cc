@@ -149,7 +149,7 @@ void DdsOptions::AddTo(FlagSet* f) {
   f->Choice("transport", &transport, {"udp", "shm"},
             "udp: UDPv4 only, shared memory and data sharing off (the default: one host on "
             "loopback, the network lab, several hosts); shm: Fast DDS shared memory (one host, "
-            "about 10% faster, but a process killed or frozen while it holds a port's lock "
+            "about 4% faster, but a process killed or frozen while it holds a port's lock "
             "stalls every process that sends to that port: docs/protocol.md, Faults)");
   f->String("interface", &interface, "ADDR",
             "the local IPv4 address UDP uses (default: 127.0.0.1, "
