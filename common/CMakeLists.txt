@@ -15,13 +15,15 @@ add_library(wildfire_core STATIC
   metrics/team_metrics.cc
   model/fire_model.cc
   model/fire_view.cc
-  protocol/agent_loop.cc
   protocol/frame_publisher.cc
-  protocol/free_running.cc
-  protocol/radio_medium.cc
-  protocol/station.cc
+  protocol/free_running/agent.cc
+  protocol/free_running/clock.cc
+  protocol/free_running/station.cc
+  protocol/lockstep/agent.cc
+  protocol/lockstep/clock.cc
+  protocol/lockstep/radio_medium.cc
+  protocol/lockstep/station.cc
   protocol/view_assembler.cc
-  protocol/world_clock.cc
   sim/world.cc
   sim/worker_pool.cc
 )

@@ -8,24 +8,26 @@
 // memory and on UDP alike, in any pair (agent and fire server, agent and
 // station, station and fire server). Nothing in the run can repair that pair,
 // so a process that is still waiting for the start and whose endpoints have not
-// all matched after Seconds(team) replaces its participant: the new one
+// all matched after ProtocolTimeouts::DiscoverySeconds replaces its participant: the new one
 // authenticates afresh with everyone. The fire server takes a new writer's join
-// once the old claim is silent (WorldClock), so the run still starts with the
+// once the old claim is silent (LockstepClock), so the run still starts with the
 // whole team, on time.
 #pragma once
 
 #include <string>
+
+#include "protocol/timeouts.h"
 
 namespace wildfire {
 
 class DiscoveryWatchdog {
  public:
   static constexpr int kMaxParticipants = 5;
-  // How long a secured participant may take to match all its endpoints.
-  static double Seconds(int team_size) { return 5.0 + 0.25 * team_size; }
+  // How long a secured participant may take to match all its endpoints, by
+  // default (ProtocolTimeouts::DiscoverySeconds).
+  static double Seconds(int team_size) { return ProtocolTimeouts{}.DiscoverySeconds(team_size); }
 
-  DiscoveryWatchdog(bool enabled, int team_size)
-      : enabled_(enabled), limit_s_(Seconds(team_size)) {}
+  DiscoveryWatchdog(bool enabled, double limit_s) : enabled_(enabled), limit_s_(limit_s) {}
 
   // A participant was (re)created at now_s.
   void Connected(double now_s) {

@@ -16,15 +16,6 @@ Sender SenderOf(const dds::SampleInfo& info) {
   return {HashGuid(w), HashPrefix(w.guidPrefix)};
 }
 
-// Takes every available sample of `reader` into `fn(sample, info)`.
-template <class Msg, class Fn>
-void TakeAll(dds::DataReader* reader, Fn fn) {
-  Msg m;
-  dds::SampleInfo info;
-  while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
-    if (info.valid_data) fn(m, info);
-}
-
 template <class Msg>
 void Write(dds::DataWriter* w, Msg m, const char* what) {
   if (!w->write(&m)) throw std::runtime_error(std::string(what) + " write failed");
@@ -72,10 +63,79 @@ bool Matched(dds::DataReader* r) {
 
 }  // namespace
 
+Inbound::Inbound(const DdsNode& node, const Scenario& s, DropCount* drops)
+    : node_(node), team_(s.team.uavs), grid_(GridSpec::FromConfig(s.field)), drops_(drops) {}
+
+bool Inbound::Decode(const msg::StateSample& m, StateMsg* out, std::string* why) const {
+  return FromMsg(m, team_, out, why);
+}
+bool Inbound::Decode(const msg::PeerState& m, StateMsg* out, std::string* why) const {
+  return FromMsg(m, team_, out, why);
+}
+bool Inbound::Decode(const msg::Tick& m, TickMsg* out, std::string* why) const {
+  return FromMsg(m, team_, grid_, out, why);
+}
+bool Inbound::Decode(const msg::Radio& m, RadioMsg* out, std::string* why) const {
+  return FromMsg(m, team_, grid_, out, why);
+}
+bool Inbound::Decode(const msg::FireTile& m, TileMsg* out, std::string* why) const {
+  return FromMsg(m, grid_, out, why);
+}
+bool Inbound::Decode(const msg::StationStatus& m, StationMsg* out, std::string* why) const {
+  return FromMsg(m, team_, out, why);
+}
+
+namespace {
+int SpeakerId(const StateMsg& m) { return m.state.id; }
+template <class Core>
+int SpeakerId(const Core&) {
+  return -1;  // only states have a speaker
+}
+}  // namespace
+
+template <class Core>
+bool Inbound::Allowed(Origin origin, const dds::SampleInfo& info, const Core& core,
+                      std::string* why) const {
+  switch (origin) {
+    case Origin::kClock:
+      if (node_.FromClock(info)) return true;
+      *why = "from a participant that is not the fire server";
+      return false;
+    case Origin::kSpeaker:
+      if (node_.SpeaksFor(info, SpeakerId(core), why)) return true;
+      *why = "of " + *why;
+      return false;
+    case Origin::kAnyone:
+      break;
+  }
+  return true;
+}
+
+template <class Msg, class Core, class Deliver>
+void Inbound::Take(dds::DataReader* reader, Origin origin, const char* what, Deliver deliver) {
+  Msg m;
+  dds::SampleInfo info;
+  std::string why;
+  while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    Core core;
+    why.clear();
+    if (!Decode(m, &core, &why)) {
+      drops_->Add(why);
+    } else if (origin == Origin::kSpeaker && !node_.WriterKnown(info)) {
+      continue;  // not checkable yet: ignored, not counted as bad
+    } else if (!Allowed(origin, info, core, &why)) {
+      drops_->Add(std::string("a ") + what + " " + why);
+    } else {
+      deliver(std::move(core), info);
+    }
+  }
+}
+
 ClockLink::ClockLink(DdsNode& node, const Scenario& s, bool free_running)
     : node_(node),
-      s_(s),
       grid_(GridSpec::FromConfig(s.field)),
+      in_(node, s, &drops_),
       tick_writer_(node.CreateTickWriter()),
       tile_writer_(node.CreateTileWriter()),
       state_reader_(free_running ? node.CreateJoinReader() : node.CreateStateReader(false)),
@@ -87,41 +147,28 @@ ClockLink::ClockLink(DdsNode& node, const Scenario& s, bool free_running)
   wait_.Add(node.wake());
 }
 
+void ClockLink::Attach(ClockRole* clock) {
+  clock_ = clock;
+  drops_.forward = [clock](const std::string& why) { clock->CountDropped(why); };
+}
+
 void ClockLink::SendTile(const TileMsg& t) { Write(tile_writer_, ToMsg(t, grid_), "fire_tile"); }
 void ClockLink::SendTick(const TickMsg& t) { Write(tick_writer_, ToMsg(t), "tick"); }
 void ClockLink::SendRadio(const RadioMsg& r) {
   Write(radio_writers_.at(r.receiver), ToMsg(r), "radio");
 }
 
-template <class Clock>
-void ClockLink::DrainInto(Clock* clock, double now_s) {
+void ClockLink::Drain(double now_s) {
   for (ClockEndpoint e : {ClockEndpoint::kTick, ClockEndpoint::kTile, ClockEndpoint::kRadio})
-    for (const auto& c : node_.TakeMatches(e)) clock->OnMatched(e, c.participant, c.matched);
-  TakeAll<msg::StateSample>(state_reader_,
-                            [&](const msg::StateSample& m, const dds::SampleInfo& info) {
-                              StateMsg s;
-                              std::string why;
-                              if (!FromMsg(m, s_.team.uavs, &s, &why))
-                                clock->CountDropped(why);
-                              else if (!node_.WriterKnown(info))
-                                return;  // not checkable yet: ignored, not counted as bad
-                              else if (!node_.SpeaksFor(info, s.state.id, &why))
-                                clock->CountDropped("a state of " + why);
-                              else
-                                clock->OnState(s, SenderOf(info), now_s);
-                            });
-  TakeAll<msg::StationStatus>(station_reader_,
-                              [&](const msg::StationStatus& m, const dds::SampleInfo& info) {
-                                StationMsg st;
-                                std::string why;
-                                if (FromMsg(m, s_.team.uavs, &st, &why))
-                                  clock->OnStation(st, SenderOf(info), now_s);
-                                else
-                                  clock->CountDropped(why);
-                              });
+    for (const auto& c : node_.TakeMatches(e)) clock_->OnMatched(e, c.participant, c.matched);
+  in_.Take<msg::StateSample, StateMsg>(
+      state_reader_, Origin::kSpeaker, "state",
+      [&](StateMsg s, const dds::SampleInfo& info) { clock_->OnState(s, SenderOf(info), now_s); });
+  in_.Take<msg::StationStatus, StationMsg>(station_reader_, Origin::kAnyone, "station status",
+                                           [&](StationMsg st, const dds::SampleInfo& info) {
+                                             clock_->OnStation(st, SenderOf(info), now_s);
+                                           });
 }
-template void ClockLink::DrainInto(WorldClock*, double);
-template void ClockLink::DrainInto(FreeRunningFire*, double);
 
 void ClockLink::Flush(double timeout_s) {
   const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(timeout_s), 0);
@@ -130,11 +177,16 @@ void ClockLink::Flush(double timeout_s) {
   for (dds::DataWriter* w : radio_writers_) w->wait_for_acknowledgments(d);
 }
 
+bool ClockLink::Discovered(std::string* missing) const {
+  missing->clear();  // the clock waits for the others (its start-up rule), not they for it
+  return true;
+}
+
 AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running, bool range_filter)
     : node_(node),
       s_(s),
-      grid_(GridSpec::FromConfig(s.field)),
       cam_(Camera::FromConfig(s.camera)),
+      in_(node, s, &drops_),
       state_writer_(node.CreateStateWriter(free_running)),
       tile_reader_(node.CreateTileReader()),
       filter_radius_m_(s.comm.range_m + RangeFilterFactory::kMarginM) {
@@ -155,6 +207,11 @@ AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running
     wait_.Add(radio_reader_);
   }
   wait_.Add(tile_reader_);
+}
+
+void AgentLink::Attach(AgentRole* agent, ViewAssembler* view) {
+  agent_ = agent;
+  view_ = view;
 }
 
 bool AgentLink::Discovered(std::string* missing) const {
@@ -190,72 +247,38 @@ void AgentLink::Flush(double timeout_s) {
       eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout_s), 0));
 }
 
-void AgentLink::DrainTiles(ViewAssembler* view) {
-  TakeAll<msg::FireTile>(tile_reader_, [&](const msg::FireTile& m, const dds::SampleInfo& info) {
-    TileMsg t;
-    std::string why;
-    if (!node_.FromClock(info))
-      drops_.Add("a tile from a participant that is not the fire server");
-    else if (FromMsg(m, grid_, &t, &why))
-      view->Offer(std::move(t));
-    else
-      drops_.Add(why);
-  });
-}
+void AgentLink::SetNetworkDelay(double delay_s) { net_delay_s_ = delay_s; }
 
-void AgentLink::Drain(FreeRunningAgent* agent, ViewAssembler* view, double now_s) {
-  DrainTiles(view);
-  TakeAll<msg::Tick>(tick_reader_, [&](const msg::Tick& m, const dds::SampleInfo& info) {
-    TickMsg t;
-    std::string why;
-    if (!node_.FromClock(info))
-      drops_.Add("a tick from a second clock");
-    else if (FromMsg(m, s_.team.uavs, grid_, &t, &why))
-      agent->OnTick(t, now_s);
-    else
-      drops_.Add(why);
-  });
-  TakeAll<msg::PeerState>(peer_reader_, [&](const msg::PeerState& m, const dds::SampleInfo& info) {
-    StateMsg s;
-    std::string why;
-    if (!FromMsg(m, s_.team.uavs, &s, &why))
-      drops_.Add(why);
-    else if (!node_.WriterKnown(info))
-      return;  // not checkable yet: ignored, not counted as bad
-    else if (!node_.SpeaksFor(info, s.state.id, &why))
-      drops_.Add("a peer state of " + why);
-    else if (net_delay_s_ > 0)
-      delayed_.push_back({now_s + net_delay_s_, now_s - AgeOnArrival(info), s});
-    else
-      agent->OnPeerState(s, AgeOnArrival(info), now_s);
-  });
+void AgentLink::Drain(double now_s) {
+  in_.Take<msg::FireTile, TileMsg>(
+      tile_reader_, Origin::kClock, "tile",
+      [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
+  if (radio_reader_)
+    in_.Take<msg::Radio, RadioMsg>(
+        radio_reader_, Origin::kClock, "radio sample",
+        [&](RadioMsg r, const dds::SampleInfo&) { agent_->OnRadio(r, now_s); });
+  if (tick_reader_)
+    in_.Take<msg::Tick, TickMsg>(
+        tick_reader_, Origin::kClock, "tick",
+        [&](TickMsg t, const dds::SampleInfo&) { agent_->OnTick(t, now_s); });
+  if (!peer_reader_) return;
+  in_.Take<msg::PeerState, StateMsg>(
+      peer_reader_, Origin::kSpeaker, "peer state", [&](StateMsg s, const dds::SampleInfo& info) {
+        if (net_delay_s_ > 0)
+          delayed_.push_back({now_s + net_delay_s_, now_s - AgeOnArrival(info), s});
+        else
+          agent_->OnPeerState(s, AgeOnArrival(info), now_s);
+      });
   // The lab's emulated delay: each state is heard net_delay_s_ after it arrived.
   while (!delayed_.empty() && delayed_.front().due_s <= now_s) {
-    agent->OnPeerState(delayed_.front().state, now_s - delayed_.front().sent_s, now_s);
+    agent_->OnPeerState(delayed_.front().state, now_s - delayed_.front().sent_s, now_s);
     delayed_.pop_front();
   }
 }
 
-void AgentLink::SetNetworkDelay(double delay_s) { net_delay_s_ = delay_s; }
-
-void AgentLink::Drain(AgentLoop* agent, ViewAssembler* view, double now_s) {
-  DrainTiles(view);
-  TakeAll<msg::Radio>(radio_reader_, [&](const msg::Radio& m, const dds::SampleInfo& info) {
-    RadioMsg r;
-    std::string why;
-    if (!node_.FromClock(info))
-      drops_.Add("a radio sample from a participant that is not the fire server");
-    else if (FromMsg(m, s_.team.uavs, grid_, &r, &why))
-      agent->OnRadio(r, now_s);
-    else
-      drops_.Add(why);
-  });
-}
-
 StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
     : node_(node),
-      s_(s),
-      grid_(GridSpec::FromConfig(s.field)),
+      in_(node, s, &drops_),
       status_writer_(node.CreateStationWriter()),
       tick_reader_(node.CreateTickReader()),
       tile_reader_(node.CreateTileReader()),
@@ -264,6 +287,11 @@ StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
   wait_.Add(tile_reader_);
   // Free running, the states are taken when a row is due (the station's own clock).
   if (!free_running) wait_.Add(state_reader_);
+}
+
+void StationLink::Attach(StationRole* station, ViewAssembler* view) {
+  station_ = station;
+  view_ = view;
 }
 
 bool StationLink::Discovered(std::string* missing) const {
@@ -282,44 +310,18 @@ void StationLink::Flush(double timeout_s) {
       eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout_s), 0));
 }
 
-template <class S>
-void StationLink::DrainInto(S* station, ViewAssembler* view, double now_s) {
-  station->SetReady(Matched(tick_reader_) && Matched(tile_reader_));
-  TakeAll<msg::FireTile>(tile_reader_, [&](const msg::FireTile& m, const dds::SampleInfo& info) {
-    TileMsg t;
-    std::string why;
-    if (!node_.FromClock(info))
-      drops_.Add("a tile from a participant that is not the fire server");
-    else if (FromMsg(m, grid_, &t, &why))
-      view->Offer(std::move(t));
-    else
-      drops_.Add(why);
-  });
-  TakeAll<msg::Tick>(tick_reader_, [&](const msg::Tick& m, const dds::SampleInfo& info) {
-    TickMsg t;
-    std::string why;
-    if (!node_.FromClock(info))
-      drops_.Add("a tick from a second clock");
-    else if (FromMsg(m, s_.team.uavs, grid_, &t, &why))
-      station->OnTick(t, now_s);
-    else
-      drops_.Add(why);
-  });
-  TakeAll<msg::StateSample>(state_reader_,
-                            [&](const msg::StateSample& m, const dds::SampleInfo& info) {
-                              StateMsg s;
-                              std::string why;
-                              if (!FromMsg(m, s_.team.uavs, &s, &why))
-                                drops_.Add(why);
-                              else if (!node_.WriterKnown(info))
-                                return;  // not checkable yet: ignored, not counted as bad
-                              else if (!node_.SpeaksFor(info, s.state.id, &why))
-                                drops_.Add("a state of " + why);
-                              else
-                                station->OnState(s, SenderOf(info), now_s);
-                            });
+void StationLink::Drain(double now_s) {
+  station_->SetReady(Matched(tick_reader_) && Matched(tile_reader_));
+  in_.Take<msg::FireTile, TileMsg>(
+      tile_reader_, Origin::kClock, "tile",
+      [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
+  in_.Take<msg::Tick, TickMsg>(
+      tick_reader_, Origin::kClock, "tick",
+      [&](TickMsg t, const dds::SampleInfo&) { station_->OnTick(t, now_s); });
+  in_.Take<msg::StateSample, StateMsg>(state_reader_, Origin::kSpeaker, "state",
+                                       [&](StateMsg s, const dds::SampleInfo& info) {
+                                         station_->OnState(s, SenderOf(info), now_s);
+                                       });
 }
-template void StationLink::DrainInto(Station*, ViewAssembler*, double);
-template void StationLink::DrainInto(FreeRunningStation*, ViewAssembler*, double);
 
 }  // namespace wildfire

@@ -1,85 +1,136 @@
-// The DDS transport of the lockstep protocol: each process's protocol object
-// (common/protocol) sends through a link and is fed by it. A link owns the
-// role's writers and readers, turns samples into core messages (convert.h),
-// drops and counts the bad ones, and accepts what only the clock may send
-// (ticks, tiles, radio) only from the clock's participant, and a state of uav
-// I only from a writer in partition uav_I (DdsNode::SpeaksFor).
+// The DDS transport of the protocol, both modes: each process's role
+// (common/protocol/roles.h) sends through its link and is fed by it. A link
+// owns the role's writers and readers; every sample comes in by one path
+// (Inbound): taken, converted into a core message (convert.h), its sender
+// checked, then delivered or dropped and counted in the link's one DropCount.
+// What only the clock may send (ticks, tiles, radio) is accepted only from the
+// clock's participant, a state of uav I only from a writer in partition uav_I
+// (DdsNode::SpeaksFor).
 #pragma once
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "dds_node.h"
 #include "model/coverage.h"
-#include "protocol/agent_loop.h"
-#include "protocol/free_running.h"
-#include "protocol/station.h"
+#include "protocol/roles.h"
 #include "protocol/transport.h"
 #include "protocol/view_assembler.h"
-#include "protocol/world_clock.h"
 
 namespace wildfire {
 
-// Counts the samples a link dropped, and remembers why the last one was.
+// Counts the samples a link dropped, and remembers why the last one was;
+// `forward`, when set, hears each drop too (the clock counts them in its ticks).
 struct DropCount {
   uint64_t count = 0;
   std::string last;
+  std::function<void(const std::string&)> forward;
   void Add(const std::string& why) {
     ++count;
     last = why;
+    if (forward) forward(why);
   }
 };
 
-class ClockLink : public ClockOutbox {
+// Who may send a topic's samples.
+enum class Origin {
+  kClock,    // only the fire server's participant
+  kSpeaker,  // a state of uav I only from a writer in partition uav_I
+  kAnyone,   // any participant the security plugins (if on) let in
+};
+
+// The one inbound path: reader, conversion, sender check, delivery or the drop sink.
+class Inbound {
+ public:
+  Inbound(const DdsNode& node, const Scenario& s, DropCount* drops);
+  // Takes every sample of `reader` (of topic type Msg), converts it to `Core`,
+  // checks its sender by `origin` and hands it to `deliver(core, info)`; a
+  // malformed sample or a foreign sender is counted in the drop sink, named by
+  // `what`. A state from a writer not yet discovered is ignored, not counted:
+  // its sender cannot be checked yet (UDP delivers before discovery is told).
+  template <class Msg, class Core, class Deliver>
+  void Take(dds::DataReader* reader, Origin origin, const char* what, Deliver deliver);
+
+ private:
+  bool Decode(const msg::StateSample& m, StateMsg* out, std::string* why) const;
+  bool Decode(const msg::PeerState& m, StateMsg* out, std::string* why) const;
+  bool Decode(const msg::Tick& m, TickMsg* out, std::string* why) const;
+  bool Decode(const msg::Radio& m, RadioMsg* out, std::string* why) const;
+  bool Decode(const msg::FireTile& m, TileMsg* out, std::string* why) const;
+  bool Decode(const msg::StationStatus& m, StationMsg* out, std::string* why) const;
+  // Whether the sender may send `core`; else *why names the sender's fault.
+  template <class Core>
+  bool Allowed(Origin origin, const dds::SampleInfo& info, const Core& core,
+               std::string* why) const;
+
+  const DdsNode& node_;
+  int team_;
+  GridSpec grid_;
+  DropCount* drops_;
+};
+
+// What every link is to the session that drives it (dds/session.h).
+class Link {
+ public:
+  virtual ~Link() = default;
+  // Feeds the role it is attached to every sample and reader match that arrived.
+  virtual void Drain(double now_s) = 0;
+  // Waits (bounded) until the peers acknowledged what was sent.
+  virtual void Flush(double timeout_s) = 0;
+  // Whether every endpoint matched its peers; else *missing says which did not.
+  virtual bool Discovered(std::string* missing) const = 0;
+  ReaderWait& wait() { return wait_; }
+  const DropCount& drops() const { return drops_; }
+
+ protected:
+  ReaderWait wait_;
+  DropCount drops_;
+};
+
+class ClockLink : public Link, public ClockOutbox {
  public:
   ClockLink(DdsNode& node, const Scenario& s, bool free_running);
+  // The clock the samples go to; it counts the link's drops in its ticks.
+  void Attach(ClockRole* clock);
   void SendTile(const TileMsg& tile) override;
   void SendTick(const TickMsg& tick) override;
   void SendRadio(const RadioMsg& radio) override;
-  // Feeds the clock every sample and reader match that arrived.
-  void Drain(WorldClock* clock, double now_s) { DrainInto(clock, now_s); }
-  void Drain(FreeRunningFire* fire, double now_s) { DrainInto(fire, now_s); }
-  // Waits (bounded) until every matched reader acknowledged what was sent.
-  void Flush(double timeout_s);
-  ReaderWait& wait() { return wait_; }
+  void Drain(double now_s) override;
+  void Flush(double timeout_s) override;
+  bool Discovered(std::string* missing) const override;
 
  private:
-  template <class Clock>
-  void DrainInto(Clock* clock, double now_s);
-
   DdsNode& node_;
-  Scenario s_;
   GridSpec grid_;
+  Inbound in_;
+  ClockRole* clock_ = nullptr;
   dds::DataWriter* tick_writer_;
   dds::DataWriter* tile_writer_;
   std::vector<dds::DataWriter*> radio_writers_;  // by receiver
   dds::DataReader* state_reader_;
   dds::DataReader* station_reader_;
-  ReaderWait wait_;
 };
 
-class AgentLink : public AgentOutbox {
+class AgentLink : public Link, public AgentOutbox {
  public:
   // `free_running`: ticks and the peers' states (wildfire/peer_state) in place
   // of the radio, and a best-effort state writer; `range_filter`: the peers'
   // states through the range filter (interest management, RangeFilterFactory).
   AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running = false,
             bool range_filter = true);
+  void Attach(AgentRole* agent, ViewAssembler* view);
   void SendState(const StateMsg& state) override;
-  void Drain(AgentLoop* agent, ViewAssembler* view, double now_s);
-  void Drain(FreeRunningAgent* agent, ViewAssembler* view, double now_s);
+  void Drain(double now_s) override;
   // Waits (bounded) until the clock and the station acknowledged every state sent.
-  void Flush(double timeout_s);
-  // Whether every endpoint matched its peers: the state writer two readers (the
-  // fire server's and the station's), the radio or tick reader and the tile
-  // reader the fire server's writer. Else *missing says which did not.
-  bool Discovered(std::string* missing) const;
+  void Flush(double timeout_s) override;
+  // The state writer matched two readers (the fire server's and the station's),
+  // the radio or tick reader and the tile reader the fire server's writer.
+  bool Discovered(std::string* missing) const override;
   // How the clock names this agent's state writer (Sender::writer).
   uint64_t self_writer() const;
-  ReaderWait& wait() { return wait_; }
-  const DropCount& drops() const { return drops_; }
   // How often the range filter was moved (each move is a discovery update).
   long filter_moves() const { return filter_moves_; }
   // The network lab's delay (network.delay_ms, wall seconds): every peer state
@@ -92,8 +143,10 @@ class AgentLink : public AgentOutbox {
  private:
   DdsNode& node_;
   Scenario s_;
-  GridSpec grid_;
   Camera cam_;
+  Inbound in_;
+  AgentRole* agent_ = nullptr;
+  ViewAssembler* view_ = nullptr;
   dds::DataWriter* state_writer_;
   dds::DataReader* radio_reader_ = nullptr;
   dds::DataReader* tick_reader_ = nullptr;
@@ -111,42 +164,29 @@ class AgentLink : public AgentOutbox {
     StateMsg state;
   };
   std::deque<Delayed> delayed_;
-  ReaderWait wait_;
-  DropCount drops_;
-  void DrainTiles(ViewAssembler* view);
 };
 
-class StationLink : public StationOutbox {
+class StationLink : public Link, public StationOutbox {
  public:
   StationLink(DdsNode& node, const Scenario& s, bool free_running = false);
+  void Attach(StationRole* station, ViewAssembler* view);
   void SendStatus(const StationMsg& status) override;
-  void Drain(Station* station, ViewAssembler* view, double now_s) {
-    DrainInto(station, view, now_s);
-  }
-  void Drain(FreeRunningStation* station, ViewAssembler* view, double now_s) {
-    DrainInto(station, view, now_s);
-  }
+  void Drain(double now_s) override;
   // Waits (bounded) until the clock acknowledged the last status.
-  void Flush(double timeout_s);
-  // Whether the station writer matched the fire server's reader and the tick and
-  // tile readers its writers; else *missing says which did not.
-  bool Discovered(std::string* missing) const;
-  ReaderWait& wait() { return wait_; }
-  const DropCount& drops() const { return drops_; }
+  void Flush(double timeout_s) override;
+  // The station writer matched the fire server's reader, and the tick and tile
+  // readers its writers.
+  bool Discovered(std::string* missing) const override;
 
  private:
-  template <class S>
-  void DrainInto(S* station, ViewAssembler* view, double now_s);
-
   DdsNode& node_;
-  Scenario s_;
-  GridSpec grid_;
+  Inbound in_;
+  StationRole* station_ = nullptr;
+  ViewAssembler* view_ = nullptr;
   dds::DataWriter* status_writer_;
   dds::DataReader* tick_reader_;
   dds::DataReader* tile_reader_;
   dds::DataReader* state_reader_;
-  ReaderWait wait_;
-  DropCount drops_;
 };
 
 }  // namespace wildfire

@@ -73,6 +73,7 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
       std::thread([rc, name] {
         std::this_thread::sleep_for(std::chrono::seconds(10));
         std::fprintf(stderr, "%s: DDS teardown took over 10 s; exiting\n", name.c_str());
+        std::fflush(nullptr);  // _Exit skips stdio: a redirected summary must not vanish
         std::_Exit(static_cast<int>(rc));
       }).detach();
     }
@@ -84,11 +85,6 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return static_cast<int>(ExitCode::kFailure);
   }
-}
-
-// Seconds on a monotonic clock, for the protocol objects' `now_s`.
-inline double NowSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace wildfire

@@ -1,21 +1,17 @@
-// The ground station: the Station (lockstep) or the FreeRunningStation
-// (--realtime) over DDS. It hears every tick, tile and state and writes the
-// same run directory as wildfire_sim, through the same RunRecorder.
+// The ground station: the LockstepStation (lockstep) or the FreeRunningStation
+// (--realtime) in a Session over DDS. It hears every tick, tile and state and
+// writes the same run directory as wildfire_sim, through the same RunRecorder.
 #pragma once
 
-#include <atomic>
-#include <memory>
-#include <mutex>
 #include <string>
 
 #include "config/flags.h"
+#include "config/mode_flags.h"
+#include "config/timing_flags.h"
 #include "dds_node.h"
-#include "discovery_watchdog.h"
 #include "io/run_recorder.h"
 #include "links.h"
-#include "protocol/free_running.h"
-#include "protocol/station.h"
-#include "protocol/view_assembler.h"
+#include "session.h"
 #include "util/exit_code.h"
 
 namespace wildfire {
@@ -24,9 +20,9 @@ struct StationOptions {
   ScenarioFlags scenario;
   DdsOptions dds;
   ModeFlags mode;
+  TimingFlags timing;
   std::string out_dir;
   bool quiet = false;
-
   void AddTo(FlagSet* flags);
 };
 
@@ -35,27 +31,16 @@ class GroundStationApp {
   GroundStationApp(const Scenario& s, const StationOptions& o);
   ExitCode Run();
   // Safe from another thread (the signal thread), also while reconnecting.
-  void Stop();
+  void Stop() { session_.Stop(); }
 
  private:
-  // The DDS side and the station on it, made anew (DiscoveryWatchdog).
-  void Connect();
-  template <class S>
-  ExitCode RunWith(std::unique_ptr<S>& station);
-  void Finish(bool completed, double wall_s, int step, uint64_t clock_dropped, uint64_t own_dropped,
-              long overruns);
+  // Writes summary.json: `completed` whether every step was recorded.
+  void Finish(bool completed);
 
   Scenario s_;
   StationOptions o_;
   RunRecorder rec_;
-  std::mutex connection_mutex_;  // guards link_ against Stop() while it is replaced
-  std::atomic<bool> stop_requested_{false};
-  DiscoveryWatchdog watchdog_;
-  std::unique_ptr<DdsNode> node_;
-  std::unique_ptr<StationLink> link_;
-  std::unique_ptr<ViewAssembler> view_;
-  std::unique_ptr<Station> lockstep_;
-  std::unique_ptr<FreeRunningStation> free_;
+  Session<StationRole, StationLink> session_;
 };
 
 }  // namespace wildfire

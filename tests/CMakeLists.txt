@@ -50,8 +50,9 @@ add_test(NAME plot_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/plot_run_te
 set_tests_properties(plot_run PROPERTIES LABELS unit TIMEOUT 120 RUN_SERIAL TRUE
   ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
 
-# The lockstep protocol's own tests: fake transport, fake time.
-foreach(t world_clock_test view_assembler_test agent_loop_test station_test radio_medium_test)
+# The protocol's own tests, both modes: fake transport, fake time.
+foreach(t lockstep_clock_test view_assembler_test lockstep_agent_test lockstep_station_test
+    radio_medium_test free_running_test)
   add_executable(${t} unit/protocol/${t}.cc)
   target_include_directories(${t} PRIVATE unit)
   target_link_libraries(${t} PRIVATE wildfire_core GTest::gtest_main)

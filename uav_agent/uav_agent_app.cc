@@ -1,8 +1,10 @@
 #include "uav_agent_app.h"
 
 #include <cstdio>
+#include <memory>
 
-#include "process_main.h"
+#include "protocol/free_running/agent.h"
+#include "protocol/lockstep/agent.h"
 
 namespace wildfire {
 
@@ -10,6 +12,7 @@ void AgentOptions::AddTo(FlagSet* f) {
   scenario.AddTo(f);
   dds.AddTo(f);
   mode.AddTo(f);
+  timing.AddTo(f);
   f->Int("id", &id, 0, 999, "I", "this agent's UAV id in [0, team.uavs) (required)");
   f->Choice(
       "interest", &interest, {"range", "none"},
@@ -21,117 +24,65 @@ void AgentOptions::AddTo(FlagSet* f) {
   f->Bool("quiet", &quiet, "print only failures");
 }
 
-UavAgentApp::UavAgentApp(const Scenario& s, const AgentOptions& o)
-    : s_(s), o_(o), watchdog_(o.dds.secure, s.team.uavs) {
-  Connect();
+namespace {
+
+Session<AgentRole, AgentLink>::Options SessionOptions(const Scenario& s, const AgentOptions& o) {
+  Session<AgentRole, AgentLink>::Options so;
+  so.name = "uav_agent " + std::to_string(o.id);
+  so.participant = "uav_agent_" + std::to_string(o.id);
+  so.kind = Role::kAgent;
+  so.uav_id = o.id;
+  so.dds = o.dds;
+  so.timeouts = o.timing.Resolve();
+  so.quiet = o.quiet;
+  so.watchdog = true;
+  so.team_size = s.team.uavs;
+  return so;
 }
 
-void UavAgentApp::Connect() {
-  std::lock_guard<std::mutex> lock(connection_mutex_);
-  lockstep_.reset();
-  free_.reset();
-  link_.reset();  // before the node it refers to
-  node_.reset();
-  node_ = std::make_unique<DdsNode>(o_.dds, Role::kAgent, "uav_agent_" + std::to_string(o_.id), s_,
-                                    o_.id);
-  link_ = std::make_unique<AgentLink>(*node_, s_, o_.id, o_.mode.realtime, o_.interest == "range");
-  link_->SetNetworkDelay(o_.net_delay_ms / 1000.0);
-  view_ = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s_.field));
-  if (o_.mode.realtime)
-    free_ = std::make_unique<FreeRunningAgent>(s_, o_.id, o_.mode.speed, ProtocolTimeouts{},
-                                               view_.get(), link_.get());
+Session<AgentRole, AgentLink>::Parts Build(DdsNode& node, const Scenario& s,
+                                           const AgentOptions& o) {
+  Session<AgentRole, AgentLink>::Parts p;
+  p.link = std::make_unique<AgentLink>(node, s, o.id, o.mode.realtime, o.interest == "range");
+  p.link->SetNetworkDelay(o.net_delay_ms / 1000.0);
+  p.view = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s.field));
+  if (o.mode.realtime)
+    p.role = std::make_unique<FreeRunningAgent>(s, o.id, o.mode.speed, o.timing.Resolve(),
+                                                p.view.get(), p.link.get());
   else
-    lockstep_ = std::make_unique<AgentLoop>(s_, o_.id, link_->self_writer(), ProtocolTimeouts{},
-                                            view_.get(), link_.get());
-  if (stop_requested_) link_->wait().Stop();
-  watchdog_.Connected(NowSeconds());
+    p.role = std::make_unique<LockstepAgent>(s, o.id, p.link->self_writer(), o.timing.Resolve(),
+                                             p.view.get(), p.link.get());
+  p.link->Attach(p.role.get(), p.view.get());
+  return p;
 }
 
-void UavAgentApp::Stop() {
-  stop_requested_ = true;
-  std::lock_guard<std::mutex> lock(connection_mutex_);
-  if (link_) link_->wait().Stop();
-}
+}  // namespace
 
-void UavAgentApp::MaybeReconnect(bool joining) {
-  std::string missing;
-  const double now = NowSeconds();
-  if (!watchdog_.Stuck(
-          now, joining, [&](std::string* m) { return link_->Discovered(m); }, &missing))
-    return;
-  std::fprintf(stderr,
-               "uav_agent %d: secured discovery incomplete after %.0f s (%s); a new participant "
-               "(%d of at most %d)\n",
-               o_.id, watchdog_.age_s(now), missing.c_str(), watchdog_.participants() + 1,
-               DiscoveryWatchdog::kMaxParticipants);
-  Connect();
-}
-
-void UavAgentApp::Log(const std::string& line) const {
-  if (!o_.quiet) std::fprintf(stderr, "uav_agent %d: %s\n", o_.id, line.c_str());
-}
+UavAgentApp::UavAgentApp(const Scenario& s, const AgentOptions& o)
+    : s_(s),
+      o_(o),
+      session_(s, SessionOptions(s, o), [s, o](DdsNode& node) { return Build(node, s, o); }) {}
 
 ExitCode UavAgentApp::Run() {
-  const ExitCode rc = lockstep_ ? RunLockstep() : RunFree();
-  if (link_->drops().count)
-    Log("dropped " + std::to_string(link_->drops().count) +
-        " bad samples (last: " + link_->drops().last + ")");
-  return rc;
-}
-
-ExitCode UavAgentApp::RunLockstep() {
-  while (!link_->wait().stopped()) {
-    AgentLoop& agent = *lockstep_;
-    const double now = NowSeconds();
-    link_->Drain(&agent, view_.get(), now);
-    const double wake = agent.Poll(now);
-    for (const auto& line : agent.TakeLog()) Log(line);
-    if (agent.status() != AgentLoop::Status::kJoining &&
-        agent.status() != AgentLoop::Status::kFlying)
-      break;
-    MaybeReconnect(agent.status() == AgentLoop::Status::kJoining);
-    link_->wait().Wait(std::min(wake - NowSeconds(), 1.0));
-  }
-  AgentLoop& agent = *lockstep_;
-  switch (agent.status()) {
-    case AgentLoop::Status::kDone:
-      link_->Flush(5.0);  // the station has the last state before the participant goes
+  const RunState state = session_.Run();
+  AgentRole& agent = session_.role();
+  AgentLink& link = session_.link();
+  if (o_.mode.realtime)
+    session_.Log(agent.Report() + "; range filter moved " + std::to_string(link.filter_moves()) +
+                 " times; " + std::to_string(link.write_failures()) + " failed writes");
+  if (link.drops().count)
+    session_.Log("dropped " + std::to_string(link.drops().count) +
+                 " bad samples (last: " + link.drops().last + ")");
+  switch (state) {
+    case RunState::kDone:
+      // The station has the last state before the participant goes.
+      if (!o_.mode.realtime) link.Flush(o_.timing.Resolve().flush_s);
       return ExitCode::kOk;
-    case AgentLoop::Status::kRefused:
+    case RunState::kRefused:
       std::fprintf(stderr, "uav_agent %d: %s\n", o_.id, agent.Why().c_str());
       return ExitCode::kRefused;
-    case AgentLoop::Status::kClockLost:
+    case RunState::kClockLost:
       std::fprintf(stderr, "uav_agent %d: %s\n", o_.id, agent.Why().c_str());
-      return ExitCode::kClockLost;
-    default:
-      return ExitCode::kInterrupted;
-  }
-}
-
-ExitCode UavAgentApp::RunFree() {
-  while (!link_->wait().stopped()) {
-    FreeRunningAgent& agent = *free_;
-    const double now = NowSeconds();
-    link_->Drain(&agent, view_.get(), now);
-    const double wake = agent.Poll(now);
-    if (agent.status() != FreeRunningAgent::Status::kJoining &&
-        agent.status() != FreeRunningAgent::Status::kFlying)
-      break;
-    MaybeReconnect(agent.status() == FreeRunningAgent::Status::kJoining);
-    link_->wait().Wait(std::min(wake - NowSeconds(), 1.0));
-  }
-  FreeRunningAgent& agent = *free_;
-  Log(std::to_string(agent.steps()) + " steps, " + std::to_string(agent.overruns()) +
-      " overruns; heard " + std::to_string(agent.heard()) + " of " +
-      std::to_string(agent.received()) + " peer states received (" +
-      std::to_string(agent.steps() ? static_cast<double>(agent.received()) / agent.steps() : 0.0) +
-      " a step); range filter moved " + std::to_string(link_->filter_moves()) + " times; " +
-      std::to_string(link_->write_failures()) + " failed writes");
-  switch (agent.status()) {
-    case FreeRunningAgent::Status::kDone:
-      return ExitCode::kOk;
-    case FreeRunningAgent::Status::kClockLost:
-      std::fprintf(stderr, "uav_agent %d: heard no fire server for a while\n", o_.id);
       return ExitCode::kClockLost;
     default:
       return ExitCode::kInterrupted;

@@ -1,22 +1,18 @@
-// One UAV agent process: the AgentLoop (lockstep) or the FreeRunningAgent
-// (--realtime) over DDS. It hears the fire only through the tiles of the frame
-// it is given (and reads them only under its FOV), and its team only through
-// its radio: in lockstep what the fire server's medium delivered to it, free
-// running the peers' own states, filtered by range and the seeded loss.
+// One UAV agent process: the LockstepAgent (lockstep) or the FreeRunningAgent
+// (--realtime) in a Session over DDS. It hears the fire only through the tiles
+// of the frame it is given (and reads them only under its FOV), and its team
+// only through its radio: in lockstep what the fire server's medium delivered
+// to it, free running the peers' own states, filtered by range and the seeded loss.
 #pragma once
 
-#include <atomic>
-#include <memory>
-#include <mutex>
 #include <string>
 
 #include "config/flags.h"
+#include "config/mode_flags.h"
+#include "config/timing_flags.h"
 #include "dds_node.h"
-#include "discovery_watchdog.h"
 #include "links.h"
-#include "protocol/agent_loop.h"
-#include "protocol/free_running.h"
-#include "protocol/view_assembler.h"
+#include "session.h"
 #include "util/exit_code.h"
 
 namespace wildfire {
@@ -25,12 +21,11 @@ struct AgentOptions {
   ScenarioFlags scenario;
   DdsOptions dds;
   ModeFlags mode;
+  TimingFlags timing;
   int id = -1;
-  std::string interest = "range";
-  double net_delay_ms = 0;  // the network lab's delay, applied to peer states on arrival  //
-                            // free-running: range (the writer filters by comm range) or none
+  std::string interest = "range";  // free-running: range (the writer filters by comm range) or none
+  double net_delay_ms = 0;         // the network lab's delay, applied to peer states on arrival
   bool quiet = false;
-
   void AddTo(FlagSet* flags);
 };
 
@@ -39,28 +34,12 @@ class UavAgentApp {
   UavAgentApp(const Scenario& s, const AgentOptions& o);
   ExitCode Run();
   // Safe from another thread (the signal thread), also while reconnecting.
-  void Stop();
+  void Stop() { session_.Stop(); }
 
  private:
-  ExitCode RunLockstep();
-  ExitCode RunFree();
-  // The DDS side and the protocol objects on it, made anew.
-  void Connect();
-  // While joining, secured: a participant whose discovery is stuck is replaced
-  // (DiscoveryWatchdog).
-  void MaybeReconnect(bool joining);
-  void Log(const std::string& line) const;
-
   Scenario s_;
   AgentOptions o_;
-  std::mutex connection_mutex_;  // guards link_ against Stop() while it is replaced
-  std::atomic<bool> stop_requested_{false};
-  std::unique_ptr<DdsNode> node_;
-  std::unique_ptr<AgentLink> link_;
-  std::unique_ptr<ViewAssembler> view_;
-  std::unique_ptr<AgentLoop> lockstep_;
-  std::unique_ptr<FreeRunningAgent> free_;
-  DiscoveryWatchdog watchdog_;
+  Session<AgentRole, AgentLink> session_;
 };
 
 }  // namespace wildfire

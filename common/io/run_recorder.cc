@@ -8,8 +8,8 @@ RunRecorder::RunRecorder(const std::string& dir, const Scenario& s, bool free_ru
       grid_(GridSpec::FromConfig(s.field)),
       writer_(dir, s, free_running) {}
 
-TeamMetrics RunRecorder::Record(int step, const FireView& view, const std::vector<UavState>& alive,
-                                const FreeRunningColumns* extra) {
+void RunRecorder::Record(int step, const FireView& view, const std::vector<UavState>& alive,
+                         const FreeRunningColumns* extra) {
   if (view.revision() != stats_revision_ || view.epoch() != stats_epoch_) {
     stats_ = FireStats(cam_, view);  // once per published revision
     stats_revision_ = view.revision();
@@ -31,7 +31,6 @@ TeamMetrics RunRecorder::Record(int step, const FireView& view, const std::vecto
     writer_.WriteFire(step, view);
   writer_.Flush();
   last_ = m;
-  return m;
 }
 
 void RunRecorder::Event(int step, const std::string& kind, int uav_id, const std::string& detail) {

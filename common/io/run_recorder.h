@@ -11,22 +11,23 @@
 #include "io/run_writer.h"
 #include "metrics/run_summary.h"
 #include "metrics/team_metrics.h"
+#include "protocol/row_sink.h"
 
 namespace wildfire {
 
-class RunRecorder {
+class RunRecorder : public RowSink {
  public:
   // `free_running`: the metrics rows carry the free-running mode's columns.
   RunRecorder(const std::string& dir, const Scenario& s, bool free_running = false);
 
   // Records step k: metrics (every output.metrics_every steps and the last),
   // UAV rows, and a fire snapshot every output.fire_every steps.
-  TeamMetrics Record(int step, const FireView& view, const std::vector<UavState>& alive,
-                     const FreeRunningColumns* extra = nullptr);
-  void WriteLinks(const std::vector<LinkRow>& rows) { writer_.WriteLinks(rows); }
-  void Event(int step, const std::string& kind, int uav_id, const std::string& detail);
-  void Lost(int step, int uav_id, const std::string& detail);
-  void Rejoined(int step, int uav_id, const std::string& detail);
+  void Record(int step, const FireView& view, const std::vector<UavState>& alive,
+              const FreeRunningColumns* extra) override;
+  void WriteLinks(const std::vector<LinkRow>& rows) override { writer_.WriteLinks(rows); }
+  void Event(int step, const std::string& kind, int uav_id, const std::string& detail) override;
+  void Lost(int step, int uav_id, const std::string& detail) override;
+  void Rejoined(int step, int uav_id, const std::string& detail) override;
   // Writes summary.json: the run's figures, and the program's `extra` fields merged in.
   void Finish(const nlohmann::ordered_json& extra);
 

@@ -4,22 +4,22 @@
 
 #include <set>
 
-#include "io/run_recorder.h"
+#include "protocol/row_sink.h"
 
 namespace wildfire {
 
 class RosterEvents {
  public:
-  // `rec` may be null (bookkeeping only).
-  void Update(int step, const std::set<int>& team, RunRecorder* rec, const char* lost_detail) {
+  // `rows` may be null (bookkeeping only).
+  void Update(int step, const std::set<int>& team, RowSink* rows, const char* lost_detail) {
     for (int id : now_)
-      if (!team.count(id) && rec) rec->Lost(step, id, lost_detail);
+      if (!team.count(id) && rows) rows->Lost(step, id, lost_detail);
     for (int id : team)
-      if (!now_.count(id) && rec) {
+      if (!now_.count(id) && rows) {
         if (ever_.count(id))
-          rec->Rejoined(step, id, "back in the team");
+          rows->Rejoined(step, id, "back in the team");
         else
-          rec->Event(step, "agent_joined", id, step == 0 ? "at start" : "late");
+          rows->Event(step, "agent_joined", id, step == 0 ? "at start" : "late");
       }
     for (int id : team) ever_.insert(id);
     now_ = team;

@@ -1,5 +1,5 @@
 // The small transport interface the protocol objects send through. Messages
-// come in as plain method calls on the objects (WorldClock::OnState, ...); what
+// come in as plain method calls on the objects (LockstepClock::OnState, ...); what
 // they send goes out through these. wildfire_sim implements them in memory
 // (sim/world.cc), the processes over DDS (dds/).
 #pragma once

@@ -48,8 +48,8 @@ World::World(const Scenario& s, std::vector<double> ros_grid, int threads, RunRe
       pool_(threads) {
   for (int i = 0; i < s.team.uavs; ++i) {
     slots_.push_back(std::make_unique<Slot>());
-    agents_.push_back(
-        std::make_unique<AgentLoop>(s, i, AgentSender(i).writer, t_, &view_, slots_.back().get()));
+    agents_.push_back(std::make_unique<LockstepAgent>(s, i, AgentSender(i).writer, t_, &view_,
+                                                      slots_.back().get()));
   }
   // Every reader is matched from the start in memory.
   for (ClockEndpoint e : {ClockEndpoint::kTick, ClockEndpoint::kTile, ClockEndpoint::kRadio}) {
@@ -61,9 +61,9 @@ World::World(const Scenario& s, std::vector<double> ros_grid, int threads, RunRe
   Deliver();
   station_.Poll(0);
   clock_.Poll(0);  // the start: frame 0, tick 0, the radios
-  if (clock_.phase() != WorldClock::Phase::kRunning &&
-      clock_.phase() != WorldClock::Phase::kFinished)
-    throw std::logic_error("in-process world did not start: " + clock_.failure());
+  if (clock_.phase() != LockstepClock::Phase::kRunning &&
+      clock_.phase() != LockstepClock::Phase::kFinished)
+    throw std::logic_error("in-process world did not start: " + clock_.Why());
   Settle();
 }
 
@@ -84,7 +84,7 @@ void World::Settle() {
   station_.Poll(0);
   uavs_.clear();
   for (const auto& a : agents_)
-    if (a->status() == AgentLoop::Status::kFlying) uavs_.push_back(a->state());
+    if (a->status() == LockstepAgent::Status::kFlying) uavs_.push_back(a->state());
 }
 
 void World::StepAgents() {

@@ -1,6 +1,6 @@
 // The whole world in one process, no DDS: the lockstep protocol's own objects
-// (the WorldClock with the fire and the radio, one AgentLoop per UAV, the
-// ground station's Station) wired through an in-memory transport. A step runs
+// (the LockstepClock with the fire and the radio, one LockstepAgent per UAV, the
+// ground station's LockstepStation) wired through an in-memory transport. A step runs
 // them in the order the distributed system imposes:
 //
 //   step k -> k+1:  every agent i runs its controller on RadioMsg k (its
@@ -22,10 +22,10 @@
 #include "io/run_recorder.h"
 #include "model/fire_model.h"
 #include "model/fire_view.h"
-#include "protocol/agent_loop.h"
-#include "protocol/station.h"
+#include "protocol/lockstep/agent.h"
+#include "protocol/lockstep/clock.h"
+#include "protocol/lockstep/station.h"
 #include "protocol/view_assembler.h"
-#include "protocol/world_clock.h"
 #include "sim/worker_pool.h"
 
 namespace wildfire {
@@ -51,7 +51,7 @@ class World {
   void StepClock();
 
   int step() const { return clock_.step(); }
-  bool finished() const { return clock_.phase() == WorldClock::Phase::kFinished; }
+  bool finished() const { return clock_.phase() == LockstepClock::Phase::kFinished; }
   // The team's states of the current step, ascending id.
   const std::vector<UavState>& uavs() const { return uavs_; }
   const FireView& view() const { return view_.view(); }
@@ -69,9 +69,9 @@ class World {
   ViewAssembler view_;
   std::unique_ptr<Wire> wire_;
   std::vector<std::unique_ptr<Slot>> slots_;
-  WorldClock clock_;
-  std::vector<std::unique_ptr<AgentLoop>> agents_;
-  Station station_;
+  LockstepClock clock_;
+  std::vector<std::unique_ptr<LockstepAgent>> agents_;
+  LockstepStation station_;
   WorkerPool pool_;
   FrameRef frame_;  // the frame of the current tick
   std::vector<UavState> uavs_;

@@ -1,4 +1,4 @@
-#include "protocol/radio_medium.h"
+#include "protocol/lockstep/radio_medium.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
-#include "protocol/agent_loop.h"
+#include "protocol/lockstep/agent.h"
 
 #include "control/controller.h"
 
 namespace wildfire {
 
-AgentLoop::AgentLoop(const Scenario& s, int id, uint64_t self_writer, const ProtocolTimeouts& t,
-                     ViewAssembler* view, AgentOutbox* out)
+LockstepAgent::LockstepAgent(const Scenario& s, int id, uint64_t self_writer,
+                             const ProtocolTimeouts& t, ViewAssembler* view, AgentOutbox* out)
     : s_(s),
       cam_(Camera::FromConfig(s.camera)),
       id_(id),
@@ -16,13 +16,13 @@ AgentLoop::AgentLoop(const Scenario& s, int id, uint64_t self_writer, const Prot
   self_.id = id;
 }
 
-std::vector<std::string> AgentLoop::TakeLog() {
+std::vector<std::string> LockstepAgent::TakeLog() {
   std::vector<std::string> out;
   out.swap(log_);
   return out;
 }
 
-void AgentLoop::OnRadio(const RadioMsg& m, double now_s) {
+void LockstepAgent::OnRadio(const RadioMsg& m, double now_s) {
   if (m.receiver != id_ || status_ == Status::kDone || status_ == Status::kRefused) return;
   last_radio_s_ = now_s;
   switch (m.status) {
@@ -55,7 +55,7 @@ void AgentLoop::OnRadio(const RadioMsg& m, double now_s) {
   }
 }
 
-void AgentLoop::StepOn(const RadioMsg& m) {
+void LockstepAgent::StepOn(const RadioMsg& m) {
   UavState next = StepUav(s_, cam_, self_, m.heard, view_->view());
   next.msgs_delivered = static_cast<int>(m.heard.size());
   next.msgs_dropped = m.dropped;
@@ -67,7 +67,7 @@ void AgentLoop::StepOn(const RadioMsg& m) {
   last_sent_s_ = now_s_;
 }
 
-double AgentLoop::Poll(double now_s) {
+double LockstepAgent::Poll(double now_s) {
   now_s_ = now_s;
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
   waiting_view_ = false;
@@ -131,27 +131,41 @@ double AgentLoop::Poll(double now_s) {
       status_ = Status::kRefused;
   }
   if (status_ == Status::kFlying && last_sent_s_ >= 0) {
-    // Nothing for a second: say where we are (a clock that dropped us answers so).
-    constexpr double kNudgeS = 1.0;
+    // Nothing for a while: say where we are (a clock that dropped us answers so).
     const double quiet_since = std::max(last_radio_s_, last_sent_s_);
-    if (now_s - quiet_since >= kNudgeS) {
+    if (now_s - quiet_since >= t_.nudge_s) {
       out_->SendState(last_sent_);
       last_sent_s_ = now_s;
     }
-    wake = std::min(wake, std::max(last_radio_s_, last_sent_s_) + kNudgeS);
+    wake = std::min(wake, std::max(last_radio_s_, last_sent_s_) + t_.nudge_s);
   }
   if (status_ == Status::kJoining || status_ == Status::kFlying) {
     // Silence from the clock: before the start it may be waiting for slow peers.
     const double heard = last_radio_s_ >= 0 ? last_radio_s_ : first_poll_s_;
-    const double bound = last_radio_s_ >= 0 ? t_.clock_silence_s
-                                            : t_.StartupSeconds(s_.team.uavs) + t_.clock_silence_s;
+    const double bound = t_.ClockSilenceSeconds(last_radio_s_ >= 0, s_.team.uavs);
     if (now_s - heard > bound) status_ = Status::kClockLost;
     wake = std::min(wake, heard + bound);
   }
   return wake;
 }
 
-std::string AgentLoop::Why() const {
+RunState LockstepAgent::run_state() const {
+  switch (status_) {
+    case Status::kJoining:
+      return RunState::kStarting;
+    case Status::kFlying:
+      return RunState::kRunning;
+    case Status::kDone:
+      return RunState::kDone;
+    case Status::kRefused:
+      return RunState::kRefused;
+    case Status::kClockLost:
+      break;
+  }
+  return RunState::kClockLost;
+}
+
+std::string LockstepAgent::Why() const {
   switch (status_) {
     case Status::kRefused:
       return "uav " + std::to_string(id_) + " is flown by another process (the id is taken)";

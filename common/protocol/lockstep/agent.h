@@ -20,34 +20,35 @@
 #include "config/scenario.h"
 #include "model/coverage.h"
 #include "protocol/messages.h"
+#include "protocol/roles.h"
 #include "protocol/timeouts.h"
 #include "protocol/transport.h"
 #include "protocol/view_assembler.h"
 
 namespace wildfire {
 
-class AgentLoop {
+class LockstepAgent : public AgentRole {
  public:
   enum class Status { kJoining, kFlying, kDone, kRefused, kClockLost };
-  static constexpr double kNever = 1e300;
 
   // `view` assembles the frames (the caller offers it tiles); `self_writer` is
   // how the transport names this agent's state writer (Sender::writer).
-  AgentLoop(const Scenario& s, int id, uint64_t self_writer, const ProtocolTimeouts& t,
-            ViewAssembler* view, AgentOutbox* out);
+  LockstepAgent(const Scenario& s, int id, uint64_t self_writer, const ProtocolTimeouts& t,
+                ViewAssembler* view, AgentOutbox* out);
 
-  void OnRadio(const RadioMsg& m, double now_s);
+  void OnRadio(const RadioMsg& m, double now_s) override;
   // Sends joins while joining and steps on every radio whose frame is ready.
   // Returns when it wants to be polled again at the latest (tiles and radio
   // arriving are reasons to poll sooner).
-  double Poll(double now_s);
+  double Poll(double now_s) override;
 
   Status status() const { return status_; }
-  const UavState& state() const { return self_; }
+  RunState run_state() const override;
+  const UavState& state() const override { return self_; }
   int id() const { return id_; }
   // Why it stopped (kRefused, kClockLost), or what it waits for.
-  std::string Why() const;
-  std::vector<std::string> TakeLog();
+  std::string Why() const override;
+  std::vector<std::string> TakeLog() override;
 
  private:
   void Log(const std::string& line) { log_.push_back(line); }

@@ -1,5 +1,5 @@
 // The ground station's bookkeeping in the lockstep protocol: it hears every
-// tick, tile and state and writes step k's row (through RunRecorder) once it
+// tick, tile and state and writes step k's row (through a RowSink) once it
 // holds tick k, the frame it names and the step-k state of every roster
 // member, from the writer the roster names as the id's owner. It reports what
 // it holds to the clock (StationMsg), which never overwrites a tile version or
@@ -20,42 +20,42 @@
 #include <vector>
 
 #include "config/scenario.h"
-#include "io/run_recorder.h"
 #include "protocol/messages.h"
+#include "protocol/roles.h"
 #include "protocol/roster_events.h"
+#include "protocol/row_sink.h"
 #include "protocol/timeouts.h"
 #include "protocol/transport.h"
 #include "protocol/view_assembler.h"
 
 namespace wildfire {
 
-class Station {
+class LockstepStation : public StationRole {
  public:
-  enum class Status { kWaiting, kRecording, kDone, kFailed };
-  static constexpr double kNever = 1e300;
-  static constexpr double kRecordTimeoutS = 30.0;
+  enum class Status { kWaiting, kRecording, kDone, kFailed, kClockLost };
 
-  // `view` assembles the frames (the caller offers it tiles); `rec` may be null
+  // `view` assembles the frames (the caller offers it tiles); `rows` may be null
   // (bookkeeping only, nothing written).
-  Station(const Scenario& s, RunRecorder* rec, ViewAssembler* view, StationOutbox* out,
-          const ProtocolTimeouts& t);
+  LockstepStation(const Scenario& s, RowSink* rows, ViewAssembler* view, StationOutbox* out,
+                  const ProtocolTimeouts& t);
 
   // The transport: this station's readers have matched the clock's writers.
-  void SetReady(bool ready) { ready_ = ready; }
-  void OnTick(const TickMsg& tick, double now_s);
-  void OnState(const StateMsg& m, const Sender& from, double now_s);
+  void SetReady(bool ready) override { ready_ = ready; }
+  void OnTick(const TickMsg& tick, double now_s) override;
+  void OnState(const StateMsg& m, const Sender& from, double now_s) override;
   // Records every step it can and sends its status when it changed. Returns
   // when it wants to be polled again at the latest.
-  double Poll(double now_s);
+  double Poll(double now_s) override;
 
   Status status() const { return status_; }
-  const std::string& failure() const { return failure_; }
-  int recorded_step() const { return recorded_; }
-  uint64_t clock_dropped() const { return clock_dropped_; }
-  uint64_t dropped() const { return dropped_; }
+  RunState run_state() const override;
+  std::string Why() const override { return failure_; }
+  int recorded_step() const override { return recorded_; }
+  uint64_t clock_dropped() const override { return clock_dropped_; }
+  uint64_t dropped() const override { return dropped_; }
   // Wall seconds from the first recorded step to the last (by the times Poll was given).
-  double recording_s() const { return last_record_s_ - first_record_s_; }
-  std::vector<std::string> TakeLog();
+  double recording_s() const override { return last_record_s_ - first_record_s_; }
+  std::vector<std::string> TakeLog() override;
 
  private:
   struct Candidate {
@@ -68,7 +68,7 @@ class Station {
   void Log(const std::string& line) { log_.push_back(line); }
 
   Scenario s_;
-  RunRecorder* rec_;
+  RowSink* rows_;
   ViewAssembler* view_;
   StationOutbox* out_;
   ProtocolTimeouts t_;
@@ -77,7 +77,8 @@ class Station {
   bool ready_ = false;
   std::deque<TickMsg> ticks_;
   int last_tick_ = -1;
-  bool late_ = false;  // the first tick heard was past step 0
+  double first_poll_s_ = -1, last_tick_s_ = -1;  // clock silence
+  bool late_ = false;                            // the first tick heard was past step 0
   std::map<int, std::map<int, std::vector<Candidate>>> states_;  // step -> id -> candidates
   std::map<int, std::set<uint64_t>> heard_joins_;                // id -> writers that asked for it
   RosterEvents roster_events_;

@@ -1,5 +1,3 @@
-#include "protocol/world_clock.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +6,7 @@
 #include "config/load_scenario.h"
 #include "control/initial_team.h"
 #include "protocol/fakes.h"
+#include "protocol/lockstep/clock.h"
 
 namespace wildfire {
 namespace {
@@ -26,7 +25,7 @@ class ClockTest : public ::testing::Test {
   void Make(const Scenario& s, ProtocolTimeouts t = TestTimeouts()) {
     s_ = s;
     ValidateScenario(s_, "test");
-    clock_ = std::make_unique<WorldClock>(s_, std::vector<double>{}, t, &out_);
+    clock_ = std::make_unique<LockstepClock>(s_, std::vector<double>{}, t, &out_);
   }
   void MatchAgent(int id) {
     clock_->OnMatched(ClockEndpoint::kRadio, AgentSender(id).participant, true);
@@ -52,7 +51,7 @@ class ClockTest : public ::testing::Test {
     }
     ReadyStation(ids);
     clock_->Poll(0);
-    ASSERT_EQ(clock_->phase(), WorldClock::Phase::kRunning);
+    ASSERT_EQ(clock_->phase(), LockstepClock::Phase::kRunning);
   }
   // Every member in `ids` answers step k + 1; the station keeps up.
   void Answer(const std::vector<int>& ids, double now) {
@@ -76,7 +75,7 @@ class ClockTest : public ::testing::Test {
 
   Scenario s_;
   FakeClockOutbox out_;
-  std::unique_ptr<WorldClock> clock_;
+  std::unique_ptr<LockstepClock> clock_;
   std::vector<RosterEntry> extra_heard_;  // joins of other writers the fake station heard
 };
 
@@ -86,17 +85,17 @@ TEST_F(ClockTest, NothingIsPublishedBeforeEveryoneIsReady) {
   MatchAgent(0);
   MatchAgent(1);
   clock_->Poll(0.1);
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kStarting);
+  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting);
   MatchAgent(2);
   clock_->Poll(0.2);
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kStarting) << "no station yet";
+  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting) << "no station yet";
   ReadyStation({0, 1});
   clock_->Poll(0.3);
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kStarting) << "the station has not heard uav 2";
+  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting) << "the station has not heard uav 2";
   EXPECT_TRUE(out_.tiles.empty() && out_.ticks.empty() && out_.radios.empty());
   ReadyStation({0, 1, 2});
   clock_->Poll(0.4);
-  ASSERT_EQ(clock_->phase(), WorldClock::Phase::kRunning);
+  ASSERT_EQ(clock_->phase(), LockstepClock::Phase::kRunning);
   ASSERT_EQ(out_.ticks.size(), 1u);
   EXPECT_EQ(out_.ticks[0].step, 0);
   EXPECT_EQ(out_.ticks[0].states.size(), 3u) << "tick 0 carries the start states";
@@ -121,9 +120,9 @@ TEST_F(ClockTest, StartupTimeoutStartsWithTheReadyAndNamesTheMissing) {
   ReadyStation({0, 1});
   clock_->Poll(0);
   clock_->Poll(29.9);
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kStarting);
+  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting);
   clock_->Poll(30.0);
-  ASSERT_EQ(clock_->phase(), WorldClock::Phase::kRunning);
+  ASSERT_EQ(clock_->phase(), LockstepClock::Phase::kRunning);
   EXPECT_EQ(clock_->Roster(), std::vector<int>{0});
   const auto log = clock_->TakeLog();
   EXPECT_TRUE(LogHas(log, "1 of 3 agents ready after 30 s")) << log[0];
@@ -139,8 +138,8 @@ TEST_F(ClockTest, NoReadyAgentFailsTheStartWithAReason) {
   ReadyStation({});
   clock_->Poll(0);
   clock_->Poll(31);
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kFailed);
-  EXPECT_NE(clock_->failure().find("uav 0: no join heard"), std::string::npos) << clock_->failure();
+  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kFailed);
+  EXPECT_NE(clock_->Why().find("uav 0: no join heard"), std::string::npos) << clock_->Why();
 }
 
 TEST_F(ClockTest, AMemberThatMissesItsDeadlineIsDroppedExactlyOnce) {
@@ -274,7 +273,7 @@ TEST_F(ClockTest, WhenNobodyAnswersTheClockWaitsLongerBeforeDropping) {
   EXPECT_TRUE(LogHas(clock_->TakeLog(), "may have stalled"));
   clock_->Poll(11.0);
   EXPECT_TRUE(clock_->Roster().empty()) << "10 s later they are dropped after all";
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kFinished)
+  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kFinished)
       << "with nobody to wait for, the clock runs to the end";
 }
 
@@ -457,7 +456,7 @@ TEST_F(ClockTest, TheLastTickSaysDoneAndNothingFollows) {
     StationKeepsUp(0.01 * k);
     clock_->Poll(0.01 * k);
   }
-  EXPECT_EQ(clock_->phase(), WorldClock::Phase::kFinished);
+  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kFinished);
   EXPECT_EQ(clock_->step(), 6);
   EXPECT_TRUE(out_.ticks.back().done);
   EXPECT_EQ(out_.ticks.back().step, 6);

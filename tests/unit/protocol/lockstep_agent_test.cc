@@ -1,10 +1,9 @@
-#include "protocol/agent_loop.h"
-
 #include <gtest/gtest.h>
 
 #include "config/load_scenario.h"
 #include "control/initial_team.h"
 #include "protocol/fakes.h"
+#include "protocol/lockstep/agent.h"
 
 namespace wildfire {
 namespace {
@@ -19,7 +18,7 @@ class AgentLoopTest : public ::testing::Test {
  protected:
   AgentLoopTest() : s_(SmallScenario()), view_(GridSpec::FromConfig(s_.field)) {
     ValidateScenario(s_, "test");
-    agent_ = std::make_unique<AgentLoop>(s_, 1, kSelf, TestTimeouts(), &view_, &out_);
+    agent_ = std::make_unique<LockstepAgent>(s_, 1, kSelf, TestTimeouts(), &view_, &out_);
     // An empty frame 0 (no tiles): every view is complete for it.
     frame_.revision = 0;
   }
@@ -41,7 +40,7 @@ class AgentLoopTest : public ::testing::Test {
   Scenario s_;
   ViewAssembler view_;
   FakeAgentOutbox out_;
-  std::unique_ptr<AgentLoop> agent_;
+  std::unique_ptr<LockstepAgent> agent_;
   FrameRef frame_;
 };
 
@@ -58,7 +57,7 @@ TEST_F(AgentLoopTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersEachR
   agent_->OnRadio(r, 1.1);
   out_.sent.clear();
   agent_->Poll(1.1);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kFlying);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
   ASSERT_EQ(out_.sent.size(), 1u);
   const StateMsg& m = out_.sent[0];
   EXPECT_FALSE(m.join);
@@ -89,7 +88,7 @@ TEST_F(AgentLoopTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersEachR
   last.done = true;
   agent_->OnRadio(last, 2.3);
   agent_->Poll(2.3);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kDone);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kDone);
   EXPECT_EQ(out_.sent.size(), 3u);
 }
 
@@ -100,7 +99,7 @@ TEST_F(AgentLoopTest, WaitsForTheFramesTilesBeforeStepping) {
   r.admit = InitialTeam(s_)[1];
   agent_->OnRadio(r, 0);
   const double wake = agent_->Poll(0);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kFlying);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
   EXPECT_EQ(Joins(), 0) << "admitted before its first poll: no join needed";
   EXPECT_NE(agent_->Why().find("waiting for the fire view"), std::string::npos);
   // The frame's tile has not arrived: no state, but a word to the clock that it waits.
@@ -134,7 +133,7 @@ TEST_F(AgentLoopTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJoin)
   agent_->OnRadio(Radio(3, RadioStatus::kDropped), 2);
   out_.sent.clear();
   agent_->Poll(2);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kJoining);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kJoining);
   ASSERT_EQ(Joins(), 1);
   EXPECT_EQ(out_.sent.back().view_revision, -1);
   // A pending radio names frame 5; the (empty) view is complete for it: the next join says so.
@@ -150,7 +149,7 @@ TEST_F(AgentLoopTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJoin)
   back.admit->p = Vec3(7, 8, 30);
   agent_->OnRadio(back, 2.2);
   agent_->Poll(2.2);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kFlying);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
   EXPECT_EQ(out_.sent.back().state.step, 11);
   EXPECT_NEAR(out_.sent.back().state.p.x(), 7, 1.0);
 }
@@ -159,10 +158,10 @@ TEST_F(AgentLoopTest, AnIdFlownByAnotherProcessIsGivenUpAfterTheClaimTimeout) {
   agent_->Poll(0);
   agent_->OnRadio(Radio(7, RadioStatus::kMember, kOther), 0.1);
   agent_->Poll(5);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kJoining);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kJoining);
   agent_->OnRadio(Radio(8, RadioStatus::kMember, kOther), 10.0);
   agent_->Poll(10.2);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kRefused);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kRefused);
   EXPECT_NE(agent_->Why().find("flown by another process"), std::string::npos);
 }
 
@@ -172,9 +171,9 @@ TEST_F(AgentLoopTest, SilenceFromTheClockEndsIt) {
   agent_->OnRadio(r, 0);
   agent_->Poll(0);
   agent_->Poll(59);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kFlying);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
   agent_->Poll(60.5);
-  EXPECT_EQ(agent_->status(), AgentLoop::Status::kClockLost);
+  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kClockLost);
 }
 
 }  // namespace

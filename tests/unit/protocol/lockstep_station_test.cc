@@ -1,12 +1,12 @@
-#include "protocol/station.h"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
 #include "config/load_scenario.h"
+#include "io/run_recorder.h"
 #include "protocol/fakes.h"
+#include "protocol/lockstep/station.h"
 
 namespace wildfire {
 namespace {
@@ -55,7 +55,7 @@ class StationTest : public ::testing::Test {
   RunRecorder rec_;
   ViewAssembler view_;
   FakeStationOutbox out_;
-  Station station_;
+  LockstepStation station_;
 };
 
 TEST_F(StationTest, RecordsAStepOnceItHoldsTheTickAndEveryOwnersState) {
@@ -112,10 +112,10 @@ TEST_F(StationTest, AStepThatCannotBeCompletedFailsTheRunInsteadOfWaitingForever
   station_.OnTick(Tick(0, {0, 1}, {0}), 0);
   station_.Poll(0);
   station_.Poll(10);
-  EXPECT_EQ(station_.status(), Station::Status::kWaiting);
+  EXPECT_EQ(station_.status(), LockstepStation::Status::kWaiting);
   station_.Poll(30.5);
-  EXPECT_EQ(station_.status(), Station::Status::kFailed);
-  EXPECT_NE(station_.failure().find("step 0"), std::string::npos);
+  EXPECT_EQ(station_.status(), LockstepStation::Status::kFailed);
+  EXPECT_NE(station_.Why().find("step 0"), std::string::npos);
   EXPECT_NE(Events().find("states_incomplete"), std::string::npos);
 }
 

@@ -1,4 +1,4 @@
-#include "protocol/world_clock.h"
+#include "protocol/lockstep/clock.h"
 
 #include <algorithm>
 
@@ -6,8 +6,8 @@
 
 namespace wildfire {
 
-WorldClock::WorldClock(const Scenario& s, std::vector<double> ros_grid,
-                       const ProtocolTimeouts& timeouts, ClockOutbox* out)
+LockstepClock::LockstepClock(const Scenario& s, std::vector<double> ros_grid,
+                             const ProtocolTimeouts& timeouts, ClockOutbox* out)
     : s_(s),
       t_(timeouts),
       out_(out),
@@ -15,14 +15,14 @@ WorldClock::WorldClock(const Scenario& s, std::vector<double> ros_grid,
       medium_(s.seed, s.comm),
       initial_(InitialTeam(s)) {}
 
-void WorldClock::Drop(const std::string& why) {
+void LockstepClock::Drop(const std::string& why) {
   ++dropped_;
   last_drop_ = why;
 }
 
-void WorldClock::CountDropped(const std::string& why) { Drop(why); }
+void LockstepClock::CountDropped(const std::string& why) { Drop(why); }
 
-void WorldClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched) {
+void LockstepClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched) {
   auto& set = matched_[endpoint];
   if (matched) {
     set.insert(participant);
@@ -31,30 +31,44 @@ void WorldClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, bool ma
   }
 }
 
-bool WorldClock::Matched(ClockEndpoint e, uint64_t participant) const {
+bool LockstepClock::Matched(ClockEndpoint e, uint64_t participant) const {
   auto it = matched_.find(e);
   return it != matched_.end() && it->second.count(participant) > 0;
 }
 
-bool WorldClock::StationsDone() const {
+bool LockstepClock::StationsDone() const {
   for (const auto& [w, st] : stations_)
     if (st.attached && st.status.recorded_step < s_.steps) return false;
   return true;
 }
 
-std::vector<int> WorldClock::Roster() const {
+std::vector<int> LockstepClock::Roster() const {
   std::vector<int> ids;
   for (const auto& [id, m] : roster_) ids.push_back(id);
   return ids;
 }
 
-std::vector<std::string> WorldClock::TakeLog() {
+RunState LockstepClock::run_state() const {
+  switch (phase_) {
+    case Phase::kStarting:
+      return RunState::kStarting;
+    case Phase::kRunning:
+      return RunState::kRunning;
+    case Phase::kFinished:
+      return RunState::kDone;
+    case Phase::kFailed:
+      break;
+  }
+  return RunState::kFailed;
+}
+
+std::vector<std::string> LockstepClock::TakeLog() {
   std::vector<std::string> out;
   out.swap(log_);
   return out;
 }
 
-void WorldClock::OnState(const StateMsg& m, const Sender& from, double now_s) {
+void LockstepClock::OnState(const StateMsg& m, const Sender& from, double now_s) {
   const int id = m.state.id;
   if (id < 0 || id >= s_.team.uavs) {
     Drop("uav_id " + std::to_string(id) + " outside the team");
@@ -67,7 +81,7 @@ void WorldClock::OnState(const StateMsg& m, const Sender& from, double now_s) {
     auto claim = claims_.find(id);
     // A claimant repeats its join; one silent for a few repeats has gone away.
     if (claim != claims_.end() && claim->second.from.writer != from.writer &&
-        now_s - claim->second.last_s > 4 * t_.join_repeat_s) {
+        now_s - claim->second.last_s > t_.claim_silent_s) {
       claims_.erase(claim);
       claim = claims_.end();
     }
@@ -122,14 +136,14 @@ void WorldClock::OnState(const StateMsg& m, const Sender& from, double now_s) {
   next_.emplace(id, m.state);
 }
 
-void WorldClock::OnStation(const StationMsg& m, const Sender& from, double now_s) {
-  Station& st = stations_[from.writer];
+void LockstepClock::OnStation(const StationMsg& m, const Sender& from, double now_s) {
+  StationSeen& st = stations_[from.writer];
   st.participant = from.participant;
   st.status = m;
   st.last_s = now_s;
 }
 
-bool WorldClock::AgentReady(int id, std::string* missing) const {
+bool LockstepClock::AgentReady(int id, std::string* missing) const {
   auto c = claims_.find(id);
   if (c == claims_.end()) {
     *missing = "no join heard";
@@ -143,7 +157,7 @@ bool WorldClock::AgentReady(int id, std::string* missing) const {
   return m.empty();
 }
 
-bool WorldClock::StationReady(const Station& st, std::string* missing) const {
+bool LockstepClock::StationReady(const StationSeen& st, std::string* missing) const {
   std::string m;
   if (!st.status.ready) m = "its readers have not matched";
   if (!Matched(ClockEndpoint::kTick, st.participant))
@@ -161,13 +175,13 @@ bool Heard(const StationMsg& st, int id, uint64_t writer) {
 }
 }  // namespace
 
-bool WorldClock::HeardByStations(int id, uint64_t writer) const {
+bool LockstepClock::HeardByStations(int id, uint64_t writer) const {
   for (const auto& [w, st] : stations_)
     if (st.attached && !Heard(st.status, id, writer)) return false;
   return true;
 }
 
-void WorldClock::TryStart(double now_s) {
+void LockstepClock::TryStart(double now_s) {
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
   const bool timed_out = now_s - first_poll_s_ >= t_.StartupSeconds(s_.team.uavs);
   std::vector<int> ready;
@@ -181,7 +195,7 @@ void WorldClock::TryStart(double now_s) {
   }
   // A station is ready when its readers matched; it must also have heard the
   // agents that start, or it could not record them.
-  const Station* station = nullptr;
+  const StationSeen* station = nullptr;
   std::string station_missing = "no ground station heard";
   for (const auto& [w, st] : stations_) {
     std::string why;
@@ -250,23 +264,23 @@ void WorldClock::TryStart(double now_s) {
   if (s_.steps == 0) phase_ = Phase::kFinished;
 }
 
-void WorldClock::PublishBatch() {
+void LockstepClock::PublishBatch() {
   next_frame_ = frames_.Publish(fire_, out_);
   batch_sent_ = true;
 }
 
-double WorldClock::Deadline(const Member& m) const {
+double LockstepClock::Deadline(const Member& m) const {
   return k_ < m.grace_until ? t_.startup_deadline_s : t_.deadline_s;
 }
 
-double WorldClock::Due(const Member& m) const {
+double LockstepClock::Due(const Member& m) const {
   double due = tick_sent_s_ + Deadline(m);
   if (m.waiting_s >= tick_sent_s_)  // it said it waits for its view of this step's frame
     due = std::max(due, std::min(m.waiting_s + t_.deadline_s, tick_sent_s_ + t_.view_wait_s));
   return due;
 }
 
-bool WorldClock::StationsAllow(bool batch, double now_s, double* wake_s) {
+bool LockstepClock::StationsAllow(bool batch, double now_s, double* wake_s) {
   bool allow = true;
   for (auto& [w, st] : stations_) {
     if (!st.attached) continue;
@@ -286,7 +300,7 @@ bool WorldClock::StationsAllow(bool batch, double now_s, double* wake_s) {
   return allow;
 }
 
-void WorldClock::TellDropped(int id, uint64_t owner, double now_s) {
+void LockstepClock::TellDropped(int id, uint64_t owner, double now_s) {
   auto last = drop_notice_s_.find(id);
   if (last != drop_notice_s_.end() && now_s - last->second < t_.resend_s) return;
   drop_notice_s_[id] = now_s;
@@ -298,7 +312,7 @@ void WorldClock::TellDropped(int id, uint64_t owner, double now_s) {
   out_->SendRadio(r);
 }
 
-void WorldClock::SendRadios(const std::set<int>& admitted_now, double now_s) {
+void LockstepClock::SendRadios(const std::set<int>& admitted_now, double now_s) {
   TickMsg tick;
   tick.step = k_;
   tick.frame = frame_;
@@ -335,7 +349,7 @@ void WorldClock::SendRadios(const std::set<int>& admitted_now, double now_s) {
   }
 }
 
-void WorldClock::Advance(double now_s) {
+void LockstepClock::Advance(double now_s) {
   // Members that did not answer in time leave the roster, once each.
   for (auto it = roster_.begin(); it != roster_.end();) {
     const int id = it->first;
@@ -400,10 +414,10 @@ void WorldClock::Advance(double now_s) {
   if (k_ >= s_.steps) phase_ = Phase::kFinished;
 }
 
-double WorldClock::Poll(double now_s) {
+double LockstepClock::Poll(double now_s) {
   if (phase_ == Phase::kStarting) {
     TryStart(now_s);
-    if (phase_ == Phase::kStarting) return now_s + 0.05;
+    if (phase_ == Phase::kStarting) return now_s + t_.startup_poll_s;
   }
   while (phase_ == Phase::kRunning) {
     // The fire steps while the members compute; a frame goes out when stations allow.

@@ -38,47 +38,48 @@
 #include "config/scenario.h"
 #include "model/fire_model.h"
 #include "protocol/frame_publisher.h"
+#include "protocol/lockstep/radio_medium.h"
 #include "protocol/messages.h"
-#include "protocol/radio_medium.h"
+#include "protocol/roles.h"
 #include "protocol/timeouts.h"
 #include "protocol/transport.h"
 
 namespace wildfire {
 
-class WorldClock {
+class LockstepClock : public ClockRole {
  public:
   enum class Phase { kStarting, kRunning, kFinished, kFailed };
-  static constexpr double kNever = std::numeric_limits<double>::infinity();
 
-  WorldClock(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& timeouts,
-             ClockOutbox* out);
+  LockstepClock(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& timeouts,
+                ClockOutbox* out);
 
-  void OnState(const StateMsg& m, const Sender& from, double now_s);
-  void OnStation(const StationMsg& m, const Sender& from, double now_s);
+  void OnState(const StateMsg& m, const Sender& from, double now_s) override;
+  void OnStation(const StationMsg& m, const Sender& from, double now_s) override;
   // The transport saw a reader of `participant` match (or unmatch) one of the clock's writers.
-  void OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched);
+  void OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched) override;
   // A sample the transport dropped (malformed, or from a foreign writer): counted in the ticks.
-  void CountDropped(const std::string& why);
+  void CountDropped(const std::string& why) override;
 
   // Runs the protocol as far as the messages so far allow. Returns when it
   // wants to be polled again at the latest (kNever: only a message can move it).
-  double Poll(double now_s);
+  double Poll(double now_s) override;
 
   Phase phase() const { return phase_; }
-  const std::string& failure() const { return failure_; }
-  int step() const { return k_; }
+  RunState run_state() const override;
+  std::string Why() const override { return failure_; }
+  int step() const override { return k_; }
   const FireModel& fire() const { return fire_; }
-  uint64_t dropped() const { return dropped_; }
+  uint64_t dropped() const override { return dropped_; }
   // Member-steps in which a member said it waited for its view (a slow repair).
   long view_waits() const { return view_waits_; }
-  const std::string& last_drop() const { return last_drop_; }
+  const std::string& last_drop() const override { return last_drop_; }
   // Whether every attached station has recorded the last step (the clock's
   // process waits for it before it goes, so nothing is lost at shutdown).
-  bool StationsDone() const;
+  bool StationsDone() const override;
   // The ids in the roster now, ascending.
   std::vector<int> Roster() const;
   // Lines for a person (start-up, drops, joins, refusals), oldest first.
-  std::vector<std::string> TakeLog();
+  std::vector<std::string> TakeLog() override;
 
  private:
   struct Member {
@@ -94,7 +95,7 @@ class WorldClock {
     double last_s = 0;     // when its last join arrived
     bool refused = false;  // the id was live when claimed
   };
-  struct Station {
+  struct StationSeen {
     uint64_t participant = 0;
     StationMsg status;
     double last_s = 0;
@@ -105,7 +106,7 @@ class WorldClock {
   void Drop(const std::string& why);
   bool Matched(ClockEndpoint e, uint64_t participant) const;
   bool AgentReady(int id, std::string* missing) const;
-  bool StationReady(const Station& st, std::string* missing) const;
+  bool StationReady(const StationSeen& st, std::string* missing) const;
   bool HeardByStations(int id, uint64_t writer) const;
   void TryStart(double now_s);
   void PublishBatch();
@@ -136,7 +137,7 @@ class WorldClock {
   std::map<int, UavState> last_known_;
   std::map<int, Claim> claims_;
   std::set<uint64_t> refused_writers_;
-  std::map<uint64_t, Station> stations_;  // by writer
+  std::map<uint64_t, StationSeen> stations_;  // by writer
   std::map<ClockEndpoint, std::multiset<uint64_t>> matched_;
   std::map<int, uint64_t> dropped_owner_;  // the writer of each id last dropped
   std::map<int, double> drop_notice_s_;    // when it was last told

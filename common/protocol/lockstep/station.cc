@@ -1,4 +1,4 @@
-#include "protocol/station.h"
+#include "protocol/lockstep/station.h"
 
 #include <algorithm>
 
@@ -6,23 +6,39 @@ namespace wildfire {
 namespace {
 // A station sends its status at least this often while running, so the clock
 // knows it is alive, and after this many newly recorded steps.
-constexpr double kStatusHeartbeatS = 1.0;
 constexpr int kStatusEverySteps = 20;
 // Candidates kept per (step, id): the owner's state plus a few impostors.
 constexpr size_t kMaxCandidates = 4;
 }  // namespace
 
-Station::Station(const Scenario& s, RunRecorder* rec, ViewAssembler* view, StationOutbox* out,
-                 const ProtocolTimeouts& t)
-    : s_(s), rec_(rec), view_(view), out_(out), t_(t) {}
+LockstepStation::LockstepStation(const Scenario& s, RowSink* rows, ViewAssembler* view,
+                                 StationOutbox* out, const ProtocolTimeouts& t)
+    : s_(s), rows_(rows), view_(view), out_(out), t_(t) {}
 
-std::vector<std::string> Station::TakeLog() {
+RunState LockstepStation::run_state() const {
+  switch (status_) {
+    case Status::kWaiting:
+      return RunState::kStarting;
+    case Status::kRecording:
+      return RunState::kRunning;
+    case Status::kDone:
+      return RunState::kDone;
+    case Status::kFailed:
+      return RunState::kFailed;
+    case Status::kClockLost:
+      break;
+  }
+  return RunState::kClockLost;
+}
+
+std::vector<std::string> LockstepStation::TakeLog() {
   std::vector<std::string> out;
   out.swap(log_);
   return out;
 }
 
-void Station::OnTick(const TickMsg& tick, double now_s) {
+void LockstepStation::OnTick(const TickMsg& tick, double now_s) {
+  last_tick_s_ = now_s;  // a replay too: the clock is alive
   (void)now_s;
   if (tick.step <= last_tick_) return;  // a replay
   if (last_tick_ < 0 && tick.step > 0) late_ = true;
@@ -31,7 +47,7 @@ void Station::OnTick(const TickMsg& tick, double now_s) {
   ticks_.push_back(tick);
 }
 
-void Station::OnState(const StateMsg& m, const Sender& from, double now_s) {
+void LockstepStation::OnState(const StateMsg& m, const Sender& from, double now_s) {
   (void)now_s;
   const int id = m.state.id;
   if (id < 0 || id >= s_.team.uavs) {
@@ -62,7 +78,7 @@ void Station::OnState(const StateMsg& m, const Sender& from, double now_s) {
   cands.push_back({from.writer, m.state});
 }
 
-bool Station::Complete(const TickMsg& t, std::vector<UavState>* alive) const {
+bool LockstepStation::Complete(const TickMsg& t, std::vector<UavState>* alive) const {
   alive->clear();
   auto at = states_.find(t.step);
   for (const RosterEntry& r : t.roster) {
@@ -81,13 +97,13 @@ bool Station::Complete(const TickMsg& t, std::vector<UavState>* alive) const {
   return true;
 }
 
-void Station::Record(const TickMsg& t, std::vector<UavState> alive, double now_s) {
+void LockstepStation::Record(const TickMsg& t, std::vector<UavState> alive, double now_s) {
   const int k = t.step;
   if (status_ == Status::kWaiting) {
     status_ = Status::kRecording;
     first_record_s_ = now_s;
-    if (rec_)
-      rec_->Event(
+    if (rows_)
+      rows_->Event(
           k, "start", -1,
           "seed " + std::to_string(s_.seed) +
               (late_ ? "; late station: steps before " + std::to_string(k) + " not recorded" : ""));
@@ -99,18 +115,18 @@ void Station::Record(const TickMsg& t, std::vector<UavState> alive, double now_s
         for (const Candidate& c : it->second) dropped_ += c.writer != r.owner;
   std::set<int> roster;
   for (const RosterEntry& r : t.roster) roster.insert(r.id);
-  roster_events_.Update(k, roster, rec_, "no state within the deadline");
-  if (rec_) rec_->Record(k, view_->view(), alive);
+  roster_events_.Update(k, roster, rows_, "no state within the deadline");
+  if (rows_) rows_->Record(k, view_->view(), alive, nullptr);
   recorded_ = k;
   last_record_s_ = now_s;
   states_.erase(states_.begin(), states_.upper_bound(k));
   if (t.done) {
-    if (rec_) rec_->Event(k, "finished", -1, "");
+    if (rows_) rows_->Event(k, "finished", -1, "");
     status_ = Status::kDone;
   }
 }
 
-double Station::Poll(double now_s) {
+double LockstepStation::Poll(double now_s) {
   while (!ticks_.empty() && (status_ == Status::kWaiting || status_ == Status::kRecording)) {
     const TickMsg& t = ticks_.front();
     std::vector<UavState> alive;
@@ -131,28 +147,39 @@ double Station::Poll(double now_s) {
     if (wait_since_s_ < 0) wait_since_s_ = now_s;
     const double waited = now_s - wait_since_s_;
     const std::string what = !view_ok ? view_->Missing(t.frame) : "a roster member's state";
-    if (waited > 5.0 * (wait_reports_ + 1)) {
+    if (waited > t_.record_report_s * (wait_reports_ + 1)) {
       ++wait_reports_;
       Log("waiting " + std::to_string(static_cast<int>(waited)) + " s for step " +
           std::to_string(t.step) + ": " + what);
     }
-    if (waited > kRecordTimeoutS) {
-      if (rec_) rec_->Event(t.step, !view_ok ? "view_incomplete" : "states_incomplete", -1, what);
+    if (waited > t_.record_timeout_s) {
+      if (rows_) rows_->Event(t.step, !view_ok ? "view_incomplete" : "states_incomplete", -1, what);
       status_ = Status::kFailed;
       failure_ = "step " + std::to_string(t.step) + " could not be completed in " +
-                 std::to_string(static_cast<int>(kRecordTimeoutS)) + " s: " + what;
+                 std::to_string(static_cast<int>(t_.record_timeout_s)) + " s: " + what;
       break;
     }
     SendStatus(now_s, false);
-    return std::min(wait_since_s_ + 5.0 * (wait_reports_ + 1), sent_s_ + kStatusHeartbeatS);
+    return std::min(wait_since_s_ + t_.record_report_s * (wait_reports_ + 1),
+                    sent_s_ + t_.status_heartbeat_s);
   }
   // The last step recorded: say so at once (the clock waits for it before it goes).
   SendStatus(now_s, status_ == Status::kDone && sent_.recorded_step != recorded_);
   if (status_ == Status::kDone || status_ == Status::kFailed) return kNever;
-  return sent_s_ + kStatusHeartbeatS;
+  // Silence from the clock: before the first tick it may be waiting for slow peers.
+  if (first_poll_s_ < 0) first_poll_s_ = now_s;
+  const double heard = last_tick_s_ >= 0 ? last_tick_s_ : first_poll_s_;
+  const double bound = t_.ClockSilenceSeconds(last_tick_s_ >= 0, s_.team.uavs);
+  if (now_s - heard > bound) {
+    status_ = Status::kClockLost;
+    failure_ = "heard no fire server for " + std::to_string(static_cast<int>(bound)) + " s";
+    if (rows_) rows_->Event(recorded_, "server_lost", -1, "");
+    return kNever;
+  }
+  return std::min(sent_s_ + t_.status_heartbeat_s, heard + bound);
 }
 
-void Station::SendStatus(double now_s, bool force) {
+void LockstepStation::SendStatus(double now_s, bool force) {
   StationMsg m;
   m.ready = ready_;
   for (const auto& [id, writers] : heard_joins_)
@@ -168,7 +195,7 @@ void Station::SendStatus(double now_s, bool force) {
   const bool changed = m.ready != sent_.ready || !same(m.heard, sent_.heard) ||
                        m.held_batch != sent_.held_batch ||
                        m.recorded_step >= sent_.recorded_step + kStatusEverySteps;
-  if (!force && !changed && sent_s_ >= 0 && now_s - sent_s_ < kStatusHeartbeatS) return;
+  if (!force && !changed && sent_s_ >= 0 && now_s - sent_s_ < t_.status_heartbeat_s) return;
   out_->SendStatus(m);
   sent_ = m;
   sent_s_ = now_s;
