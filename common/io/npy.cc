@@ -1,5 +1,6 @@
 #include "io/npy.h"
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -17,7 +18,7 @@ void WriteNpyFloat32(const std::string& path, const float* data, int rows, int c
   header += '\n';
   const std::string tmp = path + ".part";
   FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot write");
+  if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
   const uint16_t len = static_cast<uint16_t>(header.size());
   const unsigned char magic[8] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0};
   bool ok = std::fwrite(magic, 1, 8, f) == 8;
@@ -27,10 +28,20 @@ void WriteNpyFloat32(const std::string& path, const float* data, int rows, int c
   ok = ok && std::fwrite(header.data(), 1, header.size(), f) == header.size();
   const size_t n = static_cast<size_t>(rows) * cols;
   ok = ok && std::fwrite(data, sizeof(float), n, f) == n;
-  ok = (std::fclose(f) == 0) && ok;
+  int err = ok ? 0 : errno;
+  if (std::fclose(f) != 0 && ok) {
+    ok = false;
+    err = errno;
+  }
   // Rename so a killed run never leaves a truncated snapshot under the final name.
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(path + ": write failed");
+  if (ok && std::rename(tmp.c_str(), path.c_str()) != 0) {
+    ok = false;
+    err = errno;
+  }
+  if (!ok) {
+    std::remove(tmp.c_str());  // a partial snapshot must not fill what is left of the disk
+    throw std::runtime_error(path + ": write failed: " + std::strerror(err ? err : EIO));
+  }
 }
 
 NpyArray ReadNpy2D(const std::string& path) {

@@ -39,56 +39,87 @@ void MakeDirs(const std::string& path) {
   }
 }
 
-FILE* Open(const std::string& path, const char* header) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-  std::fprintf(f, "%s\n", header);
-  std::fflush(f);
-  return f;
+}  // namespace
+
+OutFile::OutFile(const std::string& path, const std::string& header) : path_(path) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  Write(header + "\n");
+  Flush();
 }
 
-}  // namespace
+OutFile::~OutFile() {
+  if (f_) std::fclose(f_);
+}
+
+void OutFile::Fail(int err) const {
+  throw std::runtime_error(path_ + ": write failed: " + std::strerror(err));
+}
+
+void OutFile::Write(const char* data, size_t n) {
+  if (std::fwrite(data, 1, n, f_) != n) Fail(errno);
+}
+
+void OutFile::Flush() {
+  if (std::fflush(f_) != 0 || std::ferror(f_)) Fail(errno ? errno : EIO);
+}
+
+void OutFile::Close() {
+  FILE* f = f_;
+  f_ = nullptr;
+  errno = 0;
+  const bool bad = std::ferror(f) != 0;
+  if (std::fclose(f) != 0 || bad) Fail(errno ? errno : EIO);
+}
 
 RunWriter::RunWriter(const std::string& dir, const Scenario& s, bool free_running) : dir_(dir) {
   MakeDirs(dir_ + "/fire");
   {
     std::ofstream cfg(dir_ + "/config.yaml");
     cfg << "# resolved scenario of this run (loads back with --config)\n" << DumpScenario(s);
-    if (!cfg) throw std::runtime_error(dir_ + "/config.yaml: cannot write");
+    cfg.flush();
+    if (!cfg)
+      throw std::runtime_error(dir_ + "/config.yaml: write failed: " + std::strerror(errno));
   }
-  metrics_ =
-      Open(dir_ + "/metrics.csv",
-           (std::string(kMetricsHeader) + (free_running ? kFreeRunningColumns : "")).c_str());
-  uavs_ = Open(dir_ + "/uavs.csv", kUavsHeader);
-  events_ = Open(dir_ + "/events.csv", "step,kind,uav_id,detail");
+  metrics_ = std::make_unique<OutFile>(
+      dir_ + "/metrics.csv",
+      std::string(kMetricsHeader) + (free_running ? kFreeRunningColumns : ""));
+  uavs_ = std::make_unique<OutFile>(dir_ + "/uavs.csv", kUavsHeader);
+  events_ = std::make_unique<OutFile>(dir_ + "/events.csv", "step,kind,uav_id,detail");
 }
 
-RunWriter::~RunWriter() {
-  for (FILE* f : {metrics_, uavs_, events_})
-    if (f) std::fclose(f);
-}
+RunWriter::~RunWriter() = default;
 
 void RunWriter::WriteMetrics(int step, double t_s, const TeamMetrics& m,
                              const FreeRunningColumns* x) {
-  std::fprintf(metrics_, "%d,%.6g,%.10g,%.10g,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%.6f,%ld,%ld",
-               step, t_s, m.cost, m.cost_uncovered, m.fire_cells, m.border_cells,
-               m.fire_covered_frac, m.border_covered_frac, m.phi_covered_frac, m.min_sep_m,
-               m.pairs_below_d, m.agents_alive, m.comm_components, m.mean_alt_m, m.msgs_delivered,
-               m.msgs_dropped);
-  if (x)
-    std::fprintf(metrics_, ",%d,%.6f,%.6f,%ld", x->heard_components, x->neighbor_age_mean_s,
-                 x->neighbor_age_max_s, x->overruns);
-  std::fputc('\n', metrics_);
+  char buf[512];
+  int n = std::snprintf(
+      buf, sizeof buf, "%d,%.6g,%.10g,%.10g,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%.6f,%ld,%ld", step,
+      t_s, m.cost, m.cost_uncovered, m.fire_cells, m.border_cells, m.fire_covered_frac,
+      m.border_covered_frac, m.phi_covered_frac, m.min_sep_m, m.pairs_below_d, m.agents_alive,
+      m.comm_components, m.mean_alt_m, m.msgs_delivered, m.msgs_dropped);
+  std::string row(buf, static_cast<size_t>(n));
+  if (x) {
+    n = std::snprintf(buf, sizeof buf, ",%d,%.6f,%.6f,%ld", x->heard_components,
+                      x->neighbor_age_mean_s, x->neighbor_age_max_s, x->overruns);
+    row.append(buf, static_cast<size_t>(n));
+  }
+  row.push_back('\n');
+  metrics_->Write(row);
 }
 
 void RunWriter::WriteLinks(const std::vector<LinkRow>& rows) {
   const std::string path = dir_ + "/links.csv";
-  FILE* f = Open(path, "receiver,sender,sent_in_range,heard,delivery_ratio,mean_age_s");
-  for (const LinkRow& r : rows)
-    std::fprintf(f, "%d,%d,%ld,%ld,%.6f,%.6f\n", r.receiver, r.sender, r.sent_in_range, r.heard,
-                 r.sent_in_range ? static_cast<double>(r.heard) / r.sent_in_range : 0.0,
-                 r.mean_age_s);
-  if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed");
+  OutFile f(path, "receiver,sender,sent_in_range,heard,delivery_ratio,mean_age_s");
+  char buf[160];
+  for (const LinkRow& r : rows) {
+    const int n = std::snprintf(
+        buf, sizeof buf, "%d,%d,%ld,%ld,%.6f,%.6f\n", r.receiver, r.sender, r.sent_in_range,
+        r.heard, r.sent_in_range ? static_cast<double>(r.heard) / r.sent_in_range : 0.0,
+        r.mean_age_s);
+    f.Write(buf, static_cast<size_t>(n));
+  }
+  f.Close();
 }
 
 namespace {
@@ -125,7 +156,7 @@ void RunWriter::WriteUavs(const std::vector<UavState>& uavs) {
     for (double v : {u.v.x(), u.v.y(), u.v.z(), u.local_cost}) AppendG(&line, v, 6);
     line.back() = '\n';
   }
-  std::fwrite(line.data(), 1, line.size(), uavs_);
+  uavs_->Write(line);
 }
 
 void RunWriter::WriteFire(int step, const FireView& view) {
@@ -140,13 +171,15 @@ void RunWriter::Event(int step, const std::string& kind, int uav_id, const std::
   std::string clean = detail;
   for (char& c : clean)
     if (c == ',' || c == '\n') c = ';';
-  std::fprintf(events_, "%d,%s,%d,%s\n", step, kind.c_str(), uav_id, clean.c_str());
-  std::fflush(events_);
+  events_->Write(std::to_string(step) + "," + kind + "," + std::to_string(uav_id) + "," + clean +
+                 "\n");
+  events_->Flush();
 }
 
 void RunWriter::Flush() {
-  std::fflush(metrics_);
-  std::fflush(uavs_);
+  metrics_->Flush();
+  uavs_->Flush();
+  events_->Flush();
 }
 
 nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s) {
@@ -198,9 +231,12 @@ void RunWriter::WriteSummary(const nlohmann::ordered_json& j) {
   {
     std::ofstream out(tmp);
     out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error(tmp + ": cannot write");
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": write failed: " + std::strerror(errno));
   }
-  std::rename(tmp.c_str(), (dir_ + "/summary.json").c_str());
+  const std::string path = dir_ + "/summary.json";
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
 }
 
 }  // namespace wildfire

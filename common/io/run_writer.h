@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -42,6 +43,29 @@ struct LinkRow {
   double mean_age_s = 0;   // their age on arrival [simulated s]
 };
 
+// One output file, written through stdio: every write and flush is checked,
+// and a failure (a full disk, a quota) throws at once, naming the file and the
+// system's reason. Closed when it goes, also when a later file fails to open.
+class OutFile {
+ public:
+  // Creates (truncates) `path` and writes `header` and a newline.
+  OutFile(const std::string& path, const std::string& header);
+  ~OutFile();
+  OutFile(const OutFile&) = delete;
+  OutFile& operator=(const OutFile&) = delete;
+  void Write(const char* data, size_t n);
+  void Write(const std::string& s) { Write(s.data(), s.size()); }
+  void Flush();
+  // Flushes and closes; throws if that fails (the last rows did not reach the disk).
+  void Close();
+  const std::string& path() const { return path_; }
+
+ private:
+  [[noreturn]] void Fail(int err) const;
+  std::string path_;
+  FILE* f_ = nullptr;
+};
+
 class RunWriter {
  public:
   // Creates `dir` (and fire/), writes config.yaml and the CSV headers;
@@ -59,15 +83,13 @@ class RunWriter {
   void Event(int step, const std::string& kind, int uav_id, const std::string& detail);
   // Writes summary.json (atomically: a reader never sees half a file).
   void WriteSummary(const nlohmann::ordered_json& summary);
-  // Flushes every file (once per step).
+  // Flushes every file (once per step); throws if a write failed.
   void Flush();
   const std::string& dir() const { return dir_; }
 
  private:
   std::string dir_;
-  FILE* metrics_ = nullptr;
-  FILE* uavs_ = nullptr;
-  FILE* events_ = nullptr;
+  std::unique_ptr<OutFile> metrics_, uavs_, events_;
   std::vector<float> frame_;
   std::string line_;  // reused row buffer
 };
