@@ -109,17 +109,10 @@ double FreeRunningAgent::Poll(double now_s) {
 }
 
 RunState FreeRunningAgent::run_state() const {
-  switch (status_) {
-    case Status::kJoining:
-      return RunState::kStarting;
-    case Status::kFlying:
-      return RunState::kRunning;
-    case Status::kDone:
-      return RunState::kDone;
-    case Status::kClockLost:
-      break;
-  }
-  return RunState::kClockLost;
+  // By Status: kJoining, kFlying, kDone, kClockLost.
+  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
+                                     RunState::kClockLost};
+  return kOf[static_cast<int>(status_)];
 }
 
 std::string FreeRunningAgent::Why() const {

@@ -9,19 +9,7 @@ FreeRunningClock::FreeRunningClock(const Scenario& s, std::vector<double> ros_gr
                                    const ProtocolTimeouts& t, double speed, ClockOutbox* out)
     : s_(s), t_(t), period_s_(s.dt_s / speed), out_(out), fire_(s, std::move(ros_grid)) {}
 
-RunState FreeRunningClock::run_state() const {
-  switch (phase_) {
-    case Phase::kStarting:
-      return RunState::kStarting;
-    case Phase::kRunning:
-      return RunState::kRunning;
-    case Phase::kFinished:
-      return RunState::kDone;
-    case Phase::kFailed:
-      break;
-  }
-  return RunState::kFailed;
-}
+RunState FreeRunningClock::run_state() const { return RunStateOf(phase_); }
 
 std::vector<std::string> FreeRunningClock::TakeLog() {
   std::vector<std::string> out;
@@ -38,18 +26,13 @@ void FreeRunningClock::OnStation(const StationMsg& m, const Sender& from, double
 }
 
 void FreeRunningClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched) {
-  auto& set = matched_[endpoint];
-  if (matched) {
-    set.insert(participant);
-  } else if (auto it = set.find(participant); it != set.end()) {
-    set.erase(it);
-  }
+  matched_.Update(endpoint, participant, matched);
 }
 
 double FreeRunningClock::Poll(double now_s) {
   if (phase_ == Phase::kStarting) {
     if (first_poll_s_ < 0) first_poll_s_ = now_s;
-    auto matched = [&](ClockEndpoint e, uint64_t p) { return matched_[e].count(p) > 0; };
+    auto matched = [&](ClockEndpoint e, uint64_t p) { return matched_.Has(e, p); };
     // Ready: every agent joined with its tick and tile readers matched, and a
     // station whose readers matched heard every join.
     std::vector<std::string> missing;

@@ -68,7 +68,7 @@ class FreeRunningClock : public ClockRole {
   double first_poll_s_ = -1, start_s_ = 0;
   std::map<int, Sender> joins_;
   std::map<uint64_t, std::pair<uint64_t, StationMsg>> stations_;  // writer -> (participant, status)
-  std::map<ClockEndpoint, std::multiset<uint64_t>> matched_;
+  MatchedReaders matched_;
   FrameRef frame_;
   FramePublisher frames_;
   long late_steps_ = 0;

@@ -177,17 +177,10 @@ double FreeRunningStation::Poll(double now_s) {
 }
 
 RunState FreeRunningStation::run_state() const {
-  switch (status_) {
-    case Status::kWaiting:
-      return RunState::kStarting;
-    case Status::kRecording:
-      return RunState::kRunning;
-    case Status::kDone:
-      return RunState::kDone;
-    case Status::kClockLost:
-      break;
-  }
-  return RunState::kClockLost;
+  // By Status: kWaiting, kRecording, kDone, kClockLost.
+  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
+                                     RunState::kClockLost};
+  return kOf[static_cast<int>(status_)];
 }
 
 std::string FreeRunningStation::Why() const {

@@ -150,19 +150,10 @@ double LockstepAgent::Poll(double now_s) {
 }
 
 RunState LockstepAgent::run_state() const {
-  switch (status_) {
-    case Status::kJoining:
-      return RunState::kStarting;
-    case Status::kFlying:
-      return RunState::kRunning;
-    case Status::kDone:
-      return RunState::kDone;
-    case Status::kRefused:
-      return RunState::kRefused;
-    case Status::kClockLost:
-      break;
-  }
-  return RunState::kClockLost;
+  // By Status: kJoining, kFlying, kDone, kRefused, kClockLost.
+  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
+                                     RunState::kRefused, RunState::kClockLost};
+  return kOf[static_cast<int>(status_)];
 }
 
 std::string LockstepAgent::Why() const {

@@ -23,17 +23,11 @@ void LockstepClock::Drop(const std::string& why) {
 void LockstepClock::CountDropped(const std::string& why) { Drop(why); }
 
 void LockstepClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched) {
-  auto& set = matched_[endpoint];
-  if (matched) {
-    set.insert(participant);
-  } else if (auto it = set.find(participant); it != set.end()) {
-    set.erase(it);
-  }
+  matched_.Update(endpoint, participant, matched);
 }
 
 bool LockstepClock::Matched(ClockEndpoint e, uint64_t participant) const {
-  auto it = matched_.find(e);
-  return it != matched_.end() && it->second.count(participant) > 0;
+  return matched_.Has(e, participant);
 }
 
 bool LockstepClock::StationsDone() const {
@@ -48,19 +42,7 @@ std::vector<int> LockstepClock::Roster() const {
   return ids;
 }
 
-RunState LockstepClock::run_state() const {
-  switch (phase_) {
-    case Phase::kStarting:
-      return RunState::kStarting;
-    case Phase::kRunning:
-      return RunState::kRunning;
-    case Phase::kFinished:
-      return RunState::kDone;
-    case Phase::kFailed:
-      break;
-  }
-  return RunState::kFailed;
-}
+RunState LockstepClock::run_state() const { return RunStateOf(phase_); }
 
 std::vector<std::string> LockstepClock::TakeLog() {
   std::vector<std::string> out;

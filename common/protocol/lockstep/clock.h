@@ -138,7 +138,7 @@ class LockstepClock : public ClockRole {
   std::map<int, Claim> claims_;
   std::set<uint64_t> refused_writers_;
   std::map<uint64_t, StationSeen> stations_;  // by writer
-  std::map<ClockEndpoint, std::multiset<uint64_t>> matched_;
+  MatchedReaders matched_;
   std::map<int, uint64_t> dropped_owner_;  // the writer of each id last dropped
   std::map<int, double> drop_notice_s_;    // when it was last told
 

@@ -16,19 +16,10 @@ LockstepStation::LockstepStation(const Scenario& s, RowSink* rows, ViewAssembler
     : s_(s), rows_(rows), view_(view), out_(out), t_(t) {}
 
 RunState LockstepStation::run_state() const {
-  switch (status_) {
-    case Status::kWaiting:
-      return RunState::kStarting;
-    case Status::kRecording:
-      return RunState::kRunning;
-    case Status::kDone:
-      return RunState::kDone;
-    case Status::kFailed:
-      return RunState::kFailed;
-    case Status::kClockLost:
-      break;
-  }
-  return RunState::kClockLost;
+  // By Status: kWaiting, kRecording, kDone, kFailed, kClockLost.
+  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
+                                     RunState::kFailed, RunState::kClockLost};
+  return kOf[static_cast<int>(status_)];
 }
 
 std::vector<std::string> LockstepStation::TakeLog() {
