@@ -30,20 +30,21 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
   bool check_only = false;
   flags.Bool("check", &check_only,
              "check every flag and the scenario, then exit (0, or 2 with the message) without "
-             "starting anything (run_swarm.sh checks what it passes on this way)");
+             "starting anything (run_swarm.sh checks what it passes on this way; --json: as JSON)");
   try {
     if (!flags.Parse(argc, argv)) {
       std::fputs(flags.Usage().c_str(), stdout);
       return 0;
     }
+    o.scenario.CheckJsonUse(check_only);
     const Scenario s = o.scenario.Resolve();
     if (o.scenario.dump_config) {
-      std::fputs(DumpScenario(s).c_str(), stdout);
+      std::fputs(o.scenario.Dump(s).c_str(), stdout);
       return 0;
     }
     o.dds.Check(flags);
     if (check) check(s);
-    if (check_only) return 0;
+    if (check_only) return o.scenario.CheckPassed();
     sigset_t signals;
     sigemptyset(&signals);
     sigaddset(&signals, SIGINT);
@@ -77,12 +78,8 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
       }).detach();
     }
     return static_cast<int>(rc);
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return static_cast<int>(ExitCode::kBadInput);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return static_cast<int>(ExitCode::kFailure);
+  } catch (const std::exception& e) {  // a ConfigError exits 2, any other 1 (--check --json: JSON)
+    return ReportError(name, argc, argv, e);
   }
 }
 

@@ -17,6 +17,7 @@ wildfire_unit_test(link_model_test)
 wildfire_unit_test(team_metrics_test)
 wildfire_unit_test(load_scenario_test)
 wildfire_unit_test(flags_test)
+wildfire_unit_test(dump_json_test)
 wildfire_unit_test(world_test)
 target_compile_definitions(load_scenario_test PRIVATE
   WILDFIRE_PAPER_YAML="${PROJECT_SOURCE_DIR}/scripts/scenarios/paper.yaml")

@@ -71,24 +71,26 @@ int main(int argc, char** argv) {
   flags.String("out", &o.out_dir, "DIR", "run directory to write (default runs/sim-<time>)");
   flags.Bool("quiet", &o.quiet, "no progress line or summary table");
   flags.Bool("no-plots", &o.no_plots, "do not render figures at the end");
+  bool check_only = false;
+  flags.Bool("check", &check_only,
+             "check every flag and the scenario, then exit (0, or 2 with the message) without "
+             "running (--json: as one JSON object on stdout)");
   try {
     if (!flags.Parse(argc, argv)) {
       std::fputs(flags.Usage().c_str(), stdout);
       return 0;
     }
+    o.scenario.CheckJsonUse(check_only);
     const Scenario s = o.scenario.Resolve();
     if (o.scenario.dump_config) {
-      std::fputs(DumpScenario(s).c_str(), stdout);
+      std::fputs(o.scenario.Dump(s).c_str(), stdout);
       return 0;
     }
+    if (check_only) return o.scenario.CheckPassed();
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     return static_cast<int>(Run(s, o));
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "wildfire_sim: %s\n", e.what());
-    return static_cast<int>(ExitCode::kBadInput);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wildfire_sim: %s\n", e.what());
-    return static_cast<int>(ExitCode::kFailure);
+  } catch (const std::exception& e) {  // a ConfigError exits 2, any other 1 (--check --json: JSON)
+    return ReportError("wildfire_sim", argc, argv, e);
   }
 }

@@ -1,10 +1,12 @@
 #include "config/flags.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
 #include "config/load_scenario.h"
+#include "util/exit_code.h"
 
 namespace wildfire {
 namespace {
@@ -20,7 +22,8 @@ double ParseNumber(const std::string& flag, const std::string& v) {
   char* end = nullptr;
   const double d = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0' || errno != 0)
-    throw ConfigError("--" + flag + " = " + v + ": must be a number");
+    throw ConfigError("--" + flag + " = " + v + ": must be a number", "--" + flag, v,
+                      "must be a number");
   return d;
 }
 
@@ -28,16 +31,20 @@ long long ParseInteger(const std::string& flag, const std::string& v, long long 
   errno = 0;
   char* end = nullptr;
   const long long n = std::strtoll(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || errno != 0 || n < lo || n > hi)
-    throw ConfigError("--" + flag + " = " + v + ": must be an integer in [" + std::to_string(lo) +
-                      ", " + std::to_string(hi) + "]");
+  if (v.empty() || *end != '\0' || errno != 0 || n < lo || n > hi) {
+    const std::string rule =
+        "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    throw ConfigError("--" + flag + " = " + v + ": " + rule, "--" + flag, v, rule);
+  }
   return n;
 }
 
 double InRange(const std::string& flag, const std::string& v, double lo, double hi) {
   const double d = ParseNumber(flag, v);
-  if (!(d >= lo && d <= hi))
-    throw ConfigError("--" + flag + " = " + v + ": must be in [" + Num(lo) + ", " + Num(hi) + "]");
+  if (!(d >= lo && d <= hi)) {
+    const std::string rule = "must be in [" + Num(lo) + ", " + Num(hi) + "]";
+    throw ConfigError("--" + flag + " = " + v + ": " + rule, "--" + flag, v, rule);
+  }
   return d;
 }
 
@@ -96,7 +103,8 @@ void FlagSet::Double(const std::string& name, std::optional<double>* target, dou
 void FlagSet::String(const std::string& name, std::string* target, const std::string& arg,
                      const std::string& help) {
   Add({name, arg, help, true, [=](const std::string& v) {
-         if (v.empty()) throw ConfigError("--" + name + " needs a non-empty value (" + arg + ")");
+         if (v.empty())
+           throw ConfigError("--" + name + " needs a non-empty value (" + arg + ")", "--" + name);
          *target = v;
        }});
 }
@@ -111,7 +119,8 @@ void FlagSet::Choice(const std::string& name, std::string* target,
              *target = v;
              return;
            }
-         throw ConfigError("--" + name + " = " + v + ": must be one of " + arg);
+         throw ConfigError("--" + name + " = " + v + ": must be one of " + arg, "--" + name, v,
+                           "must be one of " + arg);
        }});
 }
 
@@ -128,13 +137,15 @@ bool FlagSet::Parse(int argc, char** argv) {
       name = name.substr(0, eq);
     }
     Flag* f = Find(name);
-    if (!f) throw ConfigError("unknown flag --" + name + " (see --help)");
+    if (!f) throw ConfigError("unknown flag --" + name + " (see --help)", "--" + name);
     if (name == "help") return false;
     if (f->takes_value && !inline_value) {
-      if (i + 1 >= argc) throw ConfigError("--" + name + " needs a value (" + f->arg + ")");
+      if (i + 1 >= argc)
+        throw ConfigError("--" + name + " needs a value (" + f->arg + ")", "--" + name);
       value = argv[++i];
     }
-    if (!f->takes_value && inline_value) throw ConfigError("--" + name + " takes no value");
+    if (!f->takes_value && inline_value)
+      throw ConfigError("--" + name + " takes no value", "--" + name);
     f->set(value);
     f->given = true;
   }
@@ -147,7 +158,7 @@ bool FlagSet::Given(const std::string& name) const {
 }
 
 void FlagSet::Require(const std::string& name) const {
-  if (!Given(name)) throw ConfigError("--" + name + " is required (see --help)");
+  if (!Given(name)) throw ConfigError("--" + name + " is required (see --help)", "--" + name);
 }
 
 std::string FlagSet::Usage() const {
@@ -167,6 +178,42 @@ void ScenarioFlags::AddTo(FlagSet* f) {
   f->Uint64("seed", &seed, "S", "scenario seed (seed)");
   f->Double("loss", &loss, 0, 1, "P", "link loss probability (comm.loss)");
   f->Bool("dump-config", &dump_config, "print the resolved scenario as YAML and exit");
+  f->Bool("json", &json,
+          "with --dump-config: the scenario as JSON; with --check: the verdict as one JSON object "
+          "on stdout ({\"ok\": true}, or the error's key, value, rule and message)");
+}
+
+void ScenarioFlags::CheckJsonUse(bool check) const {
+  if (json && !dump_config && !check)
+    throw ConfigError("--json takes effect only with --dump-config or --check", "--json");
+}
+
+std::string ScenarioFlags::Dump(const Scenario& s) const {
+  return json ? DumpScenarioJson(s) : DumpScenario(s);
+}
+
+int ScenarioFlags::CheckPassed() const {
+  if (json) std::fputs(CheckResultJson(nullptr).c_str(), stdout);
+  return 0;
+}
+
+bool WantsCheckJson(int argc, char** argv) {
+  bool check = false, json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    check = check || a == "--check";
+    json = json || a == "--json";
+  }
+  return check && json;
+}
+
+int ReportError(const std::string& program, int argc, char** argv, const std::exception& e) {
+  if (WantsCheckJson(argc, argv))
+    std::fputs(CheckResultJson(&e).c_str(), stdout);
+  else
+    std::fprintf(stderr, "%s: %s\n", program.c_str(), e.what());
+  return static_cast<int>(dynamic_cast<const ConfigError*>(&e) ? ExitCode::kBadInput
+                                                               : ExitCode::kFailure);
 }
 
 Scenario ScenarioFlags::Resolve() const {

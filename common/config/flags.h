@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <optional>
 #include <string>
@@ -68,10 +69,25 @@ struct ScenarioFlags {
   std::optional<uint64_t> seed;
   std::optional<double> loss;
   bool dump_config = false;
+  bool json = false;  // --dump-config and --check answer in JSON
 
   void AddTo(FlagSet* flags);
   // Loads, overrides and validates (throws ConfigError naming the source).
   Scenario Resolve() const;
+  // Throws ConfigError for --json without --dump-config or --check (`check`: --check given).
+  void CheckJsonUse(bool check) const;
+  // What --dump-config prints: YAML, or JSON with --json.
+  std::string Dump(const Scenario& s) const;
+  // A passed --check: prints {"ok": true} with --json; returns the exit status (0).
+  int CheckPassed() const;
 };
+
+// --check and --json both on the command line. Looked for in argv itself, so that an error of
+// the flag parser is answered in JSON too.
+bool WantsCheckJson(int argc, char** argv);
+// Reports an error as the command line asks: "program: message" on stderr, or with --check
+// --json the CheckResultJson object on stdout. Returns the exit status: 2 (ExitCode::kBadInput)
+// for a ConfigError, else 1 (kFailure).
+int ReportError(const std::string& program, int argc, char** argv, const std::exception& e);
 
 }  // namespace wildfire

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -200,7 +201,7 @@ class Loader {
       const YAML::Node& e = (*n)[i];
       const std::string at = key + "[" + std::to_string(i) + "]";
       if (!e.IsMap())
-        throw ConfigError(source_ + ": " + at + ": must be a map {from_s, until_s, groups}");
+        throw ConfigError(source_ + ": " + at + ": must be a map {from_s, until_s, groups}", at);
       Partition p;
       for (const auto& kv : e) {
         const std::string k = kv.first.Scalar();
@@ -208,28 +209,31 @@ class Loader {
           double v;
           if (!kv.second.IsScalar() || !YAML::convert<double>::decode(kv.second, v) ||
               !std::isfinite(v))
-            throw ConfigError(source_ + ": " + at + "." + k + ": must be a number");
+            throw ConfigError(source_ + ": " + at + "." + k + ": must be a number", at + "." + k);
           (k == "from_s" ? p.from_s : p.until_s) = v;
         } else if (k == "groups") {
           if (!kv.second.IsSequence())
-            throw ConfigError(source_ + ": " + at + ".groups: must be a list of lists of UAV ids");
+            throw ConfigError(source_ + ": " + at + ".groups: must be a list of lists of UAV ids",
+                              at + ".groups");
           for (const auto& g : kv.second) {
             if (!g.IsSequence())
-              throw ConfigError(source_ + ": " + at +
-                                ".groups: must be a list of lists of UAV ids");
+              throw ConfigError(source_ + ": " + at + ".groups: must be a list of lists of UAV ids",
+                                at + ".groups");
             std::vector<int> ids;
             for (const auto& id : g) {
               int v;
               if (!id.IsScalar() || !YAML::convert<int>::decode(id, v))
                 throw ConfigError(source_ + ": " + at + ".groups: " +
-                                  (id.IsScalar() ? id.Scalar() : "?") + ": must be a UAV id");
+                                      (id.IsScalar() ? id.Scalar() : "?") + ": must be a UAV id",
+                                  at + ".groups");
               ids.push_back(v);
             }
             p.groups.push_back(ids);
           }
         } else {
           throw ConfigError(source_ + ": unknown key '" + at + "." + k +
-                            "' (known keys: from_s, until_s, groups)");
+                                "' (known keys: from_s, until_s, groups)",
+                            at + "." + k);
         }
       }
       out.push_back(p);
@@ -239,7 +243,7 @@ class Loader {
   void CheckAllUsed() const {
     for (const auto& [key, node] : flat_) {
       if (!used_.count(key)) {
-        throw ConfigError(source_ + ": unknown key '" + key + "'" + Suggest(key));
+        throw ConfigError(source_ + ": unknown key '" + key + "'" + Suggest(key), key);
       }
     }
   }
@@ -264,8 +268,8 @@ class Loader {
   }
   [[noreturn]] void Fail(const std::string& key, const YAML::Node& n,
                          const std::string& rule) const {
-    throw ConfigError(source_ + ": " + key + " = " + (n.IsScalar() ? n.Scalar() : "<non-scalar>") +
-                      ": " + rule);
+    const std::string value = n.IsScalar() ? n.Scalar() : "<non-scalar>";
+    throw ConfigError(source_ + ": " + key + " = " + value + ": " + rule, key, value, rule);
   }
   // Names the known key with the same last component, or the same parent, to help typos.
   std::string Suggest(const std::string& key) const {
@@ -311,7 +315,7 @@ class Validator {
   void Partitions(const std::string&, std::vector<Partition>&) {}  // checked against the team below
   [[noreturn]] void Fail(const std::string& key, const std::string& value,
                          const std::string& rule) const {
-    throw ConfigError(source_ + ": " + key + " = " + value + ": " + rule);
+    throw ConfigError(source_ + ": " + key + " = " + value + ": " + rule, key, value, rule);
   }
 
  private:
@@ -366,6 +370,42 @@ class Dumper {
   std::ostringstream out_;
 };
 
+// Builds the JSON object in visiting order, nested by key path (the YAML dump's twin).
+class JsonDumper {
+ public:
+  void Double(const std::string& key, double& v, const Range&) { At(key) = v; }
+  void Int(const std::string& key, int& v, const Range&) { At(key) = v; }
+  void Uint(const std::string& key, uint64_t& v) { At(key) = v; }
+  void Bool(const std::string& key, bool& v) { At(key) = v; }
+  void String(const std::string& key, std::string& v) { At(key) = v; }
+  void Choice(const std::string& key, std::string& v, const std::vector<std::string>&) {
+    At(key) = v;
+  }
+  void Partitions(const std::string& key, std::vector<Partition>& v) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const Partition& p : v) {
+      nlohmann::ordered_json e;
+      e["from_s"] = p.from_s;
+      e["until_s"] = p.until_s;
+      e["groups"] = p.groups;
+      list.push_back(e);
+    }
+    At(key) = list;
+  }
+  std::string Text() const {
+    return root_.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  }
+
+ private:
+  nlohmann::ordered_json& At(const std::string& key) {
+    nlohmann::ordered_json* node = &root_;
+    std::stringstream ss(key);
+    for (std::string p; std::getline(ss, p, '.');) node = &(*node)[p];
+    return *node;
+  }
+  nlohmann::ordered_json root_ = nlohmann::ordered_json::object();
+};
+
 void Flatten(const YAML::Node& node, const std::string& prefix, const std::string& source,
              std::map<std::string, YAML::Node>* flat) {
   for (const auto& kv : node) {
@@ -376,11 +416,12 @@ void Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
     } else if (value.IsScalar()) {
       (*flat)[key] = value;
     } else if (value.IsNull()) {
-      throw ConfigError(source + ": " + key + " has no value");
+      throw ConfigError(source + ": " + key + " has no value", key);
     } else if (key == "network.partitions") {
       (*flat)[key] = value;  // the one list-valued key
     } else {
-      throw ConfigError(source + ": " + key + " = <sequence>: must be a scalar or a map");
+      throw ConfigError(source + ": " + key + " = <sequence>: must be a scalar or a map", key,
+                        "<sequence>", "must be a scalar or a map");
     }
   }
 }
@@ -506,6 +547,26 @@ std::string DumpScenario(const Scenario& scenario) {
   Dumper d;
   VisitScenario(s, d);
   return d.Text();
+}
+
+std::string DumpScenarioJson(const Scenario& scenario) {
+  Scenario s = scenario;
+  JsonDumper d;
+  VisitScenario(s, d);
+  return d.Text();
+}
+
+std::string CheckResultJson(const std::exception* error) {
+  nlohmann::ordered_json j;
+  j["ok"] = error == nullptr;
+  if (error) {
+    const auto* c = dynamic_cast<const ConfigError*>(error);
+    j["key"] = c && !c->key().empty() ? nlohmann::ordered_json(c->key()) : nullptr;
+    j["value"] = c && c->value() ? nlohmann::ordered_json(*c->value()) : nullptr;
+    j["rule"] = c && !c->rule().empty() ? nlohmann::ordered_json(c->rule()) : nullptr;
+    j["message"] = error->what();
+  }
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace wildfire
