@@ -9,9 +9,11 @@
 #                        [--no-plots] [--quiet]
 #
 # Writes the run directory (as wildfire_sim does) plus processes.txt ("role id pid")
-# and logs/. Exits 0 only if the run completed. On Ctrl-C, or when the fire server
-# or the ground station dies, it stops every process it started and says which
-# failed; no process and no Fast DDS shared-memory file of the run outlives it.
+# and logs/. Exits 0 only if the run completed; else with the failing program's own
+# status (common/util/exit_code.h; 128+N for a signal N), 130 on Ctrl-C, 2 for a bad
+# argument, 1 for any other failure. On Ctrl-C, or when the fire server or the ground
+# station dies, it stops every process it started and says which failed; no process
+# and no Fast DDS shared-memory file of the run outlives it.
 # --realtime runs the free-running mode (every process on its own clock, X
 # simulated seconds per wall second, default 10) in place of lockstep. There an
 # agent is sent only the peers' states it could hear (within comm.range_m plus a
@@ -22,7 +24,7 @@
 # UDPv4 only, with the scenario's network: section applied to real packets (loss,
 # rate, partitions on time; delay at the receiving agent); needs root. The lab is
 # removed on exit, failure and Ctrl-C. Partitions are logged to partitions.csv.
-# Without --domain it takes a free one (its discovery port unused). --secure runs
+# Without --domain it takes a free one in [20, 119] (scripts/wildfire/supervisor.py). --secure runs
 # every process under DDS Security with the keystore DIR (made in the run
 # directory, for the team, when not given). Every process runs with a memory cap
 # (prlimit --as; Fast DDS 2.9.1 lacks the 2025 fix of a crafted packet that grows
@@ -30,10 +32,12 @@
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$root/build/bin"
+# Domains, process groups, shared-memory clean-up and exit codes: one module for every script.
+supervisor=(/usr/bin/python3 "$root/scripts/wildfire/supervisor.py")
 
 uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" plots=1 quiet=0
 secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
-usage() { sed -n '2,29p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,31p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -67,19 +71,9 @@ if [ ! -x "$bin/fire_server" ] || [ ! -x "$bin/uav_agent" ] || [ ! -x "$bin/grou
   bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1
 fi
 
-# A domain whose discovery port (7400 + 250 D + 2, where the fire server listens) is free.
-port_free() { ! ss -Hlun "sport = :$1" 2>/dev/null | grep -q .; }
-if [ -z "$domain" ]; then
-  for try in $(seq 0 199); do
-    d=$(( ( $$ + try ) % 200 + 20 ))
-    # (and no network lab of that number: the lab's namespaces are per domain)
-    if port_free $(( 7400 + 250 * d + 2 )) && ! ip netns list 2>/dev/null | grep -q "^wf$d-"; then domain=$d; break; fi
-  done
-  [ -n "$domain" ] || { echo "run_swarm: no free DDS domain in [20, 219]" >&2; exit 1; }
-elif ! port_free $(( 7400 + 250 * domain + 2 )); then
-  echo "run_swarm: --domain $domain is in use (UDP port $(( 7400 + 250 * domain + 2 )) is bound); choose another" >&2
-  exit 2
-fi
+# A domain whose discovery port (7400 + 250 D + 2, where the fire server listens) is free
+# and that has no network lab (the supervisor's one rule; it checks a --domain given too).
+domain="$("${supervisor[@]}" domain --prog run_swarm ${domain:+--domain "$domain"})" || exit $?
 [ -n "$out" ] || out="$root/runs/swarm-$(date +%Y%m%d-%H%M%S)"
 
 scenario=()
@@ -88,11 +82,13 @@ scenario=()
 [ -n "$steps" ] && scenario+=(--steps "$steps")
 [ -n "$seed" ] && scenario+=(--seed "$seed")
 [ -n "$loss" ] && scenario+=(--loss "$loss")
-# Validate the scenario once, with the same loader the processes use; learn N.
-if ! resolved="$("$bin/wildfire_sim" "${scenario[@]}" --dump-config 2>&1)"; then
+# Validate the scenario once, with the same loader the processes use, and read what the
+# script needs of it (N, dt, the network: section) from its JSON dump, once.
+if ! resolved="$("$bin/wildfire_sim" "${scenario[@]}" --dump-config --json 2>&1)"; then
   echo "run_swarm: $resolved" >&2; exit 2
 fi
-n=$(printf '%s\n' "$resolved" | awk '/^team:/{t=1;next} t&&/^  uavs:/{print $2; exit}')
+fields="$(/usr/bin/python3 "$root/scripts/wildfire/scenario.py" swarm-fields <<< "$resolved")" || exit 1
+read -r n dt net_loss net_rate net_delay net_scope net_parts <<< "$fields"
 common=("${scenario[@]}" --domain "$domain")
 [ -n "$keystore" ] && [ $secure -eq 0 ] && { echo "run_swarm: --keystore takes effect only with --secure" >&2; exit 2; }
 [ -n "$speed" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --speed takes effect only with --realtime" >&2; exit 2; }
@@ -100,13 +96,6 @@ common=("${scenario[@]}" --domain "$domain")
 case "$interest" in ""|range|none) ;; *) echo "run_swarm: --interest $interest: must be range or none" >&2; exit 2 ;; esac
 case "$transport" in ""|shm|udp) ;; *) echo "run_swarm: --transport $transport: must be shm or udp" >&2; exit 2 ;; esac
 # The network: section (the lab's impairments): only with --netns.
-read -r net_loss net_rate net_delay net_scope net_parts < <(printf '%s\n' "$resolved" | /usr/bin/python3 -c '
-import sys, yaml
-n = yaml.safe_load(sys.stdin)["network"]
-parts = ";".join("%s/%s/%s" % (p["from_s"], p["until_s"], "|".join(",".join(str(i) for i in g) for g in p["groups"]))
-                 for p in n["partitions"])
-print(n["loss"], n["rate_kbit"], n["delay_ms"], n["scope"], parts or "-")')
-dt=$(printf '%s\n' "$resolved" | awk '/^dt_s:/{print $2; exit}')
 if [ $netns -eq 1 ]; then
   [ -z "$transport" ] || [ "$transport" = udp ] ||
     { echo "run_swarm: --netns runs Fast DDS over UDPv4 only (no --transport $transport)" >&2; exit 2; }
@@ -159,7 +148,7 @@ cap_mib=$(( 768 + 4 * n ))
 export MALLOC_ARENA_MAX=2
 rm -f "$out/summary.json"  # a reused directory: only this run's summary counts
 : > "$out/processes.txt"
-shm_before="$(ls /dev/shm 2>/dev/null | sort)"
+shm_before="$("${supervisor[@]}" shm-list)"
 pids=()
 declare -A role_of
 wrap_for() {  # role id: the command prefix that puts a process in its namespace
@@ -170,40 +159,37 @@ wrap_for() {  # role id: the command prefix that puts a process in its namespace
     *) echo "ip netns exec wf$domain-a$2" ;;
   esac
 }
-start() {  # role id command...
+start() {  # role id command...: in a session and process group of its own (pgid = pid)
   local role="$1" id="$2"; shift 2
   local wrap; read -r -a wrap <<< "$(wrap_for "$role" "$id")"
-  "${wrap[@]}" prlimit --as=$(( cap_mib << 20 )) -- "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
+  setsid "${wrap[@]}" prlimit --as=$(( cap_mib << 20 )) -- "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
   local pid=$!
   pids+=("$pid"); role_of[$pid]="$role $id"
   echo "$role $id $pid" >> "$out/processes.txt"
 }
 
 # Removes the run's Fast DDS shared-memory files once none of its processes maps them.
-clean_shm() {
-  local now f in_use
-  now="$(ls /dev/shm 2>/dev/null | sort)"
-  in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sed 's|/dev/shm/||' | sort -u)"
-  comm -13 <(printf '%s\n' "$shm_before") <(printf '%s\n' "$now") | grep -E 'fastrtps|fast_datasharing|fastdds' |
-  while read -r f; do
-    base="${f#sem.}"
-    if ! printf '%s\n' "$in_use" | grep -qxF "$f" && ! printf '%s\n' "$in_use" | grep -qxF "$base"; then
-      rm -f "/dev/shm/$f"
-    fi
-  done
-}
+clean_shm() { printf '%s\n' "$shm_before" | "${supervisor[@]}" shm-clean --prog run_swarm; }
 
-stop_all() {  # signal every live process, wait a little, then kill
+group_alive() { kill -0 -- "-$1" 2>/dev/null; }
+stop_all() {  # SIGTERM to every process group, up to 3 s for them to go, then SIGKILL
   local pid
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  for pid in "${pids[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
   for _ in $(seq 1 30); do
     local alive=0
-    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    for pid in "${pids[@]}"; do group_alive "$pid" && alive=1; done
     [ $alive -eq 0 ] && break
     sleep 0.1
   done
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null; done
+  for pid in "${pids[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
   wait 2>/dev/null
+  # A killed group's last members are reaped by init: give them a moment before the clean-up.
+  for _ in $(seq 1 20); do
+    local alive=0
+    for pid in "${pids[@]}"; do group_alive "$pid" && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
   clean_shm
 }
 
@@ -251,11 +237,11 @@ if [ $netns -eq 1 ] && [ "$net_parts" != "-" ]; then
   scheduler_pid=$!
 fi
 
-failed=""
+failed="" failed_rc=1
 t0=$(date +%s.%N)
 last_report=0
 while :; do
-  if [ $interrupted -eq 1 ]; then failed="interrupted (Ctrl-C)"; break; fi
+  if [ $interrupted -eq 1 ]; then failed="interrupted (Ctrl-C)"; failed_rc=130; break; fi
   # The ground station writes summary.json last; do not wait on its teardown for ever.
   if [ -f "$out/summary.json" ] && [ -z "${summary_seen:-}" ]; then summary_seen=$(date +%s); fi
   if [ -n "${summary_seen:-}" ] && [ $(( $(date +%s) - summary_seen )) -gt 15 ] && kill -0 "$gs_pid" 2>/dev/null; then
@@ -264,13 +250,14 @@ while :; do
   fi
   if ! kill -0 "$gs_pid" 2>/dev/null; then
     wait "$gs_pid"; rc=$?
-    [ $rc -eq 0 ] || failed="ground_station (pid $gs_pid) exited with status $rc: $(tail -n 1 "$out/logs/ground_station_0.log")"
+    [ $rc -eq 0 ] || { failed="ground_station (pid $gs_pid) exited with status $rc ($("${supervisor[@]}" exit-name $rc)): $(tail -n 1 "$out/logs/ground_station_0.log")"; failed_rc=$rc; }
     break
   fi
   if ! kill -0 "$server_pid" 2>/dev/null; then
     wait "$server_pid"; rc=$?
     if [ $rc -ne 0 ]; then
-      failed="fire_server (pid $server_pid) exited with status $rc: $(tail -n 1 "$out/logs/fire_server_0.log")"; break
+      failed="fire_server (pid $server_pid) exited with status $rc ($("${supervisor[@]}" exit-name $rc)): $(tail -n 1 "$out/logs/fire_server_0.log")"
+      failed_rc=$rc; break
     fi
   fi
   if [ $quiet -eq 0 ] && [ -t 2 ]; then
@@ -306,7 +293,7 @@ lab_down
 trap - INT TERM
 if [ -n "$failed" ]; then
   echo "run_swarm: FAILED: $failed" >&2
-  exit 1
+  exit "$failed_rc"
 fi
 summary="$out/summary.json"
 if [ ! -f "$summary" ]; then echo "run_swarm: FAILED: no summary.json written" >&2; exit 1; fi

@@ -1,16 +1,19 @@
 # Helpers for the multi-process tests: a DDS domain per test derived from the
-# process id, a scratch directory, and a trap that kills every process the
-# test started and removes their Fast DDS shared-memory files, even on failure.
+# process id (in the tests' own range [120, 232], apart from the [20, 119] that
+# run_swarm.sh and sweep.py pick themselves: scripts/wildfire/supervisor.py), a
+# scratch directory, and a trap that kills every process the test started and
+# removes their Fast DDS shared-memory files, even on failure.
 # With WILDFIRE_KEEP_FAILED=DIR, a failed test's scratch directory (its run
 # directories and their logs) is copied to DIR/<test>.<pid> before it is removed
 # (scripts/stress.sh sets it, and keeps what the test printed beside it).
 set -uo pipefail
 BIN="${WILDFIRE_BIN:?set WILDFIRE_BIN to build/bin}"
 ROOT="${WILDFIRE_ROOT:?set WILDFIRE_ROOT to the source tree}"
-DOMAIN=$(( ($$ % 180) + 30 ))
+SUPERVISOR=(/usr/bin/python3 "$ROOT/scripts/wildfire/supervisor.py")
+DOMAIN="$("${SUPERVISOR[@]}" test-domain $$)" || { echo "lib.sh: no test domain" >&2; exit 1; }
 WORK="$(mktemp -d /tmp/wildfire_it.XXXXXX)"
 TEST_NAME="$(basename "$0" .sh)"
-SHM_BEFORE="$(ls /dev/shm 2>/dev/null | sort)"
+SHM_BEFORE="$(ls /dev/shm 2>/dev/null | sort)"  # (every file: tests compare against it)
 PIDS=()
 cleanup() {
   local rc=$?
@@ -19,9 +22,7 @@ cleanup() {
   wait 2>/dev/null
   # Processes that were not our children may still be exiting: wait until they are gone.
   for _ in $(seq 1 50); do pgrep -f -- "--domain $DOMAIN( |$)" > /dev/null || break; sleep 0.1; done
-  in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sed 's|/dev/shm/||' | sort -u)"
-  comm -13 <(printf '%s\n' "$SHM_BEFORE") <(ls /dev/shm 2>/dev/null | sort) | grep -E 'fastrtps|fastdds' |
-    while read -r f; do printf '%s\n' "$in_use" | grep -qxF "${f#sem.}" || rm -f "/dev/shm/$f"; done
+  printf '%s\n' "$SHM_BEFORE" | "${SUPERVISOR[@]}" shm-clean --prog "$TEST_NAME"
   if [ $rc -ne 0 ] && [ -n "${WILDFIRE_KEEP_FAILED:-}" ]; then
     mkdir -p "$WILDFIRE_KEEP_FAILED" && cp -a "$WORK" "$WILDFIRE_KEEP_FAILED/$TEST_NAME.$$" 2>/dev/null &&
       echo "kept: $WILDFIRE_KEEP_FAILED/$TEST_NAME.$$" >&2

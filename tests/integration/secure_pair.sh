@@ -1,21 +1,20 @@
 #!/usr/bin/env bash
 # The keystore against real Fast DDS: makes a keystore and the bad identities with the
 # real scripts in a scratch directory, then runs `secure_pair checks` (see secure_pair.cc)
-# on a domain in 200-230 derived from this shell's pid. Removes the scratch directory and
+# on the test domain of this shell's pid (scripts/wildfire/supervisor.py). Removes the scratch directory and
 # the Fast DDS shared-memory files the run left, even on failure.
 set -uo pipefail
 BIN="${WILDFIRE_BIN:?set WILDFIRE_BIN to build/bin}"
 ROOT="${WILDFIRE_ROOT:?set WILDFIRE_ROOT to the source tree}"
-DOMAIN=$(( 200 + $$ % 31 ))
+SUPERVISOR=(/usr/bin/python3 "$ROOT/scripts/wildfire/supervisor.py")
+DOMAIN="$("${SUPERVISOR[@]}" test-domain $$)" || { echo "secure_pair: no test domain" >&2; exit 1; }
 WORK="$(mktemp -d /tmp/wildfire_secure_pair.XXXXXX)"
-SHM_BEFORE="$(ls /dev/shm 2>/dev/null | sort)"
+SHM_BEFORE="$("${SUPERVISOR[@]}" shm-list)"
 PID=""
 cleanup() {
   [ -z "$PID" ] || { kill -KILL "$PID" 2>/dev/null; wait "$PID" 2>/dev/null; }
   # Only files this run made, and only those no live process still maps.
-  in_use="$(cat /proc/[0-9]*/maps 2>/dev/null | grep -o '/dev/shm/[^ ]*' | sed 's|/dev/shm/||' | sort -u)"
-  comm -13 <(printf '%s\n' "$SHM_BEFORE") <(ls /dev/shm 2>/dev/null | sort) | grep -E 'fastrtps|fastdds' |
-    while read -r f; do printf '%s\n' "$in_use" | grep -qxF "${f#sem.}" || rm -f "/dev/shm/$f"; done
+  printf '%s\n' "$SHM_BEFORE" | "${SUPERVISOR[@]}" shm-clean --prog secure_pair
   [ "${KEEP_WORK:-0}" = 1 ] || rm -rf "$WORK"
 }
 trap cleanup EXIT
