@@ -1,0 +1,201 @@
+"""Scenarios and points: the base as the real loader resolves it, one complete file per point.
+
+The base scenario comes from `wildfire_sim --dump-config --json`, each point's scenario is
+written in the dump's own YAML form (scripts/wildfire/scenario.py) and checked with
+`wildfire_sim --config POINT --check --json`, whose verdict names the offending key.
+"""
+import hashlib
+import itertools
+import json
+import os
+import re
+import subprocess
+
+from wildfire import scenario
+from wildfire.sweep.spec import DISTRIBUTED, SpecError
+
+def scenario_text(value):
+    """A spec value as YAML text for the scenario file (floats round-trip exactly)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)
+    return json.dumps(value)
+
+
+def name_text(value):
+    """A value as it appears in a point's name and in the csv (2.0 stays apart from 2)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def suggest(key, known):
+    parent = key[:key.rfind(".") + 1]
+    siblings = [k[len(parent):] for k in known if k.startswith(parent) and "." not in k[len(parent):]]
+    if not siblings:
+        return " (not a scenario key)"
+    under = " under '%s'" % parent[:-1] if parent else ""
+    return " (known keys%s: %s)" % (under, ", ".join(siblings))
+
+
+
+class Scenarios:
+    """Resolves the base with wildfire_sim and validates every point's scenario with it."""
+
+    def __init__(self, sim, spec, spec_path):
+        self.sim, self.spec, self.spec_path = sim, spec, spec_path
+        base = spec["base"]
+        args = []
+        self.base_path = None
+        if base != "default":
+            self.base_path = os.path.normpath(os.path.join(os.path.dirname(spec_path), base))
+            if not os.path.isfile(self.base_path):
+                raise SpecError("%s: base = %s: no such scenario file (%s)"
+                                % (spec_path, base, self.base_path))
+            args = ["--config", self.base_path]
+        try:
+            self.base = scenario.dump(sim, args)
+        except scenario.ProgramError as e:
+            raise SpecError("%s: base = %s: %s" % (spec_path, base, e))
+        for where in ("set", "axes"):
+            for key in spec[where]:
+                if key not in self.base:
+                    raise SpecError("%s: %s.%s: unknown scenario key%s"
+                                    % (spec_path, where, key, suggest(key, self.base)))
+        for key, to in spec["emulate"].items():
+            if to not in self.base:
+                raise SpecError("%s: emulate.%s = %s: unknown scenario key%s"
+                                % (spec_path, key, to, suggest(to, self.base)))
+        self._checked = {}
+
+    def point(self, params, seed, mode="inprocess"):
+        """The point's complete scenario: (YAML text, steps)."""
+        texts = {}
+        steps = self.base.get("steps")
+        for key, value in list(self.spec["set"].items()) + list(params.items()):
+            # Over the emulated network, the value goes to the network's key (say
+            # network.loss for comm.loss: real packets lost, not the link model's).
+            if mode == "realtime-netns" and key in self.spec["emulate"]:
+                key = self.spec["emulate"][key]
+            texts[key] = scenario_text(value)
+            if key == "steps":
+                steps = value
+        texts["seed"] = str(seed)
+        # A sweep renders no per-run figures and draws no progress line.
+        texts["output.plots"] = "false"
+        texts["output.progress"] = "false"
+        steps = steps if isinstance(steps, int) and not isinstance(steps, bool) else 0
+        return scenario.to_yaml(self.base, texts), steps
+
+    def point_text(self, params, seed, mode="inprocess"):
+        return self.point(params, seed, mode)[0]
+
+    def validate(self, point, tmpdir):
+        """Loads the point's scenario with the real loader; raises a SpecError naming the spec key."""
+        if point.scenario in self._checked:
+            return
+        path = os.path.join(tmpdir, "point.yaml")
+        with open(path, "w") as f:
+            f.write(point.scenario)
+        try:
+            verdict = scenario.check(self.sim, ["--config", path])
+        except (scenario.ProgramError, subprocess.TimeoutExpired) as e:
+            raise SpecError("%s: point %s: %s" % (self.spec_path, point.name, e))
+        if not verdict["ok"]:
+            key, value, rule = verdict.get("key"), verdict.get("value"), verdict.get("rule")
+            if key not in self.base or value is None or rule is None:  # not one scenario key's value
+                raise SpecError("%s: point %s: wildfire_sim: %s"
+                                % (self.spec_path, point.name, verdict.get("message")))
+            if key in point.params:
+                where = "axes." + key
+            elif key in self.spec["set"]:
+                where = "set." + key
+            else:  # a rule across keys, on a key the spec leaves to the base
+                where = key
+                value += ", from the base scenario"
+            raise SpecError("%s: %s = %s (point %s): %s"
+                            % (self.spec_path, where, value, point.name, rule))
+        self._checked[point.scenario] = True
+
+
+# ---------------------------------------------------------------------------------------------
+# Points and modes.
+
+
+class Point:
+    def __init__(self, mode, params, seed, scenario, speed, steps):
+        self.mode, self.params, self.seed, self.scenario = mode, params, seed, scenario
+        self.speed = speed
+        parts = [mode] + ["%s=%s" % (k, name_text(v)) for k, v in params.items()]
+        parts.append("seed=%d" % seed)
+        self.name = safe_name("__".join(parts))
+        self.distributed = mode in DISTRIBUTED
+        self.steps = steps
+
+    def mode_args(self):
+        """Flags after the common ones (domain excluded: it is not part of what a point is)."""
+        if self.mode == "realtime":
+            return ["--realtime", "--speed", name_text(self.speed)]
+        if self.mode == "realtime-netns":
+            return ["--realtime", "--netns", "--speed", name_text(self.speed)]
+        return []
+
+    def identity(self):
+        h = hashlib.sha256()
+        h.update(("%s\n%s\n" % (self.mode, " ".join(self.mode_args()))).encode())
+        h.update(self.scenario.encode())
+        return h.hexdigest()
+
+
+def safe_name(name):
+    clean = re.sub(r"[^A-Za-z0-9._=+-]", "_", name)
+    if clean != name or len(clean) > 180:
+        # Keep distinct names distinct after cleaning (and short).
+        clean = clean[:170] + "~" + hashlib.sha256(name.encode()).hexdigest()[:8]
+    return clean
+
+
+
+def make_points(spec, scenarios, modes):
+    axes = spec["axes"]
+    keys = list(axes)
+    points = []
+    for mode in modes:
+        for combo in itertools.product(*(axes[k] for k in keys)):
+            params = dict(zip(keys, combo))
+            for seed in spec["seeds"]:
+                text, steps = scenarios.point(params, seed, mode)
+                points.append(Point(mode, params, seed, text, spec["speed"], steps))
+    return points
+
+
+def check_modes(root, spec_path, modes, sim):
+    """Refuses modes this checkout cannot run, before anything runs."""
+    if not (os.path.isfile(sim) and os.access(sim, os.X_OK)):
+        raise SpecError("%s not found: build it first (cmake --build build --target wildfire_sim)"
+                        % sim)
+    distributed = [m for m in modes if m in DISTRIBUTED]
+    if not distributed:
+        return
+    rc, out, err = scenario.run(["bash", os.path.join(root, "scripts", "run_swarm.sh"), "--help"])
+    help_text = out + err
+
+    def has(flag):
+        return re.search(r"(?<![\w-])%s(?![\w-])" % re.escape(flag), help_text) is not None
+
+    need = {"realtime": ["--realtime", "--speed"], "realtime-netns": ["--realtime", "--netns", "--speed"]}
+    for mode in distributed:
+        missing = [f for f in need.get(mode, []) if not has(f)]
+        if missing:
+            raise SpecError("%s: modes: %s is not supported by this checkout (scripts/run_swarm.sh "
+                            "--help does not list %s)" % (spec_path, mode, " ".join(missing)))
+    bin_dir = os.path.join(root, "build", "bin")
+    absent = [b for b in ("fire_server", "uav_agent", "ground_station")
+              if not os.access(os.path.join(bin_dir, b), os.X_OK)]
+    if absent:
+        raise SpecError("%s: modes: %s needs %s in %s: build them first (scripts/build.sh)"
+                        % (spec_path, distributed[0], ", ".join(absent), bin_dir))
+

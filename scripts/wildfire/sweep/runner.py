@@ -1,0 +1,192 @@
+"""Running points: process groups, distinct DDS domains, bounded parallelism, clean stops.
+
+The process groups, the domains and the shared-memory clean-up are the supervisor's
+(scripts/wildfire/supervisor.py): one rule for every script.
+"""
+import json
+import os
+import select
+import shutil
+import signal
+import subprocess
+import time
+
+from wildfire import supervisor
+from wildfire.scenario import last_line
+from wildfire.sweep.store import now_text, read_json, write_atomic
+
+# A stopped point's run_swarm.sh stops its own processes first: give it that long.
+STOP_GRACE_S = 15.0
+
+
+class Running:
+    def __init__(self, point, proc, domain, started, deadline, out_f, err_f):
+        self.point, self.proc, self.domain, self.started = point, proc, domain, started
+        self.deadline, self.out_f, self.err_f = deadline, out_f, err_f
+        self.pgid = proc.pid
+        self.stop_reason = None
+
+
+def signal_name(n):
+    try:
+        return signal.Signals(n).name
+    except ValueError:
+        return "signal %d" % n
+
+
+class Runner:
+    def __init__(self, root, sweep, sim, todo, jobs, jobs_given, reporter, after_each):
+        self.root = root
+        self.sweep, self.sim, self.jobs, self.jobs_given = sweep, sim, jobs, jobs_given
+        self.after_each = after_each
+        self.pending = list(todo)
+        self.running = []
+        self.reporter = reporter
+        self.stop_signal = None
+        self.domain_seed = os.getpid() * 7  # where this sweep starts walking the domains
+
+    def can_start(self, p):
+        n = len(self.running)
+        n_dist = sum(r.point.distributed for r in self.running)
+        if self.jobs_given:
+            return n < self.jobs and (not p.distributed or n_dist < min(self.jobs, 2))
+        # By default a distributed point has the machine to itself (its processes fill both
+        # cores); in-process points run two at a time.
+        if p.distributed:
+            return n == 0
+        return n < self.jobs and n_dist == 0
+
+    def free_domain(self):
+        """A free automatic domain (the supervisor's rule) that no running point has."""
+        return supervisor.choose_domain(seed=self.domain_seed,
+                                        exclude={r.domain for r in self.running})
+
+    def start(self, p, timeout_s):
+        sweep = self.sweep
+        run_dir = sweep.run_dir(p)
+        if os.path.exists(run_dir):
+            shutil.rmtree(run_dir)  # an earlier failed or interrupted attempt
+        scenario_path = sweep.path("points", p.name + ".yaml")
+        write_atomic(scenario_path, "# the scenario of sweep point %s (scripts/sweep.py)\n%s"
+                     % (p.name, p.scenario))
+        domain = None
+        if p.distributed:
+            domain = self.free_domain()
+            cmd = ["bash", os.path.join(self.root, "scripts", "run_swarm.sh"), "--config", scenario_path,
+                   "--out", run_dir, "--domain", str(domain), "--no-plots", "--quiet"] + p.mode_args()
+        else:
+            cmd = [self.sim, "--config", scenario_path, "--out", run_dir, "--no-plots", "--quiet"]
+        out_f = open(sweep.path("logs", p.name + ".out"), "w")
+        err_f = open(sweep.path("logs", p.name + ".err"), "w")
+        shm_before = supervisor.shm_files() if p.distributed else None
+        try:
+            proc = supervisor.start(cmd, stdin=subprocess.DEVNULL, stdout=out_f, stderr=err_f)
+        except OSError as e:  # a point that cannot start is a failed point, not a lost sweep
+            out_f.close()
+            err_f.close()
+            rec = self.write_record(p, {"status": "failed", "exit_status": None, "command": cmd,
+                                        "error": "cannot start %s: %s" % (cmd[0], e.strerror),
+                                        "wall_time_s": 0.0, "finished": now_text()})
+            self.reporter.finished(p, rec)
+            self.after_each()
+            return
+        started = time.monotonic()
+        r = Running(p, proc, domain, started, started + timeout_s, out_f, err_f)
+        r.shm_before = shm_before
+        self.running.append(r)
+        self.write_record(p, {"status": "running", "pid": proc.pid, "domain": domain,
+                              "command": cmd, "started": now_text()})
+        self.reporter.started(p, domain)
+
+    def write_record(self, p, fields):
+        rec = {"name": p.name, "mode": p.mode, "params": p.params, "seed": p.seed,
+               "identity": p.identity(), "steps": p.steps,
+               "run_dir": os.path.relpath(self.sweep.run_dir(p), self.sweep.out),
+               "logs": os.path.relpath(self.sweep.path("logs", p.name + ".err"), self.sweep.out)}
+        rec.update(fields)
+        write_atomic(self.sweep.record_path(p), json.dumps(rec, indent=2) + "\n")
+        return rec
+
+    def finish(self, r):
+        p, rc = r.point, r.proc.returncode
+        wall = time.monotonic() - r.started
+        r.out_f.close()
+        r.err_f.close()
+        self.running.remove(r)
+        leftovers = supervisor.group_members(r.pgid)
+        if leftovers:  # nothing of a point outlives it
+            supervisor.stop_groups([r.proc], grace_s=2.0)
+        if r.shm_before is not None:  # nor its Fast DDS files (run_swarm.sh removes them too)
+            supervisor.clean_shm(r.shm_before)
+        with open(self.sweep.path("logs", p.name + ".err")) as f:
+            err = last_line(f.read())
+        summary = read_json(os.path.join(self.sweep.run_dir(p), "summary.json"))
+        status, error = "ok", ""
+        if r.stop_reason:
+            status, error = r.stop_reason
+        elif rc != 0:
+            status = "failed"
+            error = ("exit %d" % rc) if rc > 0 else ("killed by %s" % signal_name(-rc))
+        elif summary is None:
+            status, error = "failed", "exit 0 but no summary.json"
+        elif summary.get("completed") is False:
+            status, error = "failed", "exit 0 but summary.json says completed: false"
+        if status != "ok" and err:
+            error += ": " + err
+        if leftovers:
+            error = (error + "; " if error else "") + "%d leftover processes killed" % len(leftovers)
+        rec = self.write_record(p, {"status": status, "exit_status": rc, "error": error,
+                                    "wall_time_s": round(wall, 3), "domain": r.domain,
+                                    "finished": now_text()})
+        self.reporter.finished(p, rec)
+        self.after_each()
+
+    def stop(self, runs, reason):
+        """SIGTERM to every process group, up to STOP_GRACE_S to exit, then SIGKILL."""
+        for r in runs:
+            r.stop_reason = r.stop_reason or reason(r)
+        supervisor.stop_groups([r.proc for r in runs], grace_s=STOP_GRACE_S)
+        for r in list(runs):
+            self.finish(r)
+
+    def on_signal(self, signum, _frame):
+        if self.stop_signal is None:
+            self.stop_signal = signum
+
+    def run(self, timeout_s):
+        wake_r, wake_w = os.pipe()
+        os.set_blocking(wake_w, False)
+        os.set_blocking(wake_r, False)
+        old = {s: signal.signal(s, self.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+        old[signal.SIGCHLD] = signal.signal(signal.SIGCHLD, lambda *_: None)
+        old_fd = signal.set_wakeup_fd(wake_w, warn_on_full_buffer=False)
+        try:
+            while (self.pending or self.running) and self.stop_signal is None:
+                for r in list(self.running):
+                    if r.proc.poll() is not None:
+                        self.finish(r)
+                while self.pending and self.can_start(self.pending[0]) and self.stop_signal is None:
+                    self.start(self.pending.pop(0), timeout_s)
+                late = [r for r in self.running if time.monotonic() > r.deadline]
+                if late:
+                    self.stop(late, lambda r: ("failed", "timed out after %g s" % timeout_s))
+                self.reporter.tick(self)
+                if self.running and not any(r.proc.poll() is not None for r in self.running):
+                    select.select([wake_r], [], [], 0.5)
+                    try:
+                        while os.read(wake_r, 512):
+                            pass
+                    except BlockingIOError:
+                        pass
+            if self.stop_signal is not None and self.running:
+                name = signal_name(self.stop_signal)
+                self.reporter.note("%s: stopping %d running point(s)" % (name, len(self.running)))
+                self.stop(self.running, lambda r: ("interrupted", "stopped by the sweep's " + name))
+        finally:
+            signal.set_wakeup_fd(old_fd)
+            for s, h in old.items():
+                signal.signal(s, h)
+            os.close(wake_r)
+            os.close(wake_w)
+            self.reporter.close()
+
