@@ -8,7 +8,7 @@ packages=(
   libyaml-cpp-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libssl-dev openssl
-  python3-numpy python3-matplotlib python3-yaml
+  python3-numpy python3-matplotlib python3-yaml python3-pytest
   procps bc
   iproute2 nftables iputils-ping
 )

@@ -60,9 +60,15 @@ foreach(t world_clock_test view_assembler_test agent_loop_test station_test radi
   gtest_discover_tests(${t} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
 
-add_test(NAME sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/sweep_test.sh)
-set_tests_properties(sweep PROPERTIES LABELS unit TIMEOUT 180
-  ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
+# The Python side (pytest, Debian's python3-pytest): the sweep end to end, and the supervisor
+# module every script uses (domains, process groups, shm clean-up, exit codes). No cache and no
+# bytecode is written into the tree.
+foreach(t sweep supervisor)
+  add_test(NAME ${t} COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q
+    ${CMAKE_CURRENT_SOURCE_DIR}/unit/${t}_test.py)
+  set_tests_properties(${t} PROPERTIES LABELS unit TIMEOUT 180
+    ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endforeach()
 
 # DDS Security: the keystore scripts and the keystore checks (one ctest: the
 # keystore it makes, about 3 s, is then made once), and the documents against

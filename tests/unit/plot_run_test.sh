@@ -34,7 +34,7 @@ printf '#!/bin/sh\necho "ModuleNotFoundError: No module named numpy (the wrong p
 chmod +x "$work/badpy/python3"
 PATH="$work/badpy:$PATH" python3 -c 'pass' 2> /dev/null && { echo "FAIL: the stand-in python3 is not first on PATH"; exit 1; }
 out="$work/swarm"
-PATH="$work/badpy:$PATH" bash "$ROOT/scripts/run_swarm.sh" --uavs 3 --steps 60 --domain $(( 30 + $$ % 180 )) --out "$out" --quiet \
+PATH="$work/badpy:$PATH" bash "$ROOT/scripts/run_swarm.sh" --uavs 3 --steps 60 --domain "$(/usr/bin/python3 "$ROOT/scripts/wildfire/supervisor.py" test-domain $$)" --out "$out" --quiet \
   > "$work/swarm.log" 2>&1 || { cat "$work/swarm.log"; echo "FAIL: run_swarm.sh with another python3 first on PATH"; exit 1; }
 grep -q "plotting failed" "$work/swarm.log" && { cat "$out/logs/plots.log"; echo "FAIL: plotting used the wrong python3"; exit 1; }
 for f in fire fov altitude final trajectories metrics; do
