@@ -120,10 +120,10 @@ network_of() {  # config -> "loss rate delay scope"
   local bin dump
   bin="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin/wildfire_sim"
   [ -x "$bin" ] || die "build/bin/wildfire_sim is missing (scripts/build.sh)"
-  dump="$("$bin" ${1:+--config "$1"} --dump-config)" || exit 2
+  dump="$("$bin" ${1:+--config "$1"} --dump-config --json)" || exit 2
   /usr/bin/python3 -c '
-import sys, yaml
-n = yaml.safe_load(sys.stdin)["network"]
+import json, sys
+n = json.load(sys.stdin)["network"]
 print(n["loss"], n["rate_kbit"], n["delay_ms"], n["scope"])' <<< "$dump"
 }
 
