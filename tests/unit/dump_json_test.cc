@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "config/flags.h"
 #include "config/load_scenario.h"
 
 namespace wildfire {
@@ -142,6 +143,34 @@ TEST(DumpJsonTest, CheckResultIsOneJsonObject) {
   EXPECT_EQ(k["ok"], false);
   EXPECT_TRUE(k["key"].is_null());
   EXPECT_EQ(k["message"], "disk full");
+}
+
+TEST(DumpJsonTest, JsonIsAModifierOfDumpOrCheckOnly) {
+  ScenarioFlags sf;
+  sf.json = true;
+  EXPECT_THROW(sf.CheckJsonUse(false), ConfigError);
+  EXPECT_NO_THROW(sf.CheckJsonUse(true));
+  sf.dump_config = true;
+  EXPECT_NO_THROW(sf.CheckJsonUse(false));
+  EXPECT_EQ(sf.Dump(DefaultScenario()), DumpScenarioJson(DefaultScenario()));
+  sf.json = false;
+  EXPECT_EQ(sf.Dump(DefaultScenario()), DumpScenario(DefaultScenario()));
+}
+
+TEST(DumpJsonTest, ErrorsAreJsonOnlyUnderCheckAndJson) {
+  std::vector<std::string> args = {"prog", "--bogus", "--json", "--check"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  EXPECT_TRUE(WantsCheckJson(4, argv.data()));
+  EXPECT_FALSE(WantsCheckJson(3, argv.data()));  // --check not among them
+  ::testing::internal::CaptureStdout();
+  const int rc = ReportError("prog", 4, argv.data(), ConfigError("bad", "--bogus"));
+  const json j = json::parse(::testing::internal::GetCapturedStdout());
+  EXPECT_EQ(rc, 2);
+  EXPECT_EQ(j["key"], "--bogus");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(ReportError("prog", 3, argv.data(), std::runtime_error("io")), 1);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "prog: io\n");
 }
 
 }  // namespace
