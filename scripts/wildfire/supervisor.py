@@ -287,6 +287,8 @@ def main(argv):
         for name in sorted(shm_files()):
             print(name)
     elif a.cmd == "shm-clean":
+        # A second Ctrl-C while a script cleans up must not leave the files behind.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         clean_shm({line.strip() for line in sys.stdin if line.strip()})
     elif a.cmd == "exit-name":
         print(exit_name(a.code))
