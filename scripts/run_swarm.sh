@@ -4,10 +4,12 @@
 #
 #   scripts/run_swarm.sh [--uavs N] [--config FILE] [--out DIR] [--steps K] [--seed S]
 #                        [--loss P] [--domain D] [--deadline-ms MS] [--startup-s S]
+#                        [--clock-silence-s S] [--station-timeout-s S]
 #                        [--realtime [--speed X] [--interest range|none]]
 #                        [--transport shm|udp] [--netns] [--secure [--keystore DIR]]
 #                        [--no-plots] [--quiet]
 #
+# The timing flags (--deadline-ms ... --station-timeout-s) go to every process alike.
 # Writes the run directory (as wildfire_sim does) plus processes.txt ("role id pid")
 # and logs/. Exits 0 only if the run completed; else with the failing program's own
 # status (common/util/exit_code.h; 128+N for a signal N), 130 on Ctrl-C, 2 for a bad
@@ -35,9 +37,9 @@ bin="$root/build/bin"
 # Domains, process groups, shared-memory clean-up and exit codes: one module for every script.
 supervisor=(/usr/bin/python3 "$root/scripts/wildfire/supervisor.py")
 
-uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" plots=1 quiet=0
+uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" silence="" station_timeout="" plots=1 quiet=0
 secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
-usage() { sed -n '2,31p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,33p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -50,6 +52,8 @@ while [ $# -gt 0 ]; do
     --domain) need "$@"; domain="$2"; shift 2 ;;
     --deadline-ms) need "$@"; deadline="$2"; shift 2 ;;
     --startup-s) need "$@"; startup="$2"; shift 2 ;;
+    --clock-silence-s) need "$@"; silence="$2"; shift 2 ;;
+    --station-timeout-s) need "$@"; station_timeout="$2"; shift 2 ;;
     --realtime) realtime=1; shift ;;
     --speed) need "$@"; speed="$2"; shift 2 ;;
     --interest) need "$@"; interest="$2"; shift 2 ;;
@@ -116,12 +120,15 @@ if [ $realtime -eq 1 ]; then
   [ -n "$speed" ] && common+=(--speed "$speed")
 fi
 
+# The timing flags, the same for every process (ProtocolTimeouts).
+[ -n "$deadline" ] && common+=(--deadline-ms "$deadline")
+[ -n "$startup" ] && common+=(--startup-s "$startup")
+[ -n "$silence" ] && common+=(--clock-silence-s "$silence")
+[ -n "$station_timeout" ] && common+=(--station-timeout-s "$station_timeout")
+
 # Every value passed on is checked once, up front, by the programs themselves
 # (--check: the same message and exit 2 as a real start), before anything starts.
-server_args=("${common[@]}")
-[ -n "$deadline" ] && server_args+=(--deadline-ms "$deadline")
-[ -n "$startup" ] && server_args+=(--startup-s "$startup")
-for check in "fire_server ${server_args[*]@Q}" "ground_station ${common[*]@Q} --out ${out@Q}" \
+for check in "fire_server ${common[*]@Q}" "ground_station ${common[*]@Q} --out ${out@Q}" \
              "uav_agent ${common[*]@Q}${interest:+ --interest $interest} --id 0"; do
   eval "set -- $check"
   prog="$1"; shift
@@ -213,11 +220,8 @@ net_args() {  # role id: where the process's Fast DDS listens (the lab only)
   esac
 }
 
-server_args=("${common[@]}")
-[ -n "$deadline" ] && server_args+=(--deadline-ms "$deadline")
-[ -n "$startup" ] && server_args+=(--startup-s "$startup")
 # The fire server first: it runs discovery (clients retry until it is up).
-start fire_server 0 "$bin/fire_server" "${server_args[@]}" $(net_args fire_server 0)
+start fire_server 0 "$bin/fire_server" "${common[@]}" $(net_args fire_server 0)
 server_pid=${pids[0]}
 start ground_station 0 "$bin/ground_station" "${common[@]}" $(net_args ground_station 0) --out "$out"
 gs_pid=${pids[1]}
