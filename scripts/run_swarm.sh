@@ -166,10 +166,16 @@ wrap_for() {  # role id: the command prefix that puts a process in its namespace
     *) echo "ip netns exec wf$domain-a$2" ;;
   esac
 }
-start() {  # role id command...: in a session and process group of its own (pgid = pid)
+# Each process in a process group of its own (pgid = pid), so stopping it stops
+# all it started, but in this session: a session of its own (setsid) would put it
+# in a scheduler autogroup of its own (sched_autogroup_enabled), and the fire
+# server, one group among a dozen, would get a twelfth of the cores. Measured
+# on the paper run: 1.2x slower stepping under setsid. (perl is Essential in Debian.)
+own_group=(/usr/bin/perl -e 'setpgrp(0, 0) or die "setpgrp: $!\n"; exec { $ARGV[0] } @ARGV or die "$ARGV[0]: $!\n"' --)
+start() {  # role id command...
   local role="$1" id="$2"; shift 2
   local wrap; read -r -a wrap <<< "$(wrap_for "$role" "$id")"
-  setsid "${wrap[@]}" prlimit --as=$(( cap_mib << 20 )) -- "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
+  "${own_group[@]}" "${wrap[@]}" prlimit --as=$(( cap_mib << 20 )) -- "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
   local pid=$!
   pids+=("$pid"); role_of[$pid]="$role $id"
   echo "$role $id $pid" >> "$out/processes.txt"
