@@ -7,7 +7,13 @@ namespace wildfire {
 
 FreeRunningClock::FreeRunningClock(const Scenario& s, std::vector<double> ros_grid,
                                    const ProtocolTimeouts& t, double speed, ClockOutbox* out)
-    : s_(s), t_(t), period_s_(s.dt_s / speed), out_(out), fire_(s, std::move(ros_grid)) {}
+    : s_(s),
+      t_(t),
+      period_s_(s.dt_s / speed),
+      out_(out),
+      fire_(s, std::move(ros_grid)),
+      gate_(s.team.uavs, {ClockEndpoint::kTick, ClockEndpoint::kTile},
+            t.StartupSeconds(s.team.uavs)) {}
 
 RunState FreeRunningClock::run_state() const { return RunStateOf(phase_); }
 
@@ -31,41 +37,13 @@ void FreeRunningClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, b
 
 double FreeRunningClock::Poll(double now_s) {
   if (phase_ == Phase::kStarting) {
-    if (first_poll_s_ < 0) first_poll_s_ = now_s;
-    auto matched = [&](ClockEndpoint e, uint64_t p) { return matched_.Has(e, p); };
-    // Ready: every agent joined with its tick and tile readers matched, and a
-    // station whose readers matched heard every join.
-    std::vector<std::string> missing;
-    for (int id = 0; id < s_.team.uavs; ++id) {
-      auto j = joins_.find(id);
-      if (j == joins_.end())
-        missing.push_back("uav " + std::to_string(id) + ": no join heard");
-      else if (!matched(ClockEndpoint::kTick, j->second.participant) ||
-               !matched(ClockEndpoint::kTile, j->second.participant))
-        missing.push_back("uav " + std::to_string(id) +
-                          ": its tick or fire_tile reader has not matched");
-    }
-    bool station = false;
-    for (const auto& [w, st] : stations_) {
-      const auto& [participant, status] = st;
-      bool all = status.ready && matched(ClockEndpoint::kTick, participant) &&
-                 matched(ClockEndpoint::kTile, participant);
-      for (const auto& [id, from] : joins_)
-        all =
-            all && std::any_of(status.heard.begin(), status.heard.end(), [&](const RosterEntry& e) {
-              return e.id == id && e.owner == from.writer;
-            });
-      station = station || all;
-    }
-    if (!station) missing.push_back("no ready ground station that heard every join");
-    const bool timed_out = now_s - first_poll_s_ >= t_.StartupSeconds(s_.team.uavs);
-    if (!missing.empty() && !timed_out) return now_s + t_.startup_poll_s;
-    if (!missing.empty()) {
-      std::string line = "start-up after " +
-                         std::to_string(static_cast<int>(now_s - first_poll_s_)) + " s without";
-      for (const auto& m : missing) line += "; " + m;
-      log_.push_back(line);
-    }
+    std::vector<StartupGate::StationView> stations;
+    for (const auto& [w, st] : stations_) stations.push_back({st.first, &st.second});
+    const StartupGate::Verdict v = gate_.Check(joins_, stations, matched_, now_s);
+    if (!v.open) return now_s + t_.startup_poll_s;
+    // Free running, an agent that joins after the start flies too: the run starts
+    // even without any (it has no roster to fail on).
+    if (!v.log.empty()) log_.push_back(v.log);
     Start(now_s);
   }
   if (phase_ != Phase::kRunning) return now_s + 1.0;

@@ -21,6 +21,7 @@
 #include "protocol/frame_publisher.h"
 #include "protocol/messages.h"
 #include "protocol/roles.h"
+#include "protocol/startup_gate.h"
 #include "protocol/timeouts.h"
 #include "protocol/transport.h"
 
@@ -65,10 +66,11 @@ class FreeRunningClock : public ClockRole {
   FireModel fire_;
   Phase phase_ = Phase::kStarting;
   std::string failure_;
-  double first_poll_s_ = -1, start_s_ = 0;
+  double start_s_ = 0;
   std::map<int, Sender> joins_;
   std::map<uint64_t, std::pair<uint64_t, StationMsg>> stations_;  // writer -> (participant, status)
   MatchedReaders matched_;
+  StartupGate gate_;
   FrameRef frame_;
   FramePublisher frames_;
   long late_steps_ = 0;

@@ -13,7 +13,9 @@ LockstepClock::LockstepClock(const Scenario& s, std::vector<double> ros_grid,
       out_(out),
       fire_(s, std::move(ros_grid)),
       medium_(s.seed, s.comm),
-      initial_(InitialTeam(s)) {}
+      initial_(InitialTeam(s)),
+      gate_(s.team.uavs, {ClockEndpoint::kRadio, ClockEndpoint::kTile},
+            timeouts.StartupSeconds(s.team.uavs)) {}
 
 void LockstepClock::Drop(const std::string& why) {
   ++dropped_;
@@ -24,10 +26,6 @@ void LockstepClock::CountDropped(const std::string& why) { Drop(why); }
 
 void LockstepClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, bool matched) {
   matched_.Update(endpoint, participant, matched);
-}
-
-bool LockstepClock::Matched(ClockEndpoint e, uint64_t participant) const {
-  return matched_.Has(e, participant);
 }
 
 bool LockstepClock::StationsDone() const {
@@ -125,99 +123,31 @@ void LockstepClock::OnStation(const StationMsg& m, const Sender& from, double no
   st.last_s = now_s;
 }
 
-bool LockstepClock::AgentReady(int id, std::string* missing) const {
-  auto c = claims_.find(id);
-  if (c == claims_.end()) {
-    *missing = "no join heard";
-    return false;
-  }
-  std::string m;
-  if (!Matched(ClockEndpoint::kRadio, c->second.from.participant)) m += "radio";
-  if (!Matched(ClockEndpoint::kTile, c->second.from.participant))
-    m += std::string(m.empty() ? "" : ", ") + "fire_tile";
-  if (!m.empty()) *missing = "its reader of " + m + " has not matched";
-  return m.empty();
-}
-
-bool LockstepClock::StationReady(const StationSeen& st, std::string* missing) const {
-  std::string m;
-  if (!st.status.ready) m = "its readers have not matched";
-  if (!Matched(ClockEndpoint::kTick, st.participant))
-    m += std::string(m.empty() ? "" : "; ") + "tick reader not matched";
-  if (!Matched(ClockEndpoint::kTile, st.participant))
-    m += std::string(m.empty() ? "" : "; ") + "fire_tile reader not matched";
-  *missing = m;
-  return m.empty();
-}
-
-namespace {
-bool Heard(const StationMsg& st, int id, uint64_t writer) {
-  return std::any_of(st.heard.begin(), st.heard.end(),
-                     [&](const RosterEntry& e) { return e.id == id && e.owner == writer; });
-}
-}  // namespace
-
 bool LockstepClock::HeardByStations(int id, uint64_t writer) const {
   for (const auto& [w, st] : stations_)
-    if (st.attached && !Heard(st.status, id, writer)) return false;
+    if (st.attached && !StartupGate::Heard(st.status, id, writer)) return false;
   return true;
 }
 
 void LockstepClock::TryStart(double now_s) {
-  if (first_poll_s_ < 0) first_poll_s_ = now_s;
-  const bool timed_out = now_s - first_poll_s_ >= t_.StartupSeconds(s_.team.uavs);
-  std::vector<int> ready;
-  std::vector<std::string> missing;
-  for (int id = 0; id < s_.team.uavs; ++id) {
-    std::string why;
-    if (AgentReady(id, &why))
-      ready.push_back(id);
-    else
-      missing.push_back("uav " + std::to_string(id) + ": " + why);
-  }
-  // A station is ready when its readers matched; it must also have heard the
-  // agents that start, or it could not record them.
-  const StationSeen* station = nullptr;
-  std::string station_missing = "no ground station heard";
-  for (const auto& [w, st] : stations_) {
-    std::string why;
-    if (StationReady(st, &why)) {
-      station = &st;
-      break;
-    }
-    station_missing = "ground station: " + why;
-  }
-  std::vector<int> unheard;
-  if (station)
-    for (int id : ready)
-      if (!Heard(station->status, id, claims_.at(id).from.writer)) unheard.push_back(id);
-  const bool all = static_cast<int>(ready.size()) == s_.team.uavs && station && unheard.empty();
-  if (!all && !timed_out) return;
-  if (!all) {
-    std::string line = "start-up: " + std::to_string(ready.size()) + " of " +
-                       std::to_string(s_.team.uavs) + " agents ready after " +
-                       std::to_string(static_cast<int>(now_s - first_poll_s_)) + " s";
-    for (const auto& m : missing) line += "; " + m;
-    if (!station) line += "; " + station_missing + " (the run is not recorded)";
-    for (int id : unheard) line += "; the ground station has not heard uav " + std::to_string(id);
-    Log(line);
-  }
-  if (station) {
-    ready.erase(
-        std::remove_if(
-            ready.begin(), ready.end(),
-            [&](int id) { return std::find(unheard.begin(), unheard.end(), id) != unheard.end(); }),
-        ready.end());
+  std::map<int, Sender> joins;
+  for (const auto& [id, c] : claims_) joins[id] = c.from;
+  std::vector<StartupGate::StationView> stations;
+  for (const auto& [w, st] : stations_) stations.push_back({st.participant, &st.status});
+  const StartupGate::Verdict v = gate_.Check(joins, stations, matched_, now_s);
+  if (!v.open) return;
+  if (!v.log.empty()) Log(v.log);
+  if (v.station >= 0)
     for (auto& [w, st] : stations_) {
       std::string why;
-      st.attached = StationReady(st, &why);
+      st.attached = StartupGate::StationReady({st.participant, &st.status}, matched_, &why);
     }
-  }
+  const std::vector<int>& ready = v.agents;
   if (ready.empty()) {
     phase_ = Phase::kFailed;
     failure_ = "no agent was ready after " +
-               std::to_string(static_cast<int>(now_s - first_poll_s_)) + " s (" +
-               (missing.empty() ? "the ground station has heard none" : missing.front()) + ")";
+               std::to_string(static_cast<int>(gate_.waited_s(now_s))) + " s (" +
+               (v.missing.empty() ? "the ground station has heard none" : v.missing.front()) + ")";
     return;
   }
   for (int id : ready) {

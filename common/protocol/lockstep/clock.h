@@ -41,6 +41,7 @@
 #include "protocol/lockstep/radio_medium.h"
 #include "protocol/messages.h"
 #include "protocol/roles.h"
+#include "protocol/startup_gate.h"
 #include "protocol/timeouts.h"
 #include "protocol/transport.h"
 
@@ -104,9 +105,6 @@ class LockstepClock : public ClockRole {
 
   void Log(const std::string& line) { log_.push_back(line); }
   void Drop(const std::string& why);
-  bool Matched(ClockEndpoint e, uint64_t participant) const;
-  bool AgentReady(int id, std::string* missing) const;
-  bool StationReady(const StationSeen& st, std::string* missing) const;
   bool HeardByStations(int id, uint64_t writer) const;
   void TryStart(double now_s);
   void PublishBatch();
@@ -129,7 +127,6 @@ class LockstepClock : public ClockRole {
 
   Phase phase_ = Phase::kStarting;
   std::string failure_;
-  double first_poll_s_ = -1;
   int k_ = 0;
   std::map<int, Member> roster_;
   std::map<int, UavState> states_;  // the roster's states of step k
@@ -139,6 +136,7 @@ class LockstepClock : public ClockRole {
   std::set<uint64_t> refused_writers_;
   std::map<uint64_t, StationSeen> stations_;  // by writer
   MatchedReaders matched_;
+  StartupGate gate_;
   std::map<int, uint64_t> dropped_owner_;  // the writer of each id last dropped
   std::map<int, double> drop_notice_s_;    // when it was last told
 
