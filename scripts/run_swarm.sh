@@ -185,24 +185,24 @@ start() {  # role id command...
 clean_shm() { printf '%s\n' "$shm_before" | "${supervisor[@]}" shm-clean --prog run_swarm; }
 
 group_alive() { kill -0 -- "-$1" 2>/dev/null; }
+groups_gone_within() {  # tenths: waits (bounded) until no process group of the run is alive
+  local pid alive
+  for _ in $(seq 1 "$1"); do
+    alive=0
+    for pid in "${pids[@]}"; do group_alive "$pid" && alive=1; done
+    [ $alive -eq 0 ] && return 0
+    sleep 0.1
+  done
+  return 1
+}
 stop_all() {  # SIGTERM to every process group, up to 3 s for them to go, then SIGKILL
   local pid
   for pid in "${pids[@]}"; do kill -TERM -- "-$pid" 2>/dev/null; done
-  for _ in $(seq 1 30); do
-    local alive=0
-    for pid in "${pids[@]}"; do group_alive "$pid" && alive=1; done
-    [ $alive -eq 0 ] && break
-    sleep 0.1
-  done
+  groups_gone_within 30
   for pid in "${pids[@]}"; do kill -KILL -- "-$pid" 2>/dev/null; done
   wait 2>/dev/null
   # A killed group's last members are reaped by init: give them a moment before the clean-up.
-  for _ in $(seq 1 20); do
-    local alive=0
-    for pid in "${pids[@]}"; do group_alive "$pid" && alive=1; done
-    [ $alive -eq 0 ] && break
-    sleep 0.1
-  done
+  groups_gone_within 20
   clean_shm
 }
 
