@@ -9,7 +9,7 @@ wildfire_warnings(wildfire_security)
 # wildfire_dds: the DDS transport of the protocol, the one library that sees
 # both IDL and core types.
 add_library(wildfire_dds STATIC convert.cc dds_node.cc links.cc range_filter.cc)
-target_include_directories(wildfire_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(wildfire_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wildfire_dds PUBLIC wildfire_core wildfire_msgs wildfire_security Threads::Threads)
 target_compile_definitions(wildfire_dds PRIVATE WILDFIRE_QOS_XML="${PROJECT_SOURCE_DIR}/idl/qos.xml")
 wildfire_warnings(wildfire_dds)

@@ -1,4 +1,4 @@
-#include "convert.h"
+#include "dds/convert.h"
 
 #include <cmath>
 

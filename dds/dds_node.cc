@@ -1,4 +1,4 @@
-#include "dds_node.h"
+#include "dds/dds_node.h"
 
 #include <arpa/inet.h>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
@@ -20,8 +20,8 @@
 #include <stdexcept>
 
 #include "config/load_scenario.h"
+#include "dds/security.h"
 #include "model/grid.h"
-#include "security.h"
 
 #ifndef WILDFIRE_QOS_XML
 #define WILDFIRE_QOS_XML "qos.xml"

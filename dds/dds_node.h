@@ -34,9 +34,9 @@
 
 #include "config/flags.h"
 #include "config/scenario.h"
+#include "dds/range_filter.h"
 #include "protocol/messages.h"
 #include "protocol/transport.h"
-#include "range_filter.h"
 #include "wildfirePubSubTypes.h"
 
 namespace wildfire {

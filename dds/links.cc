@@ -1,9 +1,9 @@
-#include "links.h"
+#include "dds/links.h"
 
 #include <stdexcept>
 
 #include "control/initial_team.h"
-#include "convert.h"
+#include "dds/convert.h"
 
 namespace wildfire {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "dds_node.h"
+#include "dds/dds_node.h"
 #include "model/coverage.h"
 #include "protocol/roles.h"
 #include "protocol/transport.h"

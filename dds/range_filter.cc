@@ -1,4 +1,4 @@
-#include "range_filter.h"
+#include "dds/range_filter.h"
 
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>

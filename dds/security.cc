@@ -1,4 +1,4 @@
-#include "security.h"
+#include "dds/security.h"
 
 #include <openssl/bio.h>
 #include <openssl/err.h>

@@ -16,9 +16,9 @@
 #include <string>
 #include <utility>
 
-#include "dds_node.h"
-#include "discovery_watchdog.h"
-#include "links.h"
+#include "dds/dds_node.h"
+#include "dds/discovery_watchdog.h"
+#include "dds/links.h"
 #include "protocol/roles.h"
 #include "protocol/timeouts.h"
 #include "protocol/view_assembler.h"

@@ -9,9 +9,9 @@
 #include "config/flags.h"
 #include "config/mode_flags.h"
 #include "config/timing_flags.h"
-#include "dds_node.h"
-#include "links.h"
-#include "session.h"
+#include "dds/dds_node.h"
+#include "dds/links.h"
+#include "dds/session.h"
 #include "util/exit_code.h"
 
 namespace wildfire {

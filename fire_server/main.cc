@@ -1,6 +1,6 @@
 // fire_server: the world clock and the fire (see fire_server_app.h).
+#include "dds/process_main.h"
 #include "fire_server_app.h"
-#include "process_main.h"
 
 int main(int argc, char** argv) {
   using namespace wildfire;

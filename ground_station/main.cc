@@ -1,6 +1,6 @@
 // ground_station: hears everything, writes the run directory (see ground_station_app.h).
+#include "dds/process_main.h"
 #include "ground_station_app.h"
-#include "process_main.h"
 
 int main(int argc, char** argv) {
   using namespace wildfire;

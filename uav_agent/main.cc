@@ -1,5 +1,5 @@
 // uav_agent --id I: one UAV of the team (see uav_agent_app.h).
-#include "process_main.h"
+#include "dds/process_main.h"
 #include "uav_agent_app.h"
 
 int main(int argc, char** argv) {

@@ -18,9 +18,9 @@
 
 #include "config/flags.h"
 #include "control/initial_team.h"
-#include "convert.h"
-#include "dds_node.h"
-#include "discovery_watchdog.h"
+#include "dds/convert.h"
+#include "dds/dds_node.h"
+#include "dds/discovery_watchdog.h"
 
 int main(int argc, char** argv) {
   using namespace wildfire;

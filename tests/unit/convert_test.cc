@@ -1,7 +1,7 @@
 // The DDS layer's conversions (every field round-trips; every rejection
 // rejects), its content filters (evaluated on real serialized samples, hostile
 // parameters refused), and the .npy writer and reader.
-#include "convert.h"
+#include "dds/convert.h"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "dds/range_filter.h"
 #include "io/npy.h"
-#include "range_filter.h"
 #include "wildfire.h"
 #include "wildfirePubSubTypes.h"
 
