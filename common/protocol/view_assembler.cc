@@ -1,5 +1,7 @@
 #include "protocol/view_assembler.h"
 
+#include <stdexcept>
+
 namespace wildfire {
 namespace {
 // Whether version (epoch a, revision ra) is after (epoch b, revision rb).
@@ -10,6 +12,7 @@ ViewAssembler::ViewAssembler(const GridSpec& grid)
     : view_(grid), revision_(grid.tiles(), -1), epoch_(grid.tiles(), -1) {}
 
 void ViewAssembler::Offer(TileMsg t) {
+  if (frozen_) throw std::logic_error("ViewAssembler::Offer on a frozen view");
   auto& q = pending_[t.tile_id];
   const int held_epoch = q.empty() ? epoch_[t.tile_id] : q.back().epoch;
   const int held_rev = q.empty() ? revision_[t.tile_id] : q.back().revision;
@@ -42,6 +45,7 @@ void ViewAssembler::CountBatch(const TileMsg& t) {
 bool ViewAssembler::Prepare(const FrameRef& f) {
   // Once a frame is complete, a later tile is always a newer version: the view stays that frame.
   if (f == prepared_) return true;
+  if (frozen_) return false;
   if (After(view_.epoch(), view_.revision(), f.epoch, f.revision)) return false;
   for (auto it = pending_.begin(); it != pending_.end();) {
     auto& q = it->second;
@@ -67,6 +71,7 @@ bool ViewAssembler::Prepare(const FrameRef& f) {
 
 bool ViewAssembler::PrepareIfComplete(const FrameRef& f) {
   if (f == prepared_) return true;
+  if (frozen_) return false;
   if (After(view_.epoch(), view_.revision(), f.epoch, f.revision)) return false;
   // The version each tile would hold: the newest pending one not after the frame, else the applied
   // one.

@@ -40,6 +40,10 @@ class ViewAssembler {
   std::string Missing(const FrameRef& frame) const;
   // The revision through which every tile batch is held (-1: none, or a late receiver).
   int HeldBatch() const { return held_batch_; }
+  // Shared read-only by several threads (wildfire_sim's agents step in parallel
+  // on one view): while frozen, Prepare and PrepareIfComplete change nothing and
+  // are true only for the frame already prepared; Offer is a logic error.
+  void Freeze(bool frozen) { frozen_ = frozen; }
 
  private:
   void CountBatch(const TileMsg& t);
@@ -55,6 +59,7 @@ class ViewAssembler {
   std::map<int, Batch> batches_;  // by revision, not yet part of the held chain
   int held_batch_ = -1;
   enum class Chain { kUnknown, kTracked, kNone } chain_ = Chain::kUnknown;
+  bool frozen_ = false;
 };
 
 }  // namespace wildfire

@@ -90,7 +90,9 @@ void World::Settle() {
 void World::StepAgents() {
   // Assemble the frame once, here, so the agents only read it from their threads.
   view_.Prepare(frame_);
+  view_.Freeze(true);
   pool_.Run(static_cast<int>(agents_.size()), [&](int i) { agents_[i]->Poll(0); });
+  view_.Freeze(false);
 }
 
 void World::StepClock() {

@@ -48,6 +48,23 @@ TEST(ViewAssemblerTest, AFrameIsReadyOnlyWithAllItsTilesAndLaterTilesWait) {
   EXPECT_FALSE(v.Prepare(Frame(0, 2, 2))) << "an older frame is gone";
 }
 
+TEST(ViewAssemblerTest, AFrozenViewIsReadOnly) {
+  ViewAssembler v(Grid());
+  v.Offer(Tile(0, 0, 1.0f, 2, -1));
+  v.Offer(Tile(3, 0, 2.0f, 2, -1));
+  v.Offer(Tile(0, 10, 5.0f, 1, 0));
+  ASSERT_TRUE(v.Prepare(Frame(0, 2, 2)));
+  v.Freeze(true);
+  EXPECT_TRUE(v.Prepare(Frame(0, 2, 2))) << "the prepared frame, read only";
+  EXPECT_FALSE(v.Prepare(Frame(10, 1, 2))) << "a frozen view applies no tile";
+  EXPECT_FALSE(v.PrepareIfComplete(Frame(10, 1, 2)));
+  EXPECT_EQ(v.view().Intensity(0, 0), 1.0) << "still frame 0";
+  EXPECT_THROW(v.Offer(Tile(1, 10, 3.0f, 1, 0)), std::logic_error);
+  v.Freeze(false);
+  EXPECT_TRUE(v.Prepare(Frame(10, 1, 2)));
+  EXPECT_EQ(v.view().Intensity(0, 0), 5.0);
+}
+
 TEST(ViewAssemblerTest, ALostTileRepairedLaterCompletesTheFrame) {
   ViewAssembler v(Grid());
   v.Offer(Tile(0, 0, 1.0f, 2, -1));
