@@ -139,6 +139,133 @@ class PlainLog : public dds::LogConsumer {
   }
 };
 
+// Fast DDS's log through PlainLog, once per process; WILDFIRE_DDS_LOG=warning
+// (or info) shows what Fast DDS logs below errors.
+void SetUpLogging() {
+  static std::once_flag log_once;
+  std::call_once(log_once, [] {
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::make_unique<PlainLog>());
+  });
+  if (const char* level = std::getenv("WILDFIRE_DDS_LOG")) {
+    const std::string l = level;
+    if (l == "warning") dds::Log::SetVerbosity(dds::Log::Kind::Warning);
+    if (l == "info") dds::Log::SetVerbosity(dds::Log::Kind::Info);
+  }
+}
+
+// The clock's prefix: fixed, or, secured, as DDS Security derives it from the
+// fire server's certificate (every client must name the server by it).
+GuidPrefix_t ClockPrefixOf(const DdsOptions& o) {
+  GuidPrefix_t prefix = ClockPrefix(o.domain);
+  if (o.secure) {
+    std::array<uint8_t, 12> candidate;
+    std::copy(prefix.value, prefix.value + 12, candidate.begin());
+    try {
+      const auto p = SecuredPrefix(o.keystore + "/identities/fire_server/cert.pem", candidate);
+      std::copy(p.begin(), p.end(), prefix.value);
+    } catch (const SecurityError& e) {
+      throw ConfigError(e.what());
+    }
+  }
+  return prefix;
+}
+
+// Discovery: a server (the clock) and its clients, or simple discovery (secured, or asked for).
+void SetDiscovery(const DdsOptions& o, Role role, const GuidPrefix_t& clock_prefix,
+                  dds::DomainParticipantQos* pq) {
+  auto& wire = pq->wire_protocol();
+  // A long participant lease. Fast DDS 2.9.1 checks each remote participant's
+  // lease on a timer, and a check that fires while that participant is being
+  // removed (it left) finds its cleared proxy and aborts the process
+  // (PDP::check_remote_participant_liveliness: assertion "GUID_t::unknown() !=
+  // remote_participant->m_guid"; Debian builds keep asserts). With the default
+  // 20 s the first checks of a whole team fall 20 s after start-up, just when a
+  // 20-second run ends and every agent leaves at once: the fire server died so
+  // once in about 12 free-running runs of 30 agents. Nothing here relies on the
+  // lease: the protocol's own deadlines drop a silent process in seconds.
+  wire.builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(kLeaseSeconds, 0);
+  rtps::Locator_t server;
+  if (o.transport == "shm") {
+    server = ShmLocator(static_cast<uint32_t>(o.DiscoveryPort()));
+  } else {
+    rtps::IPLocator::setIPv4(server, o.discovery);
+    server.port = static_cast<uint32_t>(o.DiscoveryPort());
+  }
+  if (o.secure || o.simple_discovery) {
+    // Fast DDS 2.9.1 cannot secure a discovery server (secure discovery-server
+    // endpoints came in 2.10): secured, every participant discovers every other
+    // (simple discovery; multicast stays on loopback, or on the lab's bridge).
+    wire.builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
+    if (role == Role::kClock) wire.prefix = ClockPrefix(o.domain);
+  } else if (role == Role::kClock) {
+    wire.builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
+    wire.prefix = ClockPrefix(o.domain);
+    wire.builtin.metatrafficUnicastLocatorList.push_back(server);
+  } else {
+    wire.builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    eprosima::fastdds::rtps::RemoteServerAttributes r;
+    r.guidPrefix = clock_prefix;
+    r.metatrafficUnicastLocatorList.push_back(server);
+    wire.builtin.discovery_config.m_DiscoveryServers.push_back(r);
+    // An explicit unicast locator (its port filled from the participant id) and
+    // none for multicast: a client talks to the server only, so it needs no
+    // multicast socket, nor the shared-memory port every participant of the
+    // domain would listen on (whose health check failed the whole start-up
+    // when one listener lagged).
+    rtps::Locator_t own;
+    if (o.transport == "shm") {
+      own = ShmLocator(0);
+    } else {
+      rtps::IPLocator::setIPv4(own, o.Interface());
+      own.port = 0;
+    }
+    wire.builtin.metatrafficUnicastLocatorList.push_back(own);
+  }
+}
+
+// The one transport, shared memory or UDPv4 on one interface.
+void SetTransport(const DdsOptions& o, Role role, dds::DomainParticipantQos* pq) {
+  auto& transport = pq->transport();
+  transport.use_builtin_transports = false;
+  if (o.transport == "shm") {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(SegmentBytes(role));
+    // Fast DDS declares a port dead, for good, when its listener has not
+    // answered a health check for this long; every idle listener wakes every
+    // third of it to answer, and opening a port can wait that third. At 250 ms,
+    // with a hundred processes on two cores, healthy agents lost their radio
+    // for the rest of the run; at 10 s, opening ports stalled the start-up. A
+    // killed process's port is found by its file lock, not by this timeout.
+    shm->healthy_check_timeout_ms(2000);
+    transport.user_transports.push_back(shm);
+  } else {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->sendBufferSize = udp->receiveBufferSize = 4u << 20;
+    // One datagram per Ethernet frame: a 16 KiB tile is then sent as RTPS
+    // fragments, each repaired on its own, not as 11 IP fragments of which any
+    // lost one loses the whole datagram (at 10% loss, 31% of tile datagrams got
+    // through and a lockstep agent once missed its deadline in the lab).
+    // On loopback (MTU 64 KiB) nothing is fragmented at all: Fast DDS 2.9.1
+    // asserts on a keyed sample reassembled from fragments that reached a reader
+    // out of order (DataReaderHistory::update_instance_nts; fixed upstream in
+    // 2.10.x / 2.14.x, eProsima/Fast-DDS#4261), which a frozen agent hit on
+    // resume (docs/protocol.md, "Faults").
+    udp->maxMessageSize = o.Interface() == "127.0.0.1" ? 65000 : 1400;
+    udp->interfaceWhiteList.push_back(o.Interface());
+    transport.user_transports.push_back(udp);
+  }
+}
+
+// The identity a secured participant authenticates as.
+std::string IdentityOf(const DdsOptions& o, Role role, int uav_id) {
+  return !o.identity.empty()      ? o.identity
+         : role == Role::kClock   ? "fire_server"
+         : role == Role::kStation ? "ground_station"
+         : role == Role::kAgent   ? "uav_" + std::to_string(uav_id)
+                                  : "observer";
+}
+
 }  // namespace
 
 void DdsOptions::AddTo(FlagSet* f) {
@@ -240,120 +367,19 @@ struct DdsNode::Entities {
 DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const Scenario& s,
                  int uav_id)
     : s_(s), o_(o), uav_id_(uav_id), e_(std::make_unique<Entities>(&wake_)) {
+  SetUpLogging();
   auto* factory = dds::DomainParticipantFactory::get_instance();
-  static std::once_flag log_once;
-  std::call_once(log_once, [] {
-    dds::Log::ClearConsumers();
-    dds::Log::RegisterConsumer(std::make_unique<PlainLog>());
-  });
-  // WILDFIRE_DDS_LOG=warning (or info) shows what Fast DDS logs below errors.
-  if (const char* level = std::getenv("WILDFIRE_DDS_LOG")) {
-    const std::string l = level;
-    if (l == "warning") dds::Log::SetVerbosity(dds::Log::Kind::Warning);
-    if (l == "info") dds::Log::SetVerbosity(dds::Log::Kind::Info);
-  }
   const std::string path = QosProfilePath();
   if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("cannot load QoS profiles from " + path);
   dds::DomainParticipantQos pq;
   pq.name(name);
-  auto& wire = pq.wire_protocol();
-  // A long participant lease. Fast DDS 2.9.1 checks each remote participant's
-  // lease on a timer, and a check that fires while that participant is being
-  // removed (it left) finds its cleared proxy and aborts the process
-  // (PDP::check_remote_participant_liveliness: assertion "GUID_t::unknown() !=
-  // remote_participant->m_guid"; Debian builds keep asserts). With the default
-  // 20 s the first checks of a whole team fall 20 s after start-up, just when a
-  // 20-second run ends and every agent leaves at once: the fire server died so
-  // once in about 12 free-running runs of 30 agents. Nothing here relies on the
-  // lease: the protocol's own deadlines drop a silent process in seconds.
-  wire.builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(kLeaseSeconds, 0);
-  // The clock's prefix: fixed, or, secured, as DDS Security derives it from the
-  // fire server's certificate (every client must name the server by it).
-  clock_prefix_ = ClockPrefix(o.domain);
+  clock_prefix_ = ClockPrefixOf(o);
+  SetDiscovery(o, role, clock_prefix_, &pq);
+  SetTransport(o, role, &pq);
+  pq.wire_protocol().participant_id = ParticipantId(o, role, uav_id, s.team.uavs);
   if (o.secure) {
-    std::array<uint8_t, 12> candidate;
-    std::copy(clock_prefix_.value, clock_prefix_.value + 12, candidate.begin());
-    try {
-      const auto p = SecuredPrefix(o.keystore + "/identities/fire_server/cert.pem", candidate);
-      std::copy(p.begin(), p.end(), clock_prefix_.value);
-    } catch (const SecurityError& e) {
-      throw ConfigError(e.what());
-    }
-  }
-  rtps::Locator_t server;
-  if (o.transport == "shm") {
-    server = ShmLocator(static_cast<uint32_t>(o.DiscoveryPort()));
-  } else {
-    rtps::IPLocator::setIPv4(server, o.discovery);
-    server.port = static_cast<uint32_t>(o.DiscoveryPort());
-  }
-  if (o.secure || o.simple_discovery) {
-    // Fast DDS 2.9.1 cannot secure a discovery server (secure discovery-server
-    // endpoints came in 2.10): secured, every participant discovers every other
-    // (simple discovery; multicast stays on loopback, or on the lab's bridge).
-    wire.builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
-    if (role == Role::kClock) wire.prefix = ClockPrefix(o.domain);
-  } else if (role == Role::kClock) {
-    wire.builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
-    wire.prefix = ClockPrefix(o.domain);
-    wire.builtin.metatrafficUnicastLocatorList.push_back(server);
-  } else {
-    wire.builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
-    eprosima::fastdds::rtps::RemoteServerAttributes r;
-    r.guidPrefix = clock_prefix_;
-    r.metatrafficUnicastLocatorList.push_back(server);
-    wire.builtin.discovery_config.m_DiscoveryServers.push_back(r);
-    // An explicit unicast locator (its port filled from the participant id) and
-    // none for multicast: a client talks to the server only, so it needs no
-    // multicast socket, nor the shared-memory port every participant of the
-    // domain would listen on (whose health check failed the whole start-up
-    // when one listener lagged).
-    rtps::Locator_t own;
-    if (o.transport == "shm") {
-      own = ShmLocator(0);
-    } else {
-      rtps::IPLocator::setIPv4(own, o.Interface());
-      own.port = 0;
-    }
-    wire.builtin.metatrafficUnicastLocatorList.push_back(own);
-  }
-  auto& transport = pq.transport();
-  transport.use_builtin_transports = false;
-  if (o.transport == "shm") {
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->segment_size(SegmentBytes(role));
-    // Fast DDS declares a port dead, for good, when its listener has not
-    // answered a health check for this long; every idle listener wakes every
-    // third of it to answer, and opening a port can wait that third. At 250 ms,
-    // with a hundred processes on two cores, healthy agents lost their radio
-    // for the rest of the run; at 10 s, opening ports stalled the start-up. A
-    // killed process's port is found by its file lock, not by this timeout.
-    shm->healthy_check_timeout_ms(2000);
-    transport.user_transports.push_back(shm);
-  } else {
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->sendBufferSize = udp->receiveBufferSize = 4u << 20;
-    // One datagram per Ethernet frame: a 16 KiB tile is then sent as RTPS
-    // fragments, each repaired on its own, not as 11 IP fragments of which any
-    // lost one loses the whole datagram (at 10% loss, 31% of tile datagrams got
-    // through and a lockstep agent once missed its deadline in the lab).
-    // On loopback (MTU 64 KiB) nothing is fragmented at all: Fast DDS 2.9.1
-    // asserts on a keyed sample reassembled from fragments that reached a reader
-    // out of order (DataReaderHistory::update_instance_nts; fixed upstream in
-    // 2.10.x / 2.14.x, eProsima/Fast-DDS#4261), which a frozen agent hit on
-    // resume (docs/protocol.md, "Faults").
-    udp->maxMessageSize = o.Interface() == "127.0.0.1" ? 65000 : 1400;
-    udp->interfaceWhiteList.push_back(o.Interface());
-    transport.user_transports.push_back(udp);
-  }
-  wire.participant_id = ParticipantId(o, role, uav_id, s.team.uavs);
-  if (o.secure) {
-    identity_ = !o.identity.empty()      ? o.identity
-                : role == Role::kClock   ? "fire_server"
-                : role == Role::kStation ? "ground_station"
-                : role == Role::kAgent   ? "uav_" + std::to_string(uav_id)
-                                         : "observer";
+    identity_ = IdentityOf(o, role, uav_id);
     try {
       const SecurityFiles files = CheckKeystore(o.keystore, identity_);
       permissions_ = files.permissions;
@@ -368,6 +394,11 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
     throw std::runtime_error(
         "cannot create a DDS participant on domain " + std::to_string(o.domain) +
         (o.secure ? " (DDS Security refused identity " + identity_ + ": see the log above)" : ""));
+  CreateEntities(uav_id);
+}
+
+// The types, the content filters, the publishers and subscribers and the topics.
+void DdsNode::CreateEntities(int uav_id) {
   dds::DomainParticipant* p = e_->participant.p;
 
   dds::TypeSupport(new msg::TickPubSubType()).register_type(p);

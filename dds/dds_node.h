@@ -167,6 +167,8 @@ class DdsNode {
   dds::DataReader* MakeReader(dds::Subscriber* sub, dds::TopicDescription* topic,
                               const std::string& profile, int instances);
 
+  // The types, content filters, publishers, subscribers and topics on the new participant.
+  void CreateEntities(int uav_id);
   // A writer or reader that DDS refused: with --secure, the permissions said no.
   [[noreturn]] void Refused(const std::string& what, const std::string& topic,
                             const std::string& partition) const;
