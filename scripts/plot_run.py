@@ -3,14 +3,22 @@
 
 usage: scripts/plot_run.py RUN_DIR [--times T1,T2,T3,T4] [--no-animation] [--frames N]
 
-Writes RUN_DIR/figures/:
+Writes RUN_DIR/figures/, for every run (lockstep, in-process, free-running):
   fire.png        the fire at four times (Fig. 3): forest outside, fire shaded by intensity
   fov.png         every UAV's field of view on the ground over the fire at four times (Fig. 8)
   altitude.png    each UAV's altitude over time, the four times marked (Fig. 9)
-  final.png       the last step: positions, FOVs, physical-neighbour links (Fig. 10)
+  final.png       the last step: positions, FOVs and links (Fig. 10): in lockstep the physical
+                  neighbours (every pair within comm.range_m), free running the links that
+                  delivered a state younger than comm.max_age_s at that step (heard.csv)
   trajectories.png  3-D trajectories with the final FOVs on the ground (Fig. 11)
   metrics.png     coverage cost (and the no-UAV cost), border coverage, minimum separation vs d
-  animation.gif   the whole run: fire, FOVs, links
+  animation.gif   the whole run: fire, FOVs, links (as final.png)
+and, for free-running runs only (a lockstep run's network is the link model):
+  network.png     over time: heard_components beside the range-only comm_components, the
+                  neighbour age mean and max against comm.max_age_s, cumulative overruns; in the
+                  network lab (--netns) the configured loss, and the partitions shaded from cut
+                  to heal (partitions.csv); lost and rejoined agents marked
+  links.png       receiver x sender: delivery ratio and mean age of the states heard (links.csv)
 The four times default to fire snapshots spread over the run (1000/3000/4000/6000 for the paper run).
 Works on the output of both wildfire_sim and run_swarm.sh. Needs only Debian's numpy and matplotlib.
 """
@@ -100,6 +108,17 @@ class Run:
         self.dt = c["dt_s"]
         self.title = "%d UAVs, seed %d, %d steps (dt %.2g s)" % (len(self.ids), int(c["seed"]), self.steps, self.dt)
         self._by_step = {}
+        # Free running: the metrics' extra columns, and the links that delivered at each step.
+        self.free_running = "heard_components" in self.m
+        self.max_age = c.get("comm.max_age_s", 1.0)
+        self.heard = None
+        hp = os.path.join(d, "heard.csv")
+        if self.free_running and os.path.exists(hp):
+            h = load_csv(hp)
+            self.heard = {}
+            for k, rcv, snd in zip(h.get("step", []), h.get("receiver", []), h.get("sender", [])):
+                self.heard.setdefault(int(k), []).append((int(rcv), int(snd)))
+            self.heard_steps = sorted(self.heard)
 
     def fire(self, step):
         """The latest fire snapshot at or before `step`, and its step."""
@@ -117,6 +136,20 @@ class Run:
         while step > 0 and step not in self._by_step:
             step -= 1
         return self._by_step.get(step, {})
+
+    def heard_at(self, step):
+        """Free running: the (receiver, sender) links that delivered at the last recorded step <= step."""
+        if not self.heard:
+            return []
+        import bisect
+        i = bisect.bisect_right(self.heard_steps, step) - 1
+        return self.heard[self.heard_steps[i]] if i >= 0 else []
+
+    def events_of(self, kind):
+        if not self.events or "kind" not in self.events:
+            return []
+        return [(int(s), int(i)) for s, k, i in zip(self.events["step"], self.events["kind"], self.events["uav_id"])
+                if k == kind]
 
     def lost(self):
         if not self.events or "kind" not in self.events:
@@ -168,16 +201,38 @@ def fire_extent(run, imgs, margin=60):
     return (cx - half, cx + half), (cy - half, cy + half)
 
 
-def draw_fovs(ax, run, step, labels=True, links=False):
-    poses = run.at(step)
-    if links:
+def draw_links(ax, run, step, poses):
+    """Lockstep: every pair within range. Free running: the links that delivered (one way, or both)."""
+    if run.heard is None:
         ids = sorted(poses)
+        first = True
         for a in range(len(ids)):
             for b in range(a + 1, len(ids)):
                 p, q = np.array(poses[ids[a]]), np.array(poses[ids[b]])
                 if np.linalg.norm(p - q) <= run.r:
                     ax.plot([p[0], q[0]], [p[1], q[1]], color="#1f4fff", lw=1.2, zorder=3,
-                            label="physical neighbours" if (a, b) == (0, 1) else None)
+                            label="physical neighbours" if first else None)
+                    first = False
+        return
+    links = set(run.heard_at(step))
+    first = {"both": True, "one": True}
+    for rcv, snd in sorted(links):
+        if rcv not in poses or snd not in poses or (snd, rcv) in links and snd < rcv:
+            continue  # drawn once for both directions
+        both = (snd, rcv) in links
+        kind = "both" if both else "one"
+        p, q = poses[rcv], poses[snd]
+        ax.plot([p[0], q[0]], [p[1], q[1]], color="#1f4fff" if both else "#ff7f0e",
+                lw=1.4 if both else 1.0, ls="-" if both else "--", zorder=3,
+                label=(("heard both ways" if both else "heard one way") +
+                       " (state younger than %g s)" % run.max_age) if first[kind] else None)
+        first[kind] = False
+
+
+def draw_fovs(ax, run, step, labels=True, links=False):
+    poses = run.at(step)
+    if links:
+        draw_links(ax, run, step, poses)
     for i, (x, y, z) in sorted(poses.items()):
         hx, hy = max(z, 0) * run.tan1, max(z, 0) * run.tan2
         c = uav_color(i, run.ids)
@@ -249,8 +304,9 @@ def fig_final(run, out):
     ax.set_xlim(*xl)
     ax.set_ylim(*yl)
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title("Step %d: UAV positions, FOVs, physical neighbours (|p_i - p_j| <= %g m)\n%s"
-                 % (run.steps, run.r, run.title), fontsize=10)
+    what = ("links that delivered within comm.max_age_s = %g s" % run.max_age if run.heard is not None
+            else "physical neighbours (|p_i - p_j| <= %g m)" % run.r)
+    ax.set_title("Step %d: UAV positions, FOVs, %s\n%s" % (run.steps, what, run.title), fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
@@ -334,6 +390,99 @@ def animate(run, out, frames):
     plt.close(fig)
 
 
+def load_partitions(run):
+    """The lab's cuts and heals as (cut_step, heal_step or None, groups), from partitions.csv."""
+    path = os.path.join(run.dir, "partitions.csv")
+    if not os.path.exists(path):
+        return []
+    spans, open_cut = [], None
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            step = int(float(r["in_effect_step"] or r["step"])) if r.get("in_effect_step") else int(float(r["step"]))
+            if r["action"] == "cut":
+                open_cut = (step, r["groups"])
+            elif r["action"] == "heal" and open_cut:
+                spans.append((open_cut[0], step, open_cut[1]))
+                open_cut = None
+    if open_cut:
+        spans.append((open_cut[0], None, open_cut[1]))
+    return spans
+
+
+def fig_network(run, out):
+    """Free running: what the network delivered, over time."""
+    m = run.m
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    axes[0].step(m["step"], m["comm_components"], where="post", label="range-only components (|p_i - p_j| <= %g m)" % run.r)
+    axes[0].step(m["step"], m["heard_components"], where="post",
+                 label="components of the links that delivered (state younger than %g s)" % run.max_age)
+    axes[0].set_ylabel("components")
+    axes[0].set_ylim(0, max(2, float(np.nanmax(m["heard_components"])) + 1) if len(m["step"]) else 2)
+    axes[1].plot(m["step"], m["neighbor_age_mean_s"], label="neighbour state age, mean")
+    axes[1].plot(m["step"], m["neighbor_age_max_s"], lw=0.8, label="neighbour state age, max")
+    axes[1].axhline(run.max_age, color="r", ls="--", label="comm.max_age_s = %g s" % run.max_age)
+    axes[1].set_ylabel("age [simulated s]")
+    axes[2].plot(m["step"], m["overruns"], label="agent loops that missed their period (cumulative)")
+    axes[2].set_ylabel("overruns")
+    axes[2].set_xlabel("step")
+    loss = run.cfg.get("network.loss", 0.0)
+    lab = os.path.exists(os.path.join(run.dir, "partitions.csv")) or loss
+    for k, (cut, heal, groups) in enumerate(load_partitions(run)):
+        end = heal if heal is not None else run.steps
+        for ax in axes:
+            ax.axvspan(cut, end, color="#9467bd", alpha=0.15,
+                       label=("partition {%s} (cut to heal)" % groups.replace(";", "} | {"))
+                       if k == 0 and ax is axes[0] else None)
+    for kind, style, name in (("agent_lost", ":", "agent lost"), ("agent_rejoined", "-.", "agent rejoined")):
+        for k, (step, i) in enumerate(run.events_of(kind)):
+            for ax in axes:
+                ax.axvline(step, color="k", ls=style, lw=1, alpha=0.6, label=name if k == 0 and ax is axes[0] else None)
+    for ax in axes:
+        ax.legend(fontsize=8, loc="best")
+        ax.grid(alpha=0.3)
+    where = ("network lab: packet loss %g%s" % (loss, ", a partition" if load_partitions(run) else "")) if lab \
+        else "loopback (comm.loss %g, the seeded model)" % run.cfg.get("comm.loss", 0.0)
+    fig.suptitle("The network -- %s -- %s" % (where, run.title))
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def fig_links(run, out):
+    """Free running: receiver x sender delivery ratio and mean age (links.csv)."""
+    path = os.path.join(run.dir, "links.csv")
+    if not os.path.exists(path):
+        return False
+    lk = load_csv(path)
+    ids = run.ids
+    n = len(ids)
+    index = {i: k for k, i in enumerate(ids)}
+    ratio = np.full((n, n), np.nan)
+    age = np.full((n, n), np.nan)
+    for r, s_, sent, heard, mean_age in zip(lk["receiver"], lk["sender"], lk["sent_in_range"], lk["heard"], lk["mean_age_s"]):
+        r, s_ = int(r), int(s_)
+        if r in index and s_ in index and sent > 0:
+            ratio[index[r], index[s_]] = min(1.0, heard / sent)
+            age[index[r], index[s_]] = mean_age if heard > 0 else np.nan
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5.5))
+    for ax, data, title, cmap, lim in ((axes[0], ratio, "delivery ratio (heard / sent while in range)", "viridis", (0, 1)),
+                                       (axes[1], age, "mean age of the states heard [simulated s]", "magma_r", (0, None))):
+        im = ax.imshow(data, cmap=cmap, vmin=lim[0], vmax=lim[1], origin="upper")
+        ax.set_xticks(range(n))
+        ax.set_yticks(range(n))
+        ax.set_xticklabels(ids, fontsize=7)
+        ax.set_yticklabels(ids, fontsize=7)
+        ax.set_xlabel("sender")
+        ax.set_ylabel("receiver")
+        ax.set_title(title, fontsize=10)
+        fig.colorbar(im, ax=ax, fraction=0.046)
+    fig.suptitle("Links over the whole run (blank: never in range) -- " + run.title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return True
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("run_dir")
@@ -361,6 +510,9 @@ def main():
     fig_final(run, os.path.join(out, "final.png"))
     fig_trajectories(run, os.path.join(out, "trajectories.png"))
     fig_metrics(run, os.path.join(out, "metrics.png"))
+    if run.free_running:
+        fig_network(run, os.path.join(out, "network.png"))
+        fig_links(run, os.path.join(out, "links.png"))
     if not a.no_animation:
         animate(run, os.path.join(out, "animation.gif"), a.frames)
     print("figures in " + out)

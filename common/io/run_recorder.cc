@@ -8,6 +8,10 @@ RunRecorder::RunRecorder(const std::string& dir, const Scenario& s, bool free_ru
       grid_(GridSpec::FromConfig(s.field)),
       writer_(dir, s, free_running) {}
 
+void RunRecorder::WriteHeard(int step, const std::vector<HeardRow>& rows) {
+  if (step % s_.output.metrics_every == 0 || step == s_.steps) writer_.WriteHeard(step, rows);
+}
+
 void RunRecorder::Record(int step, const FireView& view, const std::vector<UavState>& alive,
                          const FreeRunningColumns* extra) {
   if (view.revision() != stats_revision_ || view.epoch() != stats_epoch_) {

@@ -25,6 +25,7 @@ class RunRecorder : public RowSink {
   void Record(int step, const FireView& view, const std::vector<UavState>& alive,
               const FreeRunningColumns* extra) override;
   void WriteLinks(const std::vector<LinkRow>& rows) override { writer_.WriteLinks(rows); }
+  void WriteHeard(int step, const std::vector<HeardRow>& rows) override;
   void Event(int step, const std::string& kind, int uav_id, const std::string& detail) override;
   void Lost(int step, int uav_id, const std::string& detail) override;
   void Rejoined(int step, int uav_id, const std::string& detail) override;

@@ -86,6 +86,8 @@ RunWriter::RunWriter(const std::string& dir, const Scenario& s, bool free_runnin
       std::string(kMetricsHeader) + (free_running ? kFreeRunningColumns : ""));
   uavs_ = std::make_unique<OutFile>(dir_ + "/uavs.csv", kUavsHeader);
   events_ = std::make_unique<OutFile>(dir_ + "/events.csv", "step,kind,uav_id,detail");
+  if (free_running)
+    heard_ = std::make_unique<OutFile>(dir_ + "/heard.csv", "step,receiver,sender,age_s");
 }
 
 RunWriter::~RunWriter() = default;
@@ -106,6 +108,18 @@ void RunWriter::WriteMetrics(int step, double t_s, const TeamMetrics& m,
   }
   row.push_back('\n');
   metrics_->Write(row);
+}
+
+void RunWriter::WriteHeard(int step, const std::vector<HeardRow>& rows) {
+  if (!heard_) throw std::logic_error("heard.csv is written by free-running runs only");
+  char buf[96];
+  std::string out;
+  for (const HeardRow& r : rows) {
+    const int n =
+        std::snprintf(buf, sizeof buf, "%d,%d,%d,%.4f\n", step, r.receiver, r.sender, r.age_s);
+    out.append(buf, static_cast<size_t>(n));
+  }
+  heard_->Write(out);
 }
 
 void RunWriter::WriteLinks(const std::vector<LinkRow>& rows) {
@@ -180,6 +194,7 @@ void RunWriter::Flush() {
   metrics_->Flush();
   uavs_->Flush();
   events_->Flush();
+  if (heard_) heard_->Flush();
 }
 
 nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s) {

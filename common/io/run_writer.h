@@ -35,6 +35,13 @@ struct FreeRunningColumns {
   long overruns = 0;  // agent loops that missed their period so far
 };
 
+// A link that delivered a state younger than comm.max_age_s to `receiver` at a
+// step: one row of heard.csv (free running).
+struct HeardRow {
+  int receiver = 0, sender = 0;
+  double age_s = 0;  // the age of the sender's latest state the receiver holds [simulated s]
+};
+
 // One ordered pair of links.csv.
 struct LinkRow {
   int receiver = 0, sender = 0;
@@ -78,6 +85,8 @@ class RunWriter {
   void WriteMetrics(int step, double t_s, const TeamMetrics& m,
                     const FreeRunningColumns* extra = nullptr);
   void WriteLinks(const std::vector<LinkRow>& rows);
+  // Free running: the links that delivered at `step` (heard.csv).
+  void WriteHeard(int step, const std::vector<HeardRow>& rows);
   void WriteUavs(const std::vector<UavState>& uavs);
   void WriteFire(int step, const FireView& view);
   void Event(int step, const std::string& kind, int uav_id, const std::string& detail);
@@ -89,7 +98,7 @@ class RunWriter {
 
  private:
   std::string dir_;
-  std::unique_ptr<OutFile> metrics_, uavs_, events_;
+  std::unique_ptr<OutFile> metrics_, uavs_, events_, heard_;  // heard_: free running
   std::vector<float> frame_;
   std::string line_;  // reused row buffer
 };

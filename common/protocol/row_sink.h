@@ -18,6 +18,8 @@ class RowSink {
   virtual void Record(int step, const FireView& view, const std::vector<UavState>& alive,
                       const FreeRunningColumns* extra) = 0;
   virtual void WriteLinks(const std::vector<LinkRow>& rows) = 0;
+  // Free running: the links that delivered at step k (written at the metrics rows' steps).
+  virtual void WriteHeard(int step, const std::vector<HeardRow>& rows) = 0;
   virtual void Event(int step, const std::string& kind, int uav_id, const std::string& detail) = 0;
   virtual void Lost(int step, int uav_id, const std::string& detail) = 0;
   virtual void Rejoined(int step, int uav_id, const std::string& detail) = 0;

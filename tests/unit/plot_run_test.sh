@@ -40,7 +40,37 @@ grep -q "plotting failed" "$work/swarm.log" && { cat "$out/logs/plots.log"; echo
 for f in fire fov altitude final trajectories metrics; do
   [ -s "$out/figures/$f.png" ] || { echo "FAIL: no $f.png with another python3 first on PATH"; exit 1; }
 done
+for f in network links; do  # a lockstep run's network is the link model: not drawn
+  [ -e "$out/figures/$f.png" ] && { echo "FAIL: a lockstep run has $f.png"; exit 1; }
+done
 PATH="$work/badpy:$PATH" "$ROOT/scripts/plot_run.py" "$out" --no-animation > /dev/null || { echo "FAIL: plot_run.py by its shebang"; exit 1; }
+# A free-running run: its network in pictures (network.png, links.png), and final.png's
+# links are those that delivered a state younger than comm.max_age_s (heard.csv).
+rt="$work/rt"
+bash "$ROOT/scripts/run_swarm.sh" --realtime --uavs 3 --steps 120 --domain "$(/usr/bin/python3 "$ROOT/scripts/wildfire/supervisor.py" test-domain $$)" \
+  --out "$rt" --no-plots --quiet > "$work/rt.log" 2>&1 || { cat "$work/rt.log"; echo "FAIL: the free-running run"; exit 1; }
+/usr/bin/python3 "$ROOT/scripts/plot_run.py" "$rt" --frames 6 > /dev/null || { echo "FAIL: plot_run.py on a free-running run"; exit 1; }
+/usr/bin/python3 - "$rt" "$ROOT/scripts" <<'PY' || exit 1
+import csv, os, sys
+import matplotlib.image as mpimg
+run, scripts = sys.argv[1], sys.argv[2]
+for name in ["network", "links", "final"]:
+    img = mpimg.imread(os.path.join(run, "figures", name + ".png"))
+    assert img.ndim == 3 and img.shape[0] > 200 and img[..., :3].std() > 0.01, name
+rows = list(csv.DictReader(open(os.path.join(run, "heard.csv"))))
+assert rows, "heard.csv is empty"
+max_age = 1.0  # comm.max_age_s, the default
+assert all(0 <= float(r["age_s"]) <= max_age for r in rows), "a link older than max_age in heard.csv"
+assert all(r["receiver"] != r["sender"] for r in rows)
+sys.dont_write_bytecode = True  # nothing written into the source tree
+sys.path.insert(0, scripts)
+import plot_run
+r = plot_run.Run(run)
+assert r.free_running and r.heard is not None
+last = r.heard_at(r.steps)
+assert last and set(last) == {(int(x["receiver"]), int(x["sender"])) for x in rows if int(x["step"]) == max(r.heard_steps)}
+print("ok: a free-running run draws network.png, links.png and the %d links that delivered at its last step" % len(last))
+PY
 # An interpreter without the packages gets a message naming the Debian packages.
 msg="$(/usr/bin/python3 -S -I "$ROOT/scripts/plot_run.py" "$out" 2>&1)" && { echo "FAIL: plot_run.py ran without site-packages"; exit 1; }
 grep -q "python3-matplotlib" <<< "$msg" || { echo "FAIL: the message does not name the package: $msg"; exit 1; }

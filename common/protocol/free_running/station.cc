@@ -86,6 +86,7 @@ void FreeRunningStation::Record(int step, double now_s) {
   roster_events_.Update(step, team, rows_, "no state heard within max(comm.max_age_s, 5 steps)");
   // The links that delivered a state within comm.max_age_s, as their receivers report them.
   FreeRunningColumns x;
+  std::vector<HeardRow> heard;
   std::vector<int> parent(ids.size());
   std::iota(parent.begin(), parent.end(), 0);
   double age_sum = 0;
@@ -95,6 +96,7 @@ void FreeRunningStation::Record(int step, double now_s) {
       if (l.age_s < 0 || l.age_s > s_.comm.max_age_s) continue;
       age_sum += l.age_s;
       ++ages;
+      heard.push_back({ids[i], l.sender, l.age_s});
       x.neighbor_age_max_s = std::max(x.neighbor_age_max_s, l.age_s);
       auto j = std::find(ids.begin(), ids.end(), l.sender);
       if (j != ids.end())
@@ -104,7 +106,10 @@ void FreeRunningStation::Record(int step, double now_s) {
     x.heard_components += Find(parent, static_cast<int>(i)) == static_cast<int>(i);
   x.neighbor_age_mean_s = ages ? age_sum / ages : 0.0;
   x.overruns = overruns();
-  if (rows_) rows_->Record(step, view_->view(), alive, &x);
+  if (rows_) {
+    rows_->Record(step, view_->view(), alive, &x);
+    rows_->WriteHeard(step, heard);
+  }
   recorded_ = step;
   last_s_ = now_s;
 }

@@ -38,6 +38,7 @@ struct FakeRows : RowSink {
     if (extra) components_at[step] = extra->heard_components;
   }
   void WriteLinks(const std::vector<LinkRow>& rows) override { links = rows; }
+  void WriteHeard(int step, const std::vector<HeardRow>& rows) override { heard_at[step] = rows; }
   void Event(int, const std::string& kind, int, const std::string&) override {
     events.push_back(kind);
   }
@@ -45,6 +46,7 @@ struct FakeRows : RowSink {
   void Rejoined(int, int, const std::string&) override {}
   std::vector<int> steps, lost;
   std::map<int, int> alive_at, components_at;
+  std::map<int, std::vector<HeardRow>> heard_at;
   std::vector<LinkRow> links;
   std::vector<std::string> events;
 };
@@ -324,6 +326,10 @@ TEST_F(FreeRunningStationTest, WritesARowEachPeriodOnItsOwnClockAndTheLinksAtThe
   EXPECT_EQ(rows_.steps, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(rows_.alive_at[3], 2);
   EXPECT_EQ(rows_.components_at[3], 1) << "uav 0 heard uav 1: one component";
+  ASSERT_EQ(rows_.heard_at[3].size(), 1u) << "the link that delivered, for heard.csv";
+  EXPECT_EQ(rows_.heard_at[3][0].receiver, 0);
+  EXPECT_EQ(rows_.heard_at[3][0].sender, 1);
+  EXPECT_NEAR(rows_.heard_at[3][0].age_s, 0.1, 1e-12);
   station_->OnTick(Tick(s_.steps, /*done=*/true), 1.5);
   station_->Poll(1.5);
   EXPECT_EQ(station_->run_state(), RunState::kDone);
