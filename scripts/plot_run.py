@@ -484,7 +484,8 @@ def fig_links(run, out):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n", 1)[0] + "\n\n" + __doc__.split("\n\n", 2)[2],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run_dir")
     ap.add_argument("--times", help="four steps for the fire/FOV panels, e.g. 1000,3000,4000,6000")
     ap.add_argument("--no-animation", action="store_true")
