@@ -81,4 +81,6 @@ refuse "--uavs = 0: must be an integer in [1, 1000]" -- --uavs 0
 refuse "--loss = 1.5: must be in [0, 1]" -- --loss 1.5
 refuse "--interest sideways: must be range or none" -- --realtime --interest sideways
 refuse "--speed takes effect only with --realtime" -- --speed 5
+refuse "--clock-silence-s = 0: must be in [1, 100000]" -- --clock-silence-s 0
+refuse "--station-timeout-s = x: must be a number" -- --station-timeout-s x
 ok "bad values refused up front: one line, exit 2, nothing started"
