@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Each distributed mode beside its floor, in one run: what Fast DDS alone does
+# on this machine for the mode's traffic (build/bin/dds_floor: the project's own
+# participants, QoS and sample sizes, nothing of the model), and the ratio.
+#
+#   lockstep       the paper run's stepping rate (summary.json: steps / wall_s)
+#                  against the bare barrier (one radio sample out to each of 10
+#                  agents and one state back, per step; agents waiting on a
+#                  WaitSet, as ours, and answering from the listener)
+#   free-running   30 agents at speed 10 (100 loops a wall second each): CPU per
+#                  peer delivery and late loops against the bare all-to-all
+#                  exchange of 30 processes at 100 Hz
+#
+#   scripts/bench_floor.sh [--steps K] [--rt-steps K]   (defaults: the paper's 6000; 1500)
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="$root/build/bin"
+steps="" rt_steps=1500
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps="$2"; shift 2 ;;
+    --rt-steps) rt_steps="$2"; shift 2 ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "bench_floor: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[ -x "$bin/dds_floor" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+work="$(mktemp -d /tmp/wildfire_floor.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+domain() { /usr/bin/python3 "$root/scripts/wildfire/supervisor.py" domain --prog bench_floor; }
+field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<< "$2"; }
+children_cpu() { awk -v t="$(getconf CLK_TCK)" '{print ($16 + $17) / t}' /proc/$$/stat; }
+echo "== $(nproc) cores, $(uname -m), $(date -u +%F), Fast DDS $(dpkg-query -W -f='${Version}' libfastrtps2.9 2>/dev/null || echo 2.9)"
+
+# Lockstep.
+k="${steps:-6000}"
+w="$("$bin/dds_floor" --mode barrier --agents 10 --steps "$k" --domain "$(domain)")" || { echo "bench_floor: the barrier failed" >&2; exit 1; }
+l="$("$bin/dds_floor" --mode barrier --agents 10 --steps "$k" --answer listener --domain "$(domain)")" || { echo "bench_floor: the barrier failed" >&2; exit 1; }
+floor_w="$(field steps_per_s "$w")" floor_l="$(field steps_per_s "$l")"
+best="$(echo "if ($floor_w > $floor_l) $floor_w else $floor_l" | bc)"
+bash "$root/scripts/run_swarm.sh" --uavs 10 ${steps:+--steps "$steps"} --no-plots --quiet --out "$work/lockstep" > "$work/lockstep.log" 2>&1 ||
+  { cat "$work/lockstep.log" >&2; echo "bench_floor: the lockstep run failed" >&2; exit 1; }
+rate="$(/usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(round(s['steps'] / s['wall_s'], 1))" "$work/lockstep/summary.json")"
+echo "lockstep, 10 agents: floor $floor_w steps/s (WaitSet), $floor_l (listener); the paper run steps at $rate steps/s: $(printf %.2f "$(echo "scale=3; $rate / $best" | bc)")x the best floor"
+
+# Free running.
+e="$("$bin/dds_floor" --mode exchange --agents 30 --rate 100 --seconds 6 --domain "$(domain)")" || { echo "bench_floor: the exchange failed" >&2; exit 1; }
+floor_us="$(field cpu_us_per_delivery "$e")" floor_late="$(field late_loops "$e")"
+cpu0="$(children_cpu)"
+t0=$(date +%s.%N)
+bash "$root/scripts/run_swarm.sh" --realtime --uavs 30 --speed 10 --steps "$rt_steps" --no-plots --quiet --out "$work/rt" > "$work/rt.log" 2>&1 ||
+  { cat "$work/rt.log" >&2; echo "bench_floor: the free-running run failed" >&2; exit 1; }
+wall=$(echo "$(date +%s.%N) - $t0" | bc)
+cpu="$(echo "$(children_cpu) - $cpu0" | bc)"
+read -r received loops overruns < <(cat "$work"/rt/logs/uav_agent_*.log | /usr/bin/python3 -c '
+import re, sys
+r = l = o = 0
+for line in sys.stdin:
+    m = re.search(r"(\d+) steps, (\d+) overruns; heard \d+ of (\d+) peer states received", line)
+    if m:
+        l += int(m.group(1)); o += int(m.group(2)); r += int(m.group(3))
+print(r, l, o)')
+[ "${received:-0}" -gt 0 ] || { echo "bench_floor: no agent reported its deliveries" >&2; exit 1; }
+us="$(echo "scale=1; 1000000 * $cpu / $received" | bc)"
+late="$(printf %.2f "$(echo "scale=4; 100 * $overruns / $loops" | bc)")"
+echo "free-running, 30 agents at 100 Hz: floor $floor_us us of CPU per delivery, $floor_late late loops ($(field deliveries_per_s "$e") deliveries/s, $(field cpu_cores "$e") cores)"
+echo "  the mode ($rt_steps steps, whole processes, start-up included): $us us per delivery ($(printf %.2f "$(echo "scale=3; $us / $floor_us" | bc)")x the floor), ${late}% overruns, $received deliveries in $(printf %.1f "$wall") s wall"
