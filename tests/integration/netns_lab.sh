@@ -99,6 +99,15 @@ ratio = lambda rs: sum(int(r["heard"]) for r in rs) / max(1, sum(int(r["sent_in_
 assert sum(int(r["sent_in_range"]) for r in same) > 3000, "too few states"
 assert abs(ratio(same) - 0.70) <= 0.05, ("delivery at loss 0.3", ratio(same))
 assert ratio(cross) < ratio(same) - 0.1, ("the cut pairs heard as much", ratio(cross), ratio(same))
+# One meaning for the message counts in every mode: of the states due within range, heard or
+# not; the network's loss and the cut are in msgs_dropped (as the seeded model's are in lockstep).
+import json
+s = json.load(open(run + "/summary.json"))
+links = list(csv.DictReader(open(run + "/links.csv")))
+dropped_frac = s["msgs_dropped"] / max(1, s["msgs_delivered"] + s["msgs_dropped"])
+assert abs(dropped_frac - (1 - ratio(links))) <= 0.03, ("msgs_dropped against links.csv", dropped_frac, ratio(links))
+assert dropped_frac >= 0.3 - 0.05, ("the network's losses are not in msgs_dropped", dropped_frac)
+print("ok: msgs_dropped %.3f of the states due within range (links.csv: %.3f)" % (dropped_frac, 1 - ratio(links)))
 ages = [float(rows[k]["neighbor_age_mean_s"]) for k in list(range(60, 190)) + list(range(heal + 15, 700))]
 mean_age = sum(ages) / len(ages)
 assert 0.5 <= mean_age <= 0.8, ("the 50 ms delay is 0.5 s simulated", mean_age)

@@ -32,6 +32,9 @@ links = [r for r in csv.DictReader(open(run + "/links.csv")) if int(r["sent_in_r
 assert len(links) >= 20, len(links)
 ratios = [float(r["delivery_ratio"]) for r in links]
 assert 0.95 <= min(ratios) and max(ratios) <= 1.05, (min(ratios), max(ratios))
+# The message counts mean what they mean in lockstep: no loss configured, next to nothing dropped.
+dropped = s["msgs_dropped"] / max(1, s["msgs_delivered"] + s["msgs_dropped"])
+assert s["msgs_delivered"] > 10 * 2000 and dropped < 0.01, (s["msgs_delivered"], s["msgs_dropped"])
 print("ok: sees fire at", s["all_see_fire_step"], "border", round(s["mean_border_covered_frac_from_1500"], 4),
       "min sep", round(s["min_sep_after_500_m"], 1), "overruns", s["overruns"], "ratios", min(ratios), max(ratios))
 PY

@@ -70,6 +70,26 @@ void FreeRunningStation::OnState(const StateMsg& m, const Sender& from, double n
   a.heard_s = now_s;
 }
 
+void FreeRunningStation::CountMessages(int id, UavState* u) {
+  // Cumulative: what the receiver says it heard within range from each sender,
+  // and what the senders sent while this station saw the pair within range.
+  long heard = 0, sent = 0;
+  for (const LinkStat& l : agents_[id].last.links) heard += l.heard;
+  for (auto it = sent_in_range_.lower_bound({id, -1});
+       it != sent_in_range_.end() && it->first.first == id; ++it)
+    sent += it->second;
+  Counted& c = counted_[id];
+  if (heard < c.heard) c = Counted{0, sent, 0};  // a restarted agent counts from 0 again
+  u->msgs_delivered = static_cast<int>(heard - c.heard);
+  // The two counts move at their own times (a state is counted as sent when the
+  // station hears it, as heard when the receiver next reports): a row reports
+  // only what the run's deficit has grown by, so jitter between them never adds up.
+  const long deficit = std::max(0L, sent - c.sent_base - heard);
+  u->msgs_dropped = static_cast<int>(std::max(0L, deficit - c.dropped));
+  c.dropped += u->msgs_dropped;
+  c.heard = heard;
+}
+
 void FreeRunningStation::Record(int step, double now_s) {
   view_->PrepareIfComplete(frame_);
   std::vector<UavState> alive;
@@ -79,6 +99,7 @@ void FreeRunningStation::Record(int step, double now_s) {
     if (now_s - a.heard_s > alive_s_) continue;
     UavState u = a.last.state;
     u.step = step;  // the row's step: each agent counts its own
+    CountMessages(id, &u);
     alive.push_back(u);
     team.insert(id);
     ids.push_back(id);

@@ -52,6 +52,12 @@ class FreeRunningStation : public StationRole {
     double heard_s = 0;
   };
   void Record(int step, double now_s);
+  // The row's message counts of receiver `id`, with lockstep's meaning: of the
+  // neighbour states due within range since its last row (sent while the
+  // station saw the pair within comm.range_m), those its radio heard
+  // (msgs_delivered) and those it did not, lost by the seeded model or by the
+  // network (msgs_dropped).
+  void CountMessages(int id, UavState* u);
   void Finish();
   void SendStatus(double now_s);
 
@@ -67,6 +73,12 @@ class FreeRunningStation : public StationRole {
   std::map<int, Agent> agents_;
   RosterEvents roster_events_;
   std::map<std::pair<int, int>, long> sent_in_range_;  // (receiver, sender)
+  struct Counted {
+    long heard = 0;      // the receiver's heard total at its last row
+    long sent_base = 0;  // the sent-in-range total when its count (re)started
+    long dropped = 0;    // reported so far
+  };
+  std::map<int, Counted> counted_;  // by receiver
   FrameRef frame_;
   int first_step_ = 0, recorded_ = -1, last_tick_ = -1;
   double first_poll_s_ = -1, last_tick_s_ = -1;

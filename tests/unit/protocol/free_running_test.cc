@@ -35,6 +35,10 @@ struct FakeRows : RowSink {
               const FreeRunningColumns* extra) override {
     steps.push_back(step);
     alive_at[step] = static_cast<int>(alive.size());
+    for (const UavState& u : alive) {
+      delivered_at[step] += u.msgs_delivered;
+      dropped_at[step] += u.msgs_dropped;
+    }
     if (extra) components_at[step] = extra->heard_components;
   }
   void WriteLinks(const std::vector<LinkRow>& rows) override { links = rows; }
@@ -45,7 +49,7 @@ struct FakeRows : RowSink {
   void Lost(int, int id, const std::string&) override { lost.push_back(id); }
   void Rejoined(int, int, const std::string&) override {}
   std::vector<int> steps, lost;
-  std::map<int, int> alive_at, components_at;
+  std::map<int, int> alive_at, components_at, delivered_at, dropped_at;
   std::map<int, std::vector<HeardRow>> heard_at;
   std::vector<LinkRow> links;
   std::vector<std::string> events;
@@ -343,6 +347,35 @@ TEST_F(FreeRunningStationTest, WritesARowEachPeriodOnItsOwnClockAndTheLinksAtThe
   EXPECT_NEAR(l.mean_age_s, 0.1, 1e-12);
   EXPECT_EQ(l.sent_in_range, 1);
   EXPECT_EQ(rows_.events.back(), "finished");
+}
+
+TEST_F(FreeRunningStationTest, CountsMessagesAsLockstepDoesDueWithinRangeHeardOrNot) {
+  station_->OnTick(Tick(0), 0);
+  station_->Poll(0);
+  // uav 1 sends 5 states while uav 0 is within range; uav 0 says it heard 3 of them.
+  station_->OnState(State(0, Vec3(100, 100, 60)), AgentSender(0), 0);
+  for (int k = 0; k < 5; ++k) station_->OnState(State(1, Vec3(150, 100, 60)), AgentSender(1), 0);
+  LinkStat from_1;
+  from_1.sender = 1;
+  from_1.heard = 3;
+  from_1.age_s = 0.1;
+  station_->OnState(State(0, Vec3(100, 100, 60), {from_1}), AgentSender(0), 0);
+  const double period = s_.dt_s / kSpeed;
+  station_->Poll(period + 1e-9);
+  const int row = rows_.steps.back();
+  EXPECT_EQ(rows_.delivered_at[row], 3);
+  // uav 0 missed 2 of uav 1's 5; uav 1 reports hearing nothing of uav 0's state
+  // sent while it was in range: 1 more.
+  EXPECT_EQ(rows_.dropped_at[row], 2 + 1) << "due within range and not heard: lost on the way";
+  // The next row counts only what is new: uav 1 sent 2 more, uav 0 heard both.
+  for (int k = 0; k < 2; ++k) station_->OnState(State(1, Vec3(150, 100, 60)), AgentSender(1), 0.15);
+  from_1.heard = 5;
+  station_->OnState(State(0, Vec3(100, 100, 60), {from_1}), AgentSender(0), 0.15);
+  station_->Poll(2 * period + 1e-9);
+  const int next = rows_.steps.back();
+  ASSERT_GT(next, row);
+  EXPECT_EQ(rows_.delivered_at[next], 2);
+  EXPECT_EQ(rows_.dropped_at[next], 0 + 1) << "uav 0 heard both; uav 1 again none of uav 0's";
 }
 
 TEST_F(FreeRunningStationTest, AnAgentUnheardForTooLongIsLost) {
