@@ -189,10 +189,10 @@ void SetDiscovery(const DdsOptions& o, Role role, const GuidPrefix_t& clock_pref
   if (o.transport == "shm") {
     server = ShmLocator(static_cast<uint32_t>(o.DiscoveryPort()));
   } else {
-    rtps::IPLocator::setIPv4(server, o.discovery);
+    rtps::IPLocator::setIPv4(server, o.SimpleDiscovery() ? "127.0.0.1" : o.discovery);
     server.port = static_cast<uint32_t>(o.DiscoveryPort());
   }
-  if (o.secure || o.simple_discovery) {
+  if (o.SimpleDiscovery()) {
     // Fast DDS 2.9.1 cannot secure a discovery server (secure discovery-server
     // endpoints came in 2.10): secured, every participant discovers every other
     // (simple discovery; multicast stays on loopback, or on the lab's bridge).
@@ -272,7 +272,8 @@ void DdsOptions::AddTo(FlagSet* f) {
   f->Int("domain", &domain, 0, 232, "D", "DDS domain id (required); every run needs its own");
   f->String("discovery", &discovery, "ADDR",
             "IPv4 address of the fire server, which runs discovery (fire_server: the address it "
-            "listens on; default 127.0.0.1)");
+            "listens on; default 127.0.0.1); or simple: standard SPDP/SEDP discovery with no "
+            "server, so any DDS implementation or tool on the host can discover and read the team");
   f->Choice("transport", &transport, {"udp", "shm"},
             "udp: UDPv4 only, shared memory and data sharing off (the default: one host on "
             "loopback, the network lab, several hosts); shm: Fast DDS shared memory (one host, "
@@ -290,8 +291,8 @@ void DdsOptions::AddTo(FlagSet* f) {
 
 void DdsOptions::Check(const FlagSet& flags) const {
   flags.Require("domain");
-  if (!ValidIPv4(discovery))
-    throw ConfigError("--discovery = " + discovery + ": must be an IPv4 address");
+  if (discovery != "simple" && !ValidIPv4(discovery))
+    throw ConfigError("--discovery = " + discovery + ": must be an IPv4 address or simple");
   if (!interface.empty() && !ValidIPv4(interface))
     throw ConfigError("--interface = " + interface + ": must be an IPv4 address");
   if (secure && keystore.empty())
@@ -302,7 +303,7 @@ void DdsOptions::Check(const FlagSet& flags) const {
 
 std::string DdsOptions::Interface() const {
   if (!interface.empty()) return interface;
-  return transport == "udp" ? discovery : "127.0.0.1";
+  return transport == "udp" && discovery != "simple" ? discovery : "127.0.0.1";
 }
 
 uint64_t HashGuid(const GUID_t& g) { return Fnv(g.entityId.value, 4, Fnv(g.guidPrefix.value, 12)); }

@@ -56,6 +56,9 @@ struct DdsOptions {
   std::string keystore;   // made by scripts/make_keystore.sh (required with --secure)
   std::string identity;   // the keystore identity (default: the role's own)
   bool simple_discovery = false;  // every participant discovers every other (no server)
+  // Standard SPDP/SEDP discovery (--discovery simple, or secured, or simple_discovery):
+  // any DDS implementation or tool on the host can discover and read the team.
+  bool SimpleDiscovery() const { return simple_discovery || secure || discovery == "simple"; }
 
   void AddTo(FlagSet* flags);
   // Checks what the flags cannot (the domain given, addresses well formed).

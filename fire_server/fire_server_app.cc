@@ -54,7 +54,9 @@ FireServerApp::FireServerApp(const Scenario& s, const FireServerOptions& o)
       }) {}
 
 ExitCode FireServerApp::Run() {
-  session_.Log("discovery on " + o_.dds.discovery + ":" + std::to_string(o_.dds.DiscoveryPort()) +
+  session_.Log((o_.dds.SimpleDiscovery() ? std::string("simple discovery (SPDP/SEDP)")
+                                         : "discovery on " + o_.dds.discovery + ":" +
+                                               std::to_string(o_.dds.DiscoveryPort())) +
                ", domain " + std::to_string(o_.dds.domain) + "; waiting for " +
                std::to_string(s_.team.uavs) + " agents and the ground station" +
                (o_.mode.realtime ? " (free-running)" : ""));

@@ -6,10 +6,13 @@
 #                        [--loss P] [--domain D] [--deadline-ms MS] [--startup-s S]
 #                        [--clock-silence-s S] [--station-timeout-s S]
 #                        [--realtime [--speed X] [--interest range|none]]
-#                        [--transport shm|udp] [--netns] [--secure [--keystore DIR]]
+#                        [--transport shm|udp] [--discovery server|simple] [--netns]
+#                        [--secure [--keystore DIR]]
 #                        [--no-plots] [--quiet]
 #
 # The timing flags (--deadline-ms ... --station-timeout-s) go to every process alike.
+# --discovery simple: standard SPDP/SEDP discovery in place of the fire server's discovery
+# server, so any DDS implementation or tool on the host (or in the lab) can watch every topic.
 # Writes the run directory (as wildfire_sim does) plus processes.txt ("role id pid")
 # and logs/. Exits 0 only if the run completed; else with the failing program's own
 # status (common/util/exit_code.h; 128+N for a signal N), 130 on Ctrl-C, 2 for a bad
@@ -38,8 +41,8 @@ bin="$root/build/bin"
 supervisor=(/usr/bin/python3 "$root/scripts/wildfire/supervisor.py")
 
 uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" silence="" station_timeout="" plots=1 quiet=0
-secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
-usage() { sed -n '2,33p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+discovery_mode=server secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
+usage() { sed -n '2,36p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -58,6 +61,7 @@ while [ $# -gt 0 ]; do
     --speed) need "$@"; speed="$2"; shift 2 ;;
     --interest) need "$@"; interest="$2"; shift 2 ;;
     --transport) need "$@"; transport="$2"; shift 2 ;;
+    --discovery) need "$@"; discovery_mode="$2"; shift 2 ;;
     --netns) netns=1; shift ;;
     --secure) secure=1; shift ;;
     --keystore) need "$@"; keystore="$2"; shift 2 ;;
@@ -115,6 +119,11 @@ elif [ "$net_loss $net_rate $net_delay $net_scope $net_parts" != "0.0 0.0 0.0 ag
   exit 2
 fi
 [ -n "$transport" ] && common+=(--transport "$transport")
+case "$discovery_mode" in
+  server) ;;
+  simple) common+=(--discovery simple) ;;
+  *) echo "run_swarm: --discovery = $discovery_mode: must be server or simple" >&2; exit 2 ;;
+esac
 if [ $realtime -eq 1 ]; then
   common+=(--realtime)
   [ -n "$speed" ] && common+=(--speed "$speed")
@@ -217,12 +226,13 @@ if [ $netns -eq 1 ]; then
   [ $quiet -eq 1 ] || cat "$out/logs/netlab.log" >&2
   fs_ip=198.18.$domain.1
 fi
+server_at=1; [ "$discovery_mode" = simple ] && server_at=""
 net_args() {  # role id: where the process's Fast DDS listens (the lab only)
   [ $netns -eq 1 ] || return 0
   case "$1" in
-    fire_server) echo "--discovery $fs_ip --interface $fs_ip" ;;
-    ground_station) echo "--discovery $fs_ip --interface 198.18.$domain.2" ;;
-    *) echo "--discovery $fs_ip --interface 198.18.$domain.$((128 + $2))" ;;
+    fire_server) echo "${server_at:+--discovery $fs_ip} --interface $fs_ip" ;;
+    ground_station) echo "${server_at:+--discovery $fs_ip} --interface 198.18.$domain.2" ;;
+    *) echo "${server_at:+--discovery $fs_ip} --interface 198.18.$domain.$((128 + $2))" ;;
   esac
 }
 

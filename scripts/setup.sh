@@ -3,11 +3,12 @@
 # installed; runs apt-get update once, only when something is missing).
 set -euo pipefail
 packages=(
-  cmake g++ make clang-format
+  cmake gcc g++ make clang-format
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libyaml-cpp-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libssl-dev openssl
+  cyclonedds-dev cyclonedds-tools
   python3-numpy python3-matplotlib python3-yaml python3-pytest
   procps bc
   iproute2 nftables iputils-ping
