@@ -12,11 +12,14 @@
 #   scripts/netlab.sh down LAB | --all                     remove it (all labs: --all)
 #
 # LAB is a number in [0, 255] (run_swarm.sh --netns uses the DDS domain). ROLE is
-# fs (fire server), gs (ground station) or agent (with its UAV id).
+# fs (fire server), gs (ground station), agent (with its UAV id) or watch: a
+# clean node for an observer (a DDS tool watching a run started with
+# --discovery simple: scripts/netlab.sh exec LAB watch -- CMD).
 #
 # Addresses (a shared machine: all traffic stays on it). Only 198.18.0.0/15, the
 # range reserved for benchmarking (RFC 2544): lab L is 198.18.L.0/24, the fire
-# server .1, the ground station .2, agent i .(128 + i) (so at most 127 agents).
+# server .1, the ground station .2, the watcher .3, agent i .(128 + i) (so at most
+# 127 agents).
 # The bridge lives in a namespace of its own (wf<L>-br) with no uplink: no
 # interface of the host's namespace is touched, there is no default route and no
 # NAT; each node has its address on eth0, loopback, and a multicast route onto
@@ -52,17 +55,19 @@ ns_of() {  # lab role [id]
     fs) echo "wf$1-fs" ;;
     gs) echo "wf$1-gs" ;;
     agent) echo "wf$1-a$3" ;;
-    *) die "role '$2': must be fs, gs or agent" ;;
+    watch) echo "wf$1-w" ;;
+    *) die "role '$2': must be fs, gs, agent or watch" ;;
   esac
 }
 addr_of() {  # lab role [id]
   case "$2" in
     fs) echo "198.18.$1.1" ;;
     gs) echo "198.18.$1.2" ;;
+    watch) echo "198.18.$1.3" ;;
     agent)
       [[ "${3:-}" =~ ^[0-9]+$ ]] && [ "$3" -le 126 ] || die "agent id '${3:-}': must be in [0, 126]"
       echo "198.18.$1.$((128 + $3))" ;;
-    *) die "role '$2': must be fs, gs or agent" ;;
+    *) die "role '$2': must be fs, gs, agent or watch" ;;
   esac
 }
 namespaces() { ip netns list 2>/dev/null | awk '{print $1}' | grep -E "^wf$1-" ; }
@@ -160,6 +165,7 @@ table bridge wildfire {
 EOF
     add_node "$lab" fs 0 || fail "fire server node"
     add_node "$lab" gs 0 || fail "ground station node"
+    add_node "$lab" watch 0 || fail "watcher node"
     for ((i = 0; i < agents; i++)); do add_node "$lab" agent "$i" || fail "agent $i node"; done
     # Agents talk to agents in 198.18.L.128/25; scope all impairs the whole /24.
     if [ "$scope" = all ]; then
@@ -169,7 +175,7 @@ EOF
       dst="198.18.$lab.128/25"
     fi
     for ((i = 0; i < agents; i++)); do impair "wf$lab-a$i" "$dst" "$loss" "$rate" || fail "impairments of agent $i"; done
-    echo "netlab: lab $lab up: $agents agents on 198.18.$lab.0/24 (fire server .1, ground station .2, agents .128+);" \
+    echo "netlab: lab $lab up: $agents agents on 198.18.$lab.0/24 (fire server .1, ground station .2, watcher .3, agents .128+);" \
       "loss $loss, rate ${rate} kbit (0: unlimited), delay ${delay} ms (by the receiving agents), scope $scope"
     ;;
   cut)

@@ -39,6 +39,23 @@ for f in uavs.csv metrics.csv events.csv; do
 done
 ok "lockstep with --discovery simple: Cyclone DDS read every UAV's state; the run equals wildfire_sim"
 
+# In the network lab: the watcher joins it on its own node (198.18.D.3, unimpaired).
+if [ "$(id -u)" -eq 0 ]; then
+  lab="$WORK/lab"
+  "$ROOT/scripts/run_swarm.sh" --netns --discovery simple --realtime --uavs 4 --steps 1500 --domain $DOMAIN \
+    --out "$lab" --no-plots --quiet > "$WORK/lab.log" 2>&1 & PIDS+=($!); swarm=$!
+  wait_rows "$lab" 20 60 || { cat "$WORK/lab.log"; fail "the lab run did not start"; }
+  CYCLONEDDS_URI='<CycloneDDS><Domain><General><Interfaces><NetworkInterface name="eth0"/></Interfaces></General></Domain></CycloneDDS>' \
+    timeout 30 bash "$ROOT/scripts/netlab.sh" exec $DOMAIN watch -- "$BIN/cyclone_watch" $DOMAIN 3 4 > "$lab.watch" 2>&1 ||
+    fail "cyclone_watch in the lab failed: $(cat "$lab.watch")"
+  [ "$(seen "$lab")" = 4 ] || fail "in the lab, Cyclone saw $(seen "$lab") of 4 UAVs: $(cat "$lab.watch")"
+  wait $swarm || { cat "$WORK/lab.log"; fail "the lab run failed"; }
+  [ -z "$(ip netns list | grep "^wf$DOMAIN-")" ] || fail "the lab run left its lab behind"
+  ok "in the network lab: Cyclone DDS on the lab's watcher node read every UAV's state ($(head -1 "$lab.watch"))"
+else
+  echo "skipped the lab case: needs root"
+fi
+
 # The default, the fire server's discovery server: a standard participant discovers nothing.
 ds="$WORK/ds"
 "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 3000 --domain $DOMAIN --out "$ds" --no-plots --quiet \
