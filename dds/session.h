@@ -30,6 +30,33 @@ inline double NowSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// Who a session is and how it runs: the same fields for every process.
+struct SessionOptions {
+  std::string name;         // in every line it prints: "uav_agent 3"
+  std::string participant;  // the DDS participant's name: "uav_agent_3"
+  Role kind = Role::kClock;
+  int uav_id = -1;
+  DdsOptions dds;
+  ProtocolTimeouts timeouts;
+  bool quiet = false;     // the role's log lines are not printed
+  bool watchdog = false;  // replace a secured participant whose discovery is stuck
+  int team_size = 0;
+
+  // The part every process fills alike; the participant is named after `name`.
+  static SessionOptions Of(const std::string& name, Role kind, const DdsOptions& dds,
+                           const ProtocolTimeouts& timeouts, int team_size) {
+    SessionOptions o;
+    o.name = o.participant = name;
+    for (char& c : o.participant)
+      if (c == ' ') c = '_';
+    o.kind = kind;
+    o.dds = dds;
+    o.timeouts = timeouts;
+    o.team_size = team_size;
+    return o;
+  }
+};
+
 template <class RoleT, class LinkT>
 class Session {
  public:
@@ -42,17 +69,7 @@ class Session {
   };
   using Build = std::function<Parts(DdsNode& node)>;
 
-  struct Options {
-    std::string name;         // in every line it prints: "uav_agent 3"
-    std::string participant;  // the DDS participant's name
-    Role kind = Role::kClock;
-    int uav_id = -1;
-    DdsOptions dds;
-    ProtocolTimeouts timeouts;
-    bool quiet = false;     // the role's log lines are not printed
-    bool watchdog = false;  // replace a secured participant whose discovery is stuck
-    int team_size = 0;
-  };
+  using Options = SessionOptions;
 
   // Where the time went from the role's start (its first kRunning) on.
   struct Timing {

@@ -25,22 +25,17 @@ std::string Seconds(double s) {
   return buf;
 }
 
-Session<ClockRole, ClockLink>::Options SessionOptions(const Scenario& s,
-                                                      const FireServerOptions& o) {
-  Session<ClockRole, ClockLink>::Options so;
-  so.name = so.participant = "fire_server";
-  so.kind = Role::kClock;
-  so.dds = o.dds;
-  so.timeouts = o.timing.Resolve();
+SessionOptions SessionOptionsOf(const Scenario& s, const FireServerOptions& o) {
+  SessionOptions so =
+      SessionOptions::Of("fire_server", Role::kClock, o.dds, o.timing.Resolve(), s.team.uavs);
   so.quiet = o.quiet;
-  so.team_size = s.team.uavs;
   return so;
 }
 
 }  // namespace
 
 FireServerApp::FireServerApp(const Scenario& s, const FireServerOptions& o)
-    : s_(s), o_(o), session_(s, SessionOptions(s, o), [s, o](DdsNode& node) {
+    : s_(s), o_(o), session_(s, SessionOptionsOf(s, o), [s, o](DdsNode& node) {
         Session<ClockRole, ClockLink>::Parts p;
         p.link = std::make_unique<ClockLink>(node, s, o.mode.realtime);
         if (o.mode.realtime)

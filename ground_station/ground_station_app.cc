@@ -21,16 +21,11 @@ void StationOptions::AddTo(FlagSet* f) {
 
 namespace {
 
-Session<StationRole, StationLink>::Options SessionOptions(const Scenario& s,
-                                                          const StationOptions& o) {
-  Session<StationRole, StationLink>::Options so;
-  so.name = so.participant = "ground_station";
-  so.kind = Role::kStation;
-  so.dds = o.dds;
-  so.timeouts = o.timing.Resolve();
-  so.quiet = false;  // --quiet silences the progress line and the table, not the log
+SessionOptions SessionOptionsOf(const Scenario& s, const StationOptions& o) {
+  // --quiet silences the progress line and the table, not the log.
+  SessionOptions so =
+      SessionOptions::Of("ground_station", Role::kStation, o.dds, o.timing.Resolve(), s.team.uavs);
   so.watchdog = true;
-  so.team_size = s.team.uavs;
   return so;
 }
 
@@ -40,7 +35,7 @@ GroundStationApp::GroundStationApp(const Scenario& s, const StationOptions& o)
     : s_(s),
       o_(o),
       rec_(o.out_dir, s, o.mode.realtime),
-      session_(s, SessionOptions(s, o), [this](DdsNode& node) {
+      session_(s, SessionOptionsOf(s, o), [this](DdsNode& node) {
         Session<StationRole, StationLink>::Parts p;
         p.link = std::make_unique<StationLink>(node, s_, o_.mode.realtime);
         p.view = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s_.field));

@@ -26,17 +26,12 @@ void AgentOptions::AddTo(FlagSet* f) {
 
 namespace {
 
-Session<AgentRole, AgentLink>::Options SessionOptions(const Scenario& s, const AgentOptions& o) {
-  Session<AgentRole, AgentLink>::Options so;
-  so.name = "uav_agent " + std::to_string(o.id);
-  so.participant = "uav_agent_" + std::to_string(o.id);
-  so.kind = Role::kAgent;
+SessionOptions SessionOptionsOf(const Scenario& s, const AgentOptions& o) {
+  SessionOptions so = SessionOptions::Of("uav_agent " + std::to_string(o.id), Role::kAgent, o.dds,
+                                         o.timing.Resolve(), s.team.uavs);
   so.uav_id = o.id;
-  so.dds = o.dds;
-  so.timeouts = o.timing.Resolve();
   so.quiet = o.quiet;
   so.watchdog = true;
-  so.team_size = s.team.uavs;
   return so;
 }
 
@@ -61,7 +56,7 @@ Session<AgentRole, AgentLink>::Parts Build(DdsNode& node, const Scenario& s,
 UavAgentApp::UavAgentApp(const Scenario& s, const AgentOptions& o)
     : s_(s),
       o_(o),
-      session_(s, SessionOptions(s, o), [s, o](DdsNode& node) { return Build(node, s, o); }) {}
+      session_(s, SessionOptionsOf(s, o), [s, o](DdsNode& node) { return Build(node, s, o); }) {}
 
 ExitCode UavAgentApp::Run() {
   const RunState state = session_.Run();
