@@ -14,9 +14,9 @@ using testing::TestTimeouts;
 
 constexpr uint64_t kSelf = 42, kOther = 43;
 
-class AgentLoopTest : public ::testing::Test {
+class LockstepAgentTest : public ::testing::Test {
  protected:
-  AgentLoopTest() : s_(SmallScenario()), view_(GridSpec::FromConfig(s_.field)) {
+  LockstepAgentTest() : s_(SmallScenario()), view_(GridSpec::FromConfig(s_.field)) {
     ValidateScenario(s_, "test");
     agent_ = std::make_unique<LockstepAgent>(s_, 1, kSelf, TestTimeouts(), &view_, &out_);
     // An empty frame 0 (no tiles): every view is complete for it.
@@ -44,7 +44,7 @@ class AgentLoopTest : public ::testing::Test {
   FrameRef frame_;
 };
 
-TEST_F(AgentLoopTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersEachRadio) {
+TEST_F(LockstepAgentTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersEachRadio) {
   agent_->Poll(0);
   agent_->Poll(0.2);
   agent_->Poll(0.5);
@@ -92,7 +92,7 @@ TEST_F(AgentLoopTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersEachR
   EXPECT_EQ(out_.sent.size(), 3u);
 }
 
-TEST_F(AgentLoopTest, WaitsForTheFramesTilesBeforeStepping) {
+TEST_F(LockstepAgentTest, WaitsForTheFramesTilesBeforeStepping) {
   frame_.revision = 0;
   frame_.tiles_in_revision = frame_.tiles_in_epoch = 1;
   RadioMsg r = Radio(0, RadioStatus::kMember);
@@ -125,7 +125,7 @@ TEST_F(AgentLoopTest, WaitsForTheFramesTilesBeforeStepping) {
   EXPECT_EQ(out_.sent[2].state.step, 1);
 }
 
-TEST_F(AgentLoopTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJoin) {
+TEST_F(LockstepAgentTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJoin) {
   RadioMsg r = Radio(0, RadioStatus::kMember);
   r.admit = InitialTeam(s_)[1];
   agent_->OnRadio(r, 0);
@@ -154,7 +154,7 @@ TEST_F(AgentLoopTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJoin)
   EXPECT_NEAR(out_.sent.back().state.p.x(), 7, 1.0);
 }
 
-TEST_F(AgentLoopTest, AnIdFlownByAnotherProcessIsGivenUpAfterTheClaimTimeout) {
+TEST_F(LockstepAgentTest, AnIdFlownByAnotherProcessIsGivenUpAfterTheClaimTimeout) {
   agent_->Poll(0);
   agent_->OnRadio(Radio(7, RadioStatus::kMember, kOther), 0.1);
   agent_->Poll(5);
@@ -165,7 +165,7 @@ TEST_F(AgentLoopTest, AnIdFlownByAnotherProcessIsGivenUpAfterTheClaimTimeout) {
   EXPECT_NE(agent_->Why().find("flown by another process"), std::string::npos);
 }
 
-TEST_F(AgentLoopTest, SilenceFromTheClockEndsIt) {
+TEST_F(LockstepAgentTest, SilenceFromTheClockEndsIt) {
   RadioMsg r = Radio(0, RadioStatus::kMember);
   r.admit = InitialTeam(s_)[1];
   agent_->OnRadio(r, 0);

@@ -20,7 +20,7 @@ using testing::StationSender;
 using testing::TestTimeouts;
 
 // A clock over a fake transport, with helpers to play the agents and the station.
-class ClockTest : public ::testing::Test {
+class LockstepClockTest : public ::testing::Test {
  protected:
   void Make(const Scenario& s, ProtocolTimeouts t = TestTimeouts()) {
     s_ = s;
@@ -79,7 +79,7 @@ class ClockTest : public ::testing::Test {
   std::vector<RosterEntry> extra_heard_;  // joins of other writers the fake station heard
 };
 
-TEST_F(ClockTest, NothingIsPublishedBeforeEveryoneIsReady) {
+TEST_F(LockstepClockTest, NothingIsPublishedBeforeEveryoneIsReady) {
   Make(SmallScenario());
   for (int i = 0; i < 3; ++i) clock_->OnState(Join(i), AgentSender(i), 0);
   MatchAgent(0);
@@ -111,7 +111,7 @@ TEST_F(ClockTest, NothingIsPublishedBeforeEveryoneIsReady) {
   }
 }
 
-TEST_F(ClockTest, StartupTimeoutStartsWithTheReadyAndNamesTheMissing) {
+TEST_F(LockstepClockTest, StartupTimeoutStartsWithTheReadyAndNamesTheMissing) {
   Make(SmallScenario());
   clock_->OnState(Join(0), AgentSender(0), 0);
   MatchAgent(0);
@@ -133,7 +133,7 @@ TEST_F(ClockTest, StartupTimeoutStartsWithTheReadyAndNamesTheMissing) {
   EXPECT_EQ(out_.RadiosTo(1)[0].status, RadioStatus::kPending);
 }
 
-TEST_F(ClockTest, NoReadyAgentFailsTheStartWithAReason) {
+TEST_F(LockstepClockTest, NoReadyAgentFailsTheStartWithAReason) {
   Make(SmallScenario());
   ReadyStation({});
   clock_->Poll(0);
@@ -142,7 +142,7 @@ TEST_F(ClockTest, NoReadyAgentFailsTheStartWithAReason) {
   EXPECT_NE(clock_->Why().find("uav 0: no join heard"), std::string::npos) << clock_->Why();
 }
 
-TEST_F(ClockTest, AMemberThatMissesItsDeadlineIsDroppedExactlyOnce) {
+TEST_F(LockstepClockTest, AMemberThatMissesItsDeadlineIsDroppedExactlyOnce) {
   Make(SmallScenario());
   StartAll();
   out_.Clear();
@@ -168,7 +168,7 @@ TEST_F(ClockTest, AMemberThatMissesItsDeadlineIsDroppedExactlyOnce) {
   EXPECT_GT(clock_->step(), 10);
 }
 
-TEST_F(ClockTest, AMemberWaitingForItsViewIsWaitedForUntilItStopsSayingSo) {
+TEST_F(LockstepClockTest, AMemberWaitingForItsViewIsWaitedForUntilItStopsSayingSo) {
   ProtocolTimeouts t = TestTimeouts();
   t.view_wait_s = 3.0;
   Make(SmallScenario(), t);
@@ -223,7 +223,7 @@ TEST_F(ClockTest, AMemberWaitingForItsViewIsWaitedForUntilItStopsSayingSo) {
   EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 2})) << "dropped at view_wait_s";
 }
 
-TEST_F(ClockTest, ALateStateGetsItsRadioAgainAndADroppedMemberIsToldAgain) {
+TEST_F(LockstepClockTest, ALateStateGetsItsRadioAgainAndADroppedMemberIsToldAgain) {
   Make(SmallScenario());
   StartAll();
   out_.Clear();
@@ -253,7 +253,7 @@ TEST_F(ClockTest, ALateStateGetsItsRadioAgainAndADroppedMemberIsToldAgain) {
   EXPECT_EQ(out_.RadiosTo(1).size(), 1u) << "only the writer that owned it is told";
 }
 
-TEST_F(ClockTest, TheStartupDeadlineAppliesToTheFirstSteps) {
+TEST_F(LockstepClockTest, TheStartupDeadlineAppliesToTheFirstSteps) {
   ProtocolTimeouts t = TestTimeouts();
   t.startup_grace_steps = 3;
   Make(SmallScenario(), t);
@@ -265,7 +265,7 @@ TEST_F(ClockTest, TheStartupDeadlineAppliesToTheFirstSteps) {
   EXPECT_EQ(clock_->Roster(), (std::vector<int>{0, 2}));
 }
 
-TEST_F(ClockTest, WhenNobodyAnswersTheClockWaitsLongerBeforeDropping) {
+TEST_F(LockstepClockTest, WhenNobodyAnswersTheClockWaitsLongerBeforeDropping) {
   Make(SmallScenario());
   StartAll();
   clock_->Poll(1.5);
@@ -277,7 +277,7 @@ TEST_F(ClockTest, WhenNobodyAnswersTheClockWaitsLongerBeforeDropping) {
       << "with nobody to wait for, the clock runs to the end";
 }
 
-TEST_F(ClockTest, LateDuplicateOutOfOrderAndForeignStates) {
+TEST_F(LockstepClockTest, LateDuplicateOutOfOrderAndForeignStates) {
   Make(SmallScenario());
   StartAll();
   const uint64_t before = clock_->dropped();
@@ -307,7 +307,7 @@ TEST_F(ClockTest, LateDuplicateOutOfOrderAndForeignStates) {
   EXPECT_EQ(clock_->dropped(), before + 3) << "a late or duplicate state is not a drop";
 }
 
-TEST_F(ClockTest, JoinAfterTheStartEntersAtAFrameStepWithItsViewComplete) {
+TEST_F(LockstepClockTest, JoinAfterTheStartEntersAtAFrameStepWithItsViewComplete) {
   Make(SmallScenario(3));
   for (int i = 0; i < 2; ++i) {
     MatchAgent(i);
@@ -341,7 +341,7 @@ TEST_F(ClockTest, JoinAfterTheStartEntersAtAFrameStepWithItsViewComplete) {
   EXPECT_TRUE(LogHas(clock_->TakeLog(), "uav 2 joined at step 10"));
 }
 
-TEST_F(ClockTest, ARejoinFliesOnFromTheLastKnownStateAndASecondClaimIsHeld) {
+TEST_F(LockstepClockTest, ARejoinFliesOnFromTheLastKnownStateAndASecondClaimIsHeld) {
   Make(SmallScenario(3));
   StartAll();
   // uav 1 flies a few steps, then goes silent at step 3.
@@ -397,7 +397,7 @@ TEST_F(ClockTest, ARejoinFliesOnFromTheLastKnownStateAndASecondClaimIsHeld) {
   EXPECT_TRUE(LogHas(clock_->TakeLog(), "uav 1 rejoined at step 10"));
 }
 
-TEST_F(ClockTest, TilesWaitUntilTheStationHoldsThePreviousBatch) {
+TEST_F(LockstepClockTest, TilesWaitUntilTheStationHoldsThePreviousBatch) {
   Make(SmallScenario(1));
   StartAll();
   const int first_batch = out_.tiles.back().revision;
@@ -434,7 +434,7 @@ TEST_F(ClockTest, TilesWaitUntilTheStationHoldsThePreviousBatch) {
   EXPECT_TRUE(LogHas(clock_->TakeLog(), "no longer waiting for it"));
 }
 
-TEST_F(ClockTest, TheClockNeverRunsFurtherAheadThanTheStationWindow) {
+TEST_F(LockstepClockTest, TheClockNeverRunsFurtherAheadThanTheStationWindow) {
   ProtocolTimeouts t = TestTimeouts();
   t.station_window_steps = 4;
   Scenario s = SmallScenario(1);
@@ -448,7 +448,7 @@ TEST_F(ClockTest, TheClockNeverRunsFurtherAheadThanTheStationWindow) {
   EXPECT_EQ(clock_->step(), 3) << "at most 4 steps ahead of recorded step -1";
 }
 
-TEST_F(ClockTest, TheLastTickSaysDoneAndNothingFollows) {
+TEST_F(LockstepClockTest, TheLastTickSaysDoneAndNothingFollows) {
   Make(SmallScenario(2, 6));
   StartAll();
   for (int k = 0; k < 20; ++k) {
@@ -470,7 +470,7 @@ TEST_F(ClockTest, TheLastTickSaysDoneAndNothingFollows) {
   EXPECT_EQ(out_.ticks.size(), sent);
 }
 
-TEST_F(ClockTest, AnEpochChangeRepublishesTheActiveTiles) {
+TEST_F(LockstepClockTest, AnEpochChangeRepublishesTheActiveTiles) {
   Scenario s = SmallScenario(1, 60);
   s.fire.decay_per_s = 20;  // e^{lambda t} passes e^30 after 1.5 s: a rebase at step 16
   Make(s);

@@ -17,9 +17,9 @@ using testing::SmallScenario;
 using testing::StateOf;
 using testing::TestTimeouts;
 
-class StationTest : public ::testing::Test {
+class LockstepStationTest : public ::testing::Test {
  protected:
-  StationTest()
+  LockstepStationTest()
       : s_(SmallScenario(2, 20)),
         dir_(::testing::TempDir() + "/station_test_" +
              ::testing::UnitTest::GetInstance()->current_test_info()->name()),
@@ -58,7 +58,7 @@ class StationTest : public ::testing::Test {
   LockstepStation station_;
 };
 
-TEST_F(StationTest, RecordsAStepOnceItHoldsTheTickAndEveryOwnersState) {
+TEST_F(LockstepStationTest, RecordsAStepOnceItHoldsTheTickAndEveryOwnersState) {
   station_.OnTick(Tick(0, {0, 1}, {0, 1}), 0);
   station_.Poll(0);
   EXPECT_EQ(station_.recorded_step(), 0);
@@ -78,7 +78,7 @@ TEST_F(StationTest, RecordsAStepOnceItHoldsTheTickAndEveryOwnersState) {
   EXPECT_EQ(all.find(",9,9,9,"), std::string::npos);
 }
 
-TEST_F(StationTest, TheTicksStatesAreEnoughWhenAMemberDiesAfterItsStateReachedTheClock) {
+TEST_F(LockstepStationTest, TheTicksStatesAreEnoughWhenAMemberDiesAfterItsStateReachedTheClock) {
   // uav 1 was killed just after its state of step 1 reached the clock: the
   // station never gets its own copy, and records the row from the tick.
   station_.OnTick(Tick(0, {0, 1}, {0, 1}), 0);
@@ -91,7 +91,7 @@ TEST_F(StationTest, TheTicksStatesAreEnoughWhenAMemberDiesAfterItsStateReachedTh
   EXPECT_NE(ev.find("2,agent_lost,1,"), std::string::npos) << ev;
 }
 
-TEST_F(StationTest, RosterChangesBecomeEventsAndLossesGetARecoveryFigure) {
+TEST_F(LockstepStationTest, RosterChangesBecomeEventsAndLossesGetARecoveryFigure) {
   station_.OnTick(Tick(0, {0, 1}, {0, 1}), 0);
   station_.OnTick(Tick(1, {0}), 0);
   station_.OnState(StateOf(0, 1), AgentSender(0), 0);
@@ -108,7 +108,7 @@ TEST_F(StationTest, RosterChangesBecomeEventsAndLossesGetARecoveryFigure) {
   EXPECT_EQ(rec_.summary().losses[0].recovery_steps, 0) << "no fire: coverage never fell";
 }
 
-TEST_F(StationTest, AStepThatCannotBeCompletedFailsTheRunInsteadOfWaitingForever) {
+TEST_F(LockstepStationTest, AStepThatCannotBeCompletedFailsTheRunInsteadOfWaitingForever) {
   station_.OnTick(Tick(0, {0, 1}, {0}), 0);
   station_.Poll(0);
   station_.Poll(10);
@@ -119,7 +119,7 @@ TEST_F(StationTest, AStepThatCannotBeCompletedFailsTheRunInsteadOfWaitingForever
   EXPECT_NE(Events().find("states_incomplete"), std::string::npos);
 }
 
-TEST_F(StationTest, ALateStationRecordsFromTheFirstStepItCanAssemble) {
+TEST_F(LockstepStationTest, ALateStationRecordsFromTheFirstStepItCanAssemble) {
   station_.OnTick(Tick(7, {0, 1}), 0);  // its states went by before it matched
   station_.OnTick(Tick(8, {0, 1}), 0);
   station_.OnState(StateOf(0, 8), AgentSender(0), 0);
@@ -132,7 +132,7 @@ TEST_F(StationTest, ALateStationRecordsFromTheFirstStepItCanAssemble) {
       << Events();
 }
 
-TEST_F(StationTest, ReportsWhatItHoldsAndHeard) {
+TEST_F(LockstepStationTest, ReportsWhatItHoldsAndHeard) {
   station_.SetReady(true);
   StateMsg join;
   join.join = true;
