@@ -15,6 +15,7 @@ void StationOptions::AddTo(FlagSet* f) {
   dds.AddTo(f);
   mode.AddTo(f);
   timing.AddTo(f);
+  live.AddTo(f);
   f->String("out", &out_dir, "DIR", "run directory to write (required)");
   f->Bool("quiet", &quiet, "no progress line or summary table");
 }
@@ -35,19 +36,40 @@ GroundStationApp::GroundStationApp(const Scenario& s, const StationOptions& o)
     : s_(s),
       o_(o),
       rec_(o.out_dir, s, o.mode.realtime),
+      live_server_(o.live.port ? std::make_unique<LiveServer>(o.live, &live_state_) : nullptr),
+      live_sink_(o.live.port ? std::make_unique<LiveSink>(s, o.mode.realtime, &rec_, &live_state_)
+                             : nullptr),
       session_(s, SessionOptionsOf(s, o), [this](DdsNode& node) {
         Session<StationRole, StationLink>::Parts p;
         p.link = std::make_unique<StationLink>(node, s_, o_.mode.realtime);
         p.view = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s_.field));
+        RowSink* rows = live_sink_ ? static_cast<RowSink*>(live_sink_.get()) : &rec_;
         if (o_.mode.realtime)
-          p.role = std::make_unique<FreeRunningStation>(s_, o_.mode.speed, &rec_, p.view.get(),
+          p.role = std::make_unique<FreeRunningStation>(s_, o_.mode.speed, rows, p.view.get(),
                                                         p.link.get(), o_.timing.Resolve());
         else
-          p.role = std::make_unique<LockstepStation>(s_, &rec_, p.view.get(), p.link.get(),
+          p.role = std::make_unique<LockstepStation>(s_, rows, p.view.get(), p.link.get(),
                                                      o_.timing.Resolve());
         p.link->Attach(p.role.get(), p.view.get());
         return p;
       }) {}
+
+void GroundStationApp::Stop() {
+  session_.Stop();
+  {
+    std::lock_guard<std::mutex> lock(hold_mu_);
+    stopped_ = true;
+  }
+  hold_cv_.notify_all();
+}
+
+void GroundStationApp::Hold() {
+  if (!live_server_ || !o_.live.hold) return;
+  std::fprintf(stderr, "ground_station: the run is over; the live view stays up at %s until Ctrl-C\n",
+               live_server_->url().c_str());
+  std::unique_lock<std::mutex> lock(hold_mu_);
+  hold_cv_.wait(lock, [this] { return stopped_; });
+}
 
 void GroundStationApp::Finish(bool completed) {
   StationRole& station = session_.role();
@@ -77,7 +99,20 @@ void GroundStationApp::Finish(bool completed) {
   rec_.Finish(extra);
 }
 
+namespace {
+const char* EndName(RunState state) {
+  switch (state) {
+    case RunState::kDone: return "done";
+    case RunState::kClockLost: return "fire server lost";
+    case RunState::kFailed: return "failed";
+    default: return "interrupted";
+  }
+}
+}  // namespace
+
 ExitCode GroundStationApp::Run() {
+  if (live_server_)
+    std::fprintf(stderr, "ground_station: live view at %s\n", live_server_->url().c_str());
   ProgressLine progress(!o_.quiet && s_.output.progress);
   int last_step = -1;
   const RunState state = session_.Run([&](StationRole& station, double) {
@@ -86,6 +121,13 @@ ExitCode GroundStationApp::Run() {
     progress.Update(last_step, s_.steps, rec_.last());
   });
   progress.Done();
+  if (live_sink_) live_sink_->End(EndName(state));
+  const ExitCode rc = Report(state);
+  Hold();
+  return rc;
+}
+
+ExitCode GroundStationApp::Report(RunState state) {
   StationRole& station = session_.role();
   switch (state) {
     case RunState::kDone:

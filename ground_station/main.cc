@@ -8,5 +8,8 @@ int main(int argc, char** argv) {
   FlagSet flags("ground_station", "Hears the whole team over DDS and writes the run directory.");
   o.AddTo(&flags);
   return RunProcessMain<GroundStationApp>(argc, argv, flags, o,
-                                          [&](const Scenario&) { flags.Require("out"); });
+                                          [&](const Scenario&) {
+    flags.Require("out");
+    o.live.Check(flags);
+  });
 }

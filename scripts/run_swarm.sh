@@ -8,6 +8,7 @@
 #                        [--realtime [--speed X] [--interest range|none]]
 #                        [--transport shm|udp] [--discovery server|simple] [--netns]
 #                        [--secure [--keystore DIR]]
+#                        [--live PORT [--live-bind ADDR] [--live-hold]]
 #                        [--no-plots] [--quiet]
 #
 # The timing flags (--deadline-ms ... --station-timeout-s) go to every process alike.
@@ -19,6 +20,11 @@
 # argument, 1 for any other failure. On Ctrl-C, or when the fire server or the ground
 # station dies, it stops every process it started and says which failed; no process
 # and no Fast DDS shared-memory file of the run outlives it.
+# --live PORT: the ground station serves a live view of the run (the fire, the UAVs
+# and their links, the metrics curves) on http://127.0.0.1:PORT/ (--live-bind ADDR
+# for another address; from another machine, an SSH tunnel: ssh -L PORT:127.0.0.1:PORT
+# HOST). --live-hold keeps the page up after the run until Ctrl-C. With --netns the
+# station is in the lab and a relay in this namespace serves the port (docs/live.md).
 # --realtime runs the free-running mode (every process on its own clock, X
 # simulated seconds per wall second, default 10) in place of lockstep. There an
 # agent is sent only the peers' states it could hear (within comm.range_m plus a
@@ -42,7 +48,8 @@ supervisor=(/usr/bin/python3 "$root/scripts/wildfire/supervisor.py")
 
 uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" silence="" station_timeout="" plots=1 quiet=0
 discovery_mode=server secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
-usage() { sed -n '2,36p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+live="" live_bind="" live_hold=0
+usage() { sed -n '2,42p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -65,6 +72,9 @@ while [ $# -gt 0 ]; do
     --netns) netns=1; shift ;;
     --secure) secure=1; shift ;;
     --keystore) need "$@"; keystore="$2"; shift 2 ;;
+    --live) need "$@"; live="$2"; shift 2 ;;
+    --live-bind) need "$@"; live_bind="$2"; shift 2 ;;
+    --live-hold) live_hold=1; shift ;;
     --no-plots) plots=0; shift ;;
     --quiet) quiet=1; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -135,9 +145,24 @@ fi
 [ -n "$silence" ] && common+=(--clock-silence-s "$silence")
 [ -n "$station_timeout" ] && common+=(--station-timeout-s "$station_timeout")
 
+# The live view: the station's flags (it checks the port is free, here, before anything
+# starts). In the lab the station listens on its own namespace's loopback and a relay
+# here serves --live-bind:PORT (scripts/wildfire/live_relay.py).
+station_live=()
+if [ -n "$live" ]; then
+  station_live=(--live "$live")
+  [ $netns -eq 0 ] && [ -n "$live_bind" ] && station_live+=(--live-bind "$live_bind")
+  [ $live_hold -eq 1 ] && station_live+=(--live-hold)
+else
+  [ -n "$live_bind" ] && { echo "run_swarm: --live-bind needs --live PORT" >&2; exit 2; }
+  [ $live_hold -eq 1 ] && { echo "run_swarm: --live-hold needs --live PORT" >&2; exit 2; }
+fi
+check_live=("${station_live[@]}")
+[ $netns -eq 1 ] && [ -n "$live_bind" ] && check_live+=(--live-bind "$live_bind")
+
 # Every value passed on is checked once, up front, by the programs themselves
 # (--check: the same message and exit 2 as a real start), before anything starts.
-for check in "fire_server ${common[*]@Q}" "ground_station ${common[*]@Q} --out ${out@Q}" \
+for check in "fire_server ${common[*]@Q}" "ground_station ${common[*]@Q} --out ${out@Q} ${check_live[*]@Q}" \
              "uav_agent ${common[*]@Q}${interest:+ --interest $interest} --id 0"; do
   eval "set -- $check"
   prog="$1"; shift
@@ -239,8 +264,15 @@ net_args() {  # role id: where the process's Fast DDS listens (the lab only)
 # The fire server first: it runs discovery (clients retry until it is up).
 start fire_server 0 "$bin/fire_server" "${common[@]}" $(net_args fire_server 0)
 server_pid=${pids[0]}
-start ground_station 0 "$bin/ground_station" "${common[@]}" $(net_args ground_station 0) --out "$out"
+start ground_station 0 "$bin/ground_station" "${common[@]}" $(net_args ground_station 0) --out "$out" "${station_live[@]}"
 gs_pid=${pids[1]}
+relay_pid=""
+if [ -n "$live" ] && [ $netns -eq 1 ]; then
+  /usr/bin/python3 "$root/scripts/wildfire/live_relay.py" --listen "${live_bind:-127.0.0.1}" --port "$live" \
+    --netns "wf$domain-gs" > "$out/logs/live_relay.log" 2>&1 &
+  relay_pid=$!
+fi
+[ -n "$live" ] && [ $quiet -eq 0 ] && echo "run_swarm: live view at http://${live_bind:-127.0.0.1}:$live/" >&2
 # A big team is started in waves: a discovery server flooded by a hundred new
 # clients at once answers them late (the start-up rule waits for them anyway).
 for ((i = 0; i < n; i++)); do
@@ -261,10 +293,18 @@ failed="" failed_rc=1
 t0=$(date +%s.%N)
 last_report=0
 while :; do
-  if [ $interrupted -eq 1 ]; then failed="interrupted (Ctrl-C)"; failed_rc=130; break; fi
+  if [ $interrupted -eq 1 ]; then
+    # --live-hold: Ctrl-C after the summary ends the hold, not the run.
+    [ $live_hold -eq 1 ] && [ -n "${summary_seen:-}" ] && break
+    failed="interrupted (Ctrl-C)"; failed_rc=130; break
+  fi
   # The ground station writes summary.json last; do not wait on its teardown for ever.
-  if [ -f "$out/summary.json" ] && [ -z "${summary_seen:-}" ]; then summary_seen=$(date +%s); fi
-  if [ -n "${summary_seen:-}" ] && [ $(( $(date +%s) - summary_seen )) -gt 15 ] && kill -0 "$gs_pid" 2>/dev/null; then
+  if [ -f "$out/summary.json" ] && [ -z "${summary_seen:-}" ]; then
+    summary_seen=$(date +%s)
+    [ $live_hold -eq 1 ] && [ $quiet -eq 0 ] &&
+      echo "run_swarm: the run is over; the live view stays up at http://${live_bind:-127.0.0.1}:$live/ until Ctrl-C" >&2
+  fi
+  if [ $live_hold -eq 0 ] && [ -n "${summary_seen:-}" ] && [ $(( $(date +%s) - summary_seen )) -gt 15 ] && kill -0 "$gs_pid" 2>/dev/null; then
     echo "run_swarm: the ground station wrote its summary but did not exit; stopping it" >&2
     break
   fi
@@ -308,6 +348,7 @@ for pid in "${pids[@]}"; do
   fi
 done
 [ -n "$scheduler_pid" ] && { kill "$scheduler_pid" 2>/dev/null; wait "$scheduler_pid" 2>/dev/null; }
+[ -n "$relay_pid" ] && { kill "$relay_pid" 2>/dev/null; wait "$relay_pid" 2>/dev/null; }
 stop_all
 lab_down
 trap - INT TERM

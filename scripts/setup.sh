@@ -8,9 +8,10 @@ packages=(
   libyaml-cpp-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libssl-dev openssl
+  pkgconf libcpp-httplib-dev chromium
   cyclonedds-dev cyclonedds-tools
   python3-numpy python3-matplotlib python3-yaml python3-pytest
-  procps bc
+  procps bc curl
   iproute2 nftables iputils-ping
 )
 missing=()

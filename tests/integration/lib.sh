@@ -19,6 +19,7 @@ cleanup() {
   local rc=$?
   for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done
   pkill -KILL -f -- "--domain $DOMAIN( |$)" 2>/dev/null
+  pkill -KILL -f -- "$WORK/" 2>/dev/null  # anything else run on the scratch directory (a browser's profile)
   wait 2>/dev/null
   # Processes that were not our children may still be exiting: wait until they are gone.
   for _ in $(seq 1 50); do pgrep -f -- "--domain $DOMAIN( |$)" > /dev/null || break; sleep 0.1; done
