@@ -15,7 +15,12 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/live_page.cc.in ${CMAKE_CURRENT_BINAR
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-add_executable(ground_station main.cc ground_station_app.cc live_view.cc
-               ${CMAKE_CURRENT_BINARY_DIR}/live_page.cc)
-target_link_libraries(ground_station PRIVATE wildfire_dds PkgConfig::HTTPLIB)
+# wildfire_live: the live view (its sink, state and server), apart for its unit test.
+add_library(wildfire_live STATIC live_view.cc ${CMAKE_CURRENT_BINARY_DIR}/live_page.cc)
+target_include_directories(wildfire_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wildfire_live PUBLIC wildfire_core PRIVATE PkgConfig::HTTPLIB)
+wildfire_warnings(wildfire_live)
+
+add_executable(ground_station main.cc ground_station_app.cc)
+target_link_libraries(ground_station PRIVATE wildfire_dds wildfire_live)
 wildfire_warnings(ground_station)

@@ -121,7 +121,12 @@ ExitCode GroundStationApp::Run() {
     progress.Update(last_step, s_.steps, rec_.last());
   });
   progress.Done();
-  if (live_sink_) live_sink_->End(EndName(state));
+  if (live_sink_) {
+    live_sink_->End(EndName(state));
+    std::fprintf(stderr, "ground_station: live view: %llu frames sent over %llu streams\n",
+                 static_cast<unsigned long long>(live_state_.frames_sent()),
+                 static_cast<unsigned long long>(live_state_.streams()));
+  }
   const ExitCode rc = Report(state);
   Hold();
   return rc;

@@ -142,7 +142,23 @@ bool LiveState::Next(Cursor* c, double wait_s, std::string* event) {
     c->raster = raster_id_;
   }
   *event += "}\n\n";
+  ++frames_sent_;
   return true;
+}
+
+void LiveState::CountStream() {
+  std::lock_guard<std::mutex> lock(mu_);
+  ++streams_;
+}
+
+uint64_t LiveState::streams() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return streams_;
+}
+
+uint64_t LiveState::frames_sent() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return frames_sent_;
 }
 
 std::string LiveState::Snapshot() {
@@ -328,6 +344,13 @@ void LiveSink::Frame(int step, const FireView& view, const std::vector<UavState>
 LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
     : f_(f), live_(live), server_(std::make_unique<httplib::Server>()) {
   httplib::Server& svr = *server_;
+  // SO_REUSEADDR, not httplib's default SO_REUSEPORT: a second server on the
+  // port is refused (not load-balanced with this one), and a port whose last
+  // run's connections are in TIME_WAIT can be taken at once.
+  svr.set_socket_options([](int sock) {
+    const int one = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  });
   svr.set_keep_alive_timeout(2);
   svr.Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(kLivePage, "text/html; charset=utf-8");
@@ -352,6 +375,7 @@ LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
     }
     res.set_header("Cache-Control", "no-store");
     auto cursor = std::make_shared<LiveState::Cursor>();
+    live_->CountStream();
     const double until = for_s > 0 ? WallNow() + for_s : -1;
     res.set_chunked_content_provider(
         "text/event-stream", [this, cursor, until](size_t, httplib::DataSink& sink) {
@@ -376,6 +400,10 @@ LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
                           ":" + std::to_string(f_.port) + " (in use, or not this host's address)",
                       "--live", std::to_string(f_.port));
   thread_ = std::thread([this] { server_->listen_after_bind(); });
+  // httplib's stop() before its loop has started is lost (the loop then runs
+  // for ever): the server is up before the constructor returns.
+  for (int i = 0; i < 500 && !server_->is_running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
 LiveServer::~LiveServer() {

@@ -77,6 +77,10 @@ class LiveState {
   // event to send ("" when there is none yet) and whether the stream goes on.
   bool Next(Cursor* c, double wait_s, std::string* event);
   std::string Snapshot();
+  // Streams opened, and frames sent over them all, so far.
+  void CountStream();
+  uint64_t streams();
+  uint64_t frames_sent();
 
  private:
   std::mutex mu_;
@@ -87,6 +91,7 @@ class LiveState {
   int raster_id_ = -1;
   std::vector<Point> points_;
   bool closed_ = false;
+  uint64_t streams_ = 0, frames_sent_ = 0;
 };
 
 // The RowSink the station writes to when the live view is on.
@@ -114,7 +119,7 @@ class LiveSink : public RowSink {
   Camera cam_;
   RunRecorder* rec_;
   LiveState* live_;
-  double frame_period_s_ = 0.2;
+  double frame_period_s_ = 1.0 / 3;  // 3 updates a second (the page wants 2 or more)
   int point_every_ = 1;
   double started_ = -1, last_frame_ = -1;
   // Free running: the frame of a step waits for its heard links.
