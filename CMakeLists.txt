@@ -48,3 +48,10 @@ if(WILDFIRE_WITH_DDS)
   target_link_libraries(dds_floor PRIVATE wildfire_dds)
   wildfire_warnings(dds_floor)
 endif()
+# The network lab's delay stage (scripts/netlab.sh, for kernels without netem):
+# libnetfilter-queue, Debian's libnetfilter-queue-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)
+add_executable(delay_stage netlab/delay_stage.cc)
+target_link_libraries(delay_stage PRIVATE PkgConfig::NFQ)
+wildfire_warnings(delay_stage)

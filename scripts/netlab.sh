@@ -2,7 +2,9 @@
 # The network lab: every process of a run in a network namespace of its own, on
 # an isolated bridge, with real packet-level impairments.
 #
-#   scripts/netlab.sh up LAB --agents N [--config FILE]   namespaces, links, rules
+#   scripts/netlab.sh up LAB --agents N [--config FILE] [--books DIR]
+#                                                         namespaces, links, rules (DIR: the
+#                                                         delay stages' logs and books)
 #   scripts/netlab.sh cut [--print] LAB 'A,B,..;C,D,..'   a partition: no packet between the groups
 #   scripts/netlab.sh heal [--print] LAB                  every partition healed
 #                                                         (--print: the nft statement, to fire later)
@@ -29,10 +31,15 @@
 #   loss       each packet dropped with this probability (nftables numgen, on the
 #              sender's egress, so once per packet)
 #   rate_kbit  the sender's egress rate (htb class for the impaired traffic)
-#   delay_ms   NOT a packet rule: this kernel has no netem and no nft queue
-#              ("nft ... queue": No such file or directory), so delay is applied
-#              by the receiving agent to each peer state, by its source timestamp
-#              (uav_agent --net-delay-ms), and said so in the run's log
+#   delay_ms, jitter_ms
+#              every packet in scope held on the sender's egress for delay_ms
+#              plus a uniform jitter in [-jitter_ms, +jitter_ms] (jitter_ms <=
+#              delay_ms), in order per destination (no link reorders). With tc netem (detected),
+#              netem on the impaired class; without it (this machine's kernel),
+#              iptables-legacy's NFQUEUE target and a delay stage per node
+#              (build/bin/delay_stage, netlab/delay_stage.cc), started before its
+#              rule and stopped by down, which leaves its books in DIR. Neither:
+#              up fails with one line, exit 2, no lab left behind
 #   scope      agents (default): only packets between agents are impaired; the
 #              fire server (the UAVs' own cameras) and the ground station (the
 #              experimenter's log) are instrumentation and stay clean.
@@ -101,27 +108,61 @@ table inet wildfire {
 EOF
 }
 
-# Impairs a node's egress to `dst` (a prefix or address set): loss, rate.
-impair() {  # ns dst loss rate_kbit
-  local ns="$1" dst="$2" loss="$3" rate="$4"
+# How this kernel delays packets: netem, the NFQUEUE stage, or none (probed in
+# a scratch namespace, once).
+delay_method() {
+  local probe="wfprobe$$" m=none
+  ip netns add "$probe" 2> /dev/null || { echo none; return; }
+  ip -n "$probe" link set lo up
+  if ip netns exec "$probe" tc qdisc add dev lo root netem delay 1ms > /dev/null 2>&1; then m=netem
+  elif command -v iptables-legacy > /dev/null &&
+       ip netns exec "$probe" iptables-legacy -t mangle -A POSTROUTING -d 198.18.0.0/15 -j NFQUEUE --queue-num 0 > /dev/null 2>&1; then m=nfqueue
+  fi
+  ip netns del "$probe"
+  echo "$m"
+}
+stage_bin="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin/delay_stage"
+
+# Delays a node's egress to `dst` by the NFQUEUE stage: the stage first (it
+# must hold the queue before a packet is sent to it), then the rule.
+delay_stage_on() {  # ns dst delay_ms jitter_ms books_dir seed
+  local ns="$1" log="$5/delay_$1.log"
+  mkdir -p "$5" || return 1
+  ip netns exec "$ns" "$stage_bin" --queue 0 --delay-ms "$3" --jitter-ms "$4" --seed "$6" > "$log" 2>&1 &
+  for _ in $(seq 1 100); do grep -q '^delay_stage: queue' "$log" 2>/dev/null && break; sleep 0.02; done
+  grep -q '^delay_stage: queue' "$log" || { cat "$log" >&2; return 1; }
+  ip netns exec "$ns" iptables-legacy -t mangle -A POSTROUTING -d "$2" -j NFQUEUE --queue-num 0
+}
+
+# Impairs a node's egress to `dst` (a prefix or address set): loss, rate, delay.
+impair() {  # ns dst loss rate_kbit [delay_ms jitter_ms method books seed]
+  local ns="$1" dst="$2" loss="$3" rate="$4" delay="${5:-0}" jitter="${6:-0}" method="${7:-none}"
   if awk -v l="$loss" 'BEGIN { exit !(l > 0) }'; then
     local per_mille
     per_mille="$(awk -v l="$loss" 'BEGIN { printf "%d", l * 1000 + 0.5 }')"
     ip netns exec "$ns" nft add rule inet wildfire out ip daddr "$dst" numgen random mod 1000 '<' "$per_mille" drop ||
       return 1
   fi
-  if awk -v r="$rate" 'BEGIN { exit !(r > 0) }'; then
-    local kbit
-    kbit="$(awk -v r="$rate" 'BEGIN { printf "%d", r }')"
+  local delayed=0 netem=0
+  awk -v d="$delay" 'BEGIN { exit !(d > 0) }' && delayed=1
+  [ $delayed -eq 1 ] && [ "$method" = netem ] && netem=1
+  if awk -v r="$rate" 'BEGIN { exit !(r > 0) }' || [ $netem -eq 1 ]; then
+    local kbit=10000000
+    awk -v r="$rate" 'BEGIN { exit !(r > 0) }' && kbit="$(awk -v r="$rate" 'BEGIN { printf "%d", r }')"
     ip netns exec "$ns" tc qdisc add dev eth0 root handle 1: htb default 1 || return 1
     ip netns exec "$ns" tc class add dev eth0 parent 1: classid 1:1 htb rate 10gbit || return 1
     ip netns exec "$ns" tc class add dev eth0 parent 1: classid 1:2 htb rate "${kbit}kbit" ceil "${kbit}kbit" || return 1
     ip netns exec "$ns" tc filter add dev eth0 parent 1: protocol ip u32 match ip dst "$dst" flowid 1:2 || return 1
+    # netem's own jitter is uniform without a distribution table; it reorders
+    # packets whose drawn delays cross unless told not to, which its pfifo child prevents.
+    [ $netem -eq 1 ] && { ip netns exec "$ns" tc qdisc add dev eth0 parent 1:2 handle 20: netem delay "${delay}ms" "${jitter}ms" || return 1; }
   fi
+  if [ $delayed -eq 1 ] && [ "$method" = nfqueue ]; then delay_stage_on "$ns" "$dst" "$delay" "$jitter" "$8" "$9" || return 1; fi
+  return 0
 }
 
 # The network: section of a scenario, resolved by the strict loader.
-network_of() {  # config -> "loss rate delay scope"
+network_of() {  # config -> "loss rate delay jitter scope"
   local bin dump
   bin="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin/wildfire_sim"
   [ -x "$bin" ] || die "build/bin/wildfire_sim is missing (scripts/build.sh)"
@@ -129,26 +170,33 @@ network_of() {  # config -> "loss rate delay scope"
   /usr/bin/python3 -c '
 import json, sys
 n = json.load(sys.stdin)["network"]
-print(n["loss"], n["rate_kbit"], n["delay_ms"], n["scope"])' <<< "$dump"
+print(n["loss"], n["rate_kbit"], n["delay_ms"], n["jitter_ms"], n["scope"])' <<< "$dump"
 }
 
 cmd="${1:-}"; shift || true
 case "$cmd" in
   up)
     lab="${1:-}"; shift || true; lab_ok "$lab"
-    agents="" config=""
+    agents="" config="" books="/tmp/wildfire_netlab.$lab"
     while [ $# -gt 0 ]; do
       case "$1" in
         --agents) agents="${2:-}"; shift 2 ;;
         --config) config="${2:-}"; shift 2 ;;
+        --books) books="${2:-}"; shift 2 ;;
         *) die "up: unknown argument '$1'" ;;
       esac
     done
     [[ "$agents" =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le 127 ] ||
       die "up: --agents N: N must be in [1, 127] (agent i is 198.18.L.(128 + i))"
     [ -z "$(namespaces "$lab")" ] || die "lab $lab exists (scripts/netlab.sh down $lab)"
-    read -r loss rate delay scope < <(network_of "$config") || exit 2
+    read -r loss rate delay jitter scope < <(network_of "$config") || exit 2
     [ -n "${scope:-}" ] || exit 2
+    method=none
+    if awk -v d="$delay" 'BEGIN { exit !(d > 0) }'; then
+      method="$(delay_method)"
+      [ "$method" != none ] || die "up: network.delay_ms = $delay: this kernel has neither tc netem nor iptables NFQUEUE (Debian's iptables package gives iptables-legacy)"
+      [ "$method" != nfqueue ] || [ -x "$stage_bin" ] || die "up: build/bin/delay_stage is missing (scripts/build.sh)"
+    fi
     fail() { echo "netlab: up $lab failed at: $1; removing the lab" >&2; "$0" down "$lab" > /dev/null 2>&1; exit 1; }
     ip netns add "wf$lab-br" || fail "namespace wf$lab-br"
     ip -n "wf$lab-br" link add br0 type bridge mcast_snooping 0 || fail "bridge"
@@ -169,14 +217,18 @@ EOF
     for ((i = 0; i < agents; i++)); do add_node "$lab" agent "$i" || fail "agent $i node"; done
     # Agents talk to agents in 198.18.L.128/25; scope all impairs the whole /24.
     if [ "$scope" = all ]; then
-      for ns in "wf$lab-fs" "wf$lab-gs"; do impair "$ns" "198.18.$lab.0/24" "$loss" "$rate" || fail "impairments of $ns"; done
+      for ns in "wf$lab-fs" "wf$lab-gs"; do
+        impair "$ns" "198.18.$lab.0/24" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" 1000 || fail "impairments of $ns"
+      done
       dst="198.18.$lab.0/24"
     else
       dst="198.18.$lab.128/25"
     fi
-    for ((i = 0; i < agents; i++)); do impair "wf$lab-a$i" "$dst" "$loss" "$rate" || fail "impairments of agent $i"; done
+    for ((i = 0; i < agents; i++)); do
+      impair "wf$lab-a$i" "$dst" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" "$i" || fail "impairments of agent $i"
+    done
     echo "netlab: lab $lab up: $agents agents on 198.18.$lab.0/24 (fire server .1, ground station .2, watcher .3, agents .128+);" \
-      "loss $loss, rate ${rate} kbit (0: unlimited), delay ${delay} ms (by the receiving agents), scope $scope"
+      "loss $loss, rate ${rate} kbit (0: unlimited), delay ${delay} +- ${jitter} ms ($method), scope $scope"
     ;;
   cut)
     # --print: the nft statement only, for a caller that fires it on time (lab_schedule.py).
@@ -230,12 +282,23 @@ EOF
     if [ "${1:-}" = "--all" ]; then labs="$(ip netns list 2>/dev/null | awk '{print $1}' | sed -nE 's/^wf([0-9]+)-.*/\1/p' | sort -un)"
     else lab="${1:-}"; lab_ok "$lab"; labs="$lab"; fi
     for l in $labs; do
+      # The delay stages first, by SIGTERM: each releases what it holds and writes its books.
+      stages=""
+      for ns in $(namespaces "$l"); do
+        for p in $(ip netns pids "$ns" 2>/dev/null); do
+          [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$stage_bin" ] && { kill -TERM "$p" 2>/dev/null; stages+=" $p"; }
+        done
+      done
+      for _ in $(seq 1 50); do
+        alive=0; for p in $stages; do kill -0 "$p" 2>/dev/null && alive=1; done
+        [ $alive -eq 0 ] && break; sleep 0.02
+      done
       # Deleting a namespace removes its links, addresses, rules and qdiscs.
       for ns in $(namespaces "$l"); do ip netns pids "$ns" 2>/dev/null | xargs -r kill -KILL 2>/dev/null; ip netns del "$ns"; done
     done
     left="$(for l in $labs; do namespaces "$l"; done)"
     [ -z "$left" ] || die "down: could not remove: $left"
     ;;
-  ""|-h|--help) sed -n '2,37p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  ""|-h|--help) sed -n '2,50p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
   *) die "unknown command '$cmd' (see --help)" ;;
 esac

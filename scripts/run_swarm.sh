@@ -33,7 +33,7 @@
 # --netns runs every process in a network namespace of its own on an isolated
 # bridge (scripts/netlab.sh; lab = the DDS domain, 198.18.D.0/24), Fast DDS over
 # UDPv4 only, with the scenario's network: section applied to real packets (loss,
-# rate, partitions on time; delay at the receiving agent); needs root. The lab is
+# rate, delay and jitter on the sender's egress, partitions on time); needs root. The lab is
 # removed on exit, failure and Ctrl-C. Partitions are logged to partitions.csv.
 # Without --domain it takes a free one in [20, 119] (scripts/wildfire/supervisor.py). --secure runs
 # every process under DDS Security with the keystore DIR (made in the run
@@ -106,7 +106,7 @@ if ! resolved="$("$bin/wildfire_sim" "${scenario[@]}" --dump-config --json 2>&1)
   echo "run_swarm: $resolved" >&2; exit 2
 fi
 fields="$(/usr/bin/python3 "$root/scripts/wildfire/scenario.py" swarm-fields <<< "$resolved")" || exit 1
-read -r n dt net_loss net_rate net_delay net_scope net_parts <<< "$fields"
+read -r n dt net_loss net_rate net_delay net_jitter net_scope net_parts <<< "$fields"
 common=("${scenario[@]}" --domain "$domain")
 [ -n "$keystore" ] && [ $secure -eq 0 ] && { echo "run_swarm: --keystore takes effect only with --secure" >&2; exit 2; }
 [ -n "$speed" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --speed takes effect only with --realtime" >&2; exit 2; }
@@ -119,12 +119,8 @@ if [ $netns -eq 1 ]; then
     { echo "run_swarm: --netns runs Fast DDS over UDPv4 only (no --transport $transport)" >&2; exit 2; }
   transport=udp
   [ "$n" -le 127 ] || { echo "run_swarm: --netns: team.uavs = $n: the lab holds at most 127 agents" >&2; exit 2; }
-  if awk -v d="$net_delay" 'BEGIN { exit !(d > 0) }' && [ $realtime -eq 0 ]; then
-    echo "run_swarm: network.delay_ms = $net_delay needs --realtime (in lockstep the link model's comm.delay_steps is the delay)" >&2
-    exit 2
-  fi
-elif [ "$net_loss $net_rate $net_delay $net_scope $net_parts" != "0.0 0.0 0.0 agents -" ]; then
-  echo "run_swarm: the scenario's network: section (loss $net_loss, rate_kbit $net_rate, delay_ms $net_delay," \
+elif [ "$net_loss $net_rate $net_delay $net_jitter $net_scope $net_parts" != "0.0 0.0 0.0 0.0 agents -" ]; then
+  echo "run_swarm: the scenario's network: section (loss $net_loss, rate_kbit $net_rate, delay_ms $net_delay, jitter_ms $net_jitter," \
     "scope $net_scope, partitions $net_parts) takes effect only with --netns" >&2
   exit 2
 fi
@@ -246,7 +242,7 @@ trap 'interrupted=1' INT TERM
 lab_down() { [ $netns -eq 1 ] && bash "$root/scripts/netlab.sh" down "$domain" > /dev/null 2>&1; return 0; }
 if [ $netns -eq 1 ]; then
   trap 'lab_down' EXIT
-  bash "$root/scripts/netlab.sh" up "$domain" --agents "$n" ${config:+--config "$config"} > "$out/logs/netlab.log" 2>&1 ||
+  bash "$root/scripts/netlab.sh" up "$domain" --agents "$n" ${config:+--config "$config"} --books "$out/logs/lab" > "$out/logs/netlab.log" 2>&1 ||
     { cat "$out/logs/netlab.log" >&2; echo "run_swarm: cannot make the network lab" >&2; exit 1; }
   [ $quiet -eq 1 ] || cat "$out/logs/netlab.log" >&2
   fs_ip=198.18.$domain.1
@@ -276,8 +272,7 @@ fi
 # A big team is started in waves: a discovery server flooded by a hundred new
 # clients at once answers them late (the start-up rule waits for them anyway).
 for ((i = 0; i < n; i++)); do
-  start uav_agent "$i" "$bin/uav_agent" "${common[@]}" ${interest:+--interest "$interest"} $(net_args uav_agent "$i") \
-    $( [ $netns -eq 1 ] && [ $realtime -eq 1 ] && echo --net-delay-ms "$net_delay") --id "$i"
+  start uav_agent "$i" "$bin/uav_agent" "${common[@]}" ${interest:+--interest "$interest"} $(net_args uav_agent "$i") --id "$i"
   if [ "$n" -gt 30 ] && [ $(( (i + 1) % 10 )) -eq 0 ]; then sleep 0.2; fi
 done
 [ $quiet -eq 1 ] || echo "run_swarm: $n agents, fire server and ground station on DDS domain $domain; results in $out" >&2

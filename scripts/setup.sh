@@ -12,7 +12,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   python3-numpy python3-matplotlib python3-yaml python3-pytest
   procps bc curl
-  iproute2 nftables iputils-ping
+  iproute2 nftables iputils-ping iptables libnetfilter-queue-dev
 )
 missing=()
 for p in "${packages[@]}"; do

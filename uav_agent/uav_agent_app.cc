@@ -19,8 +19,9 @@ void AgentOptions::AddTo(FlagSet* f) {
       "free-running mode: which peer states are sent to this agent: range (only those within "
       "comm.range_m plus a margin, filtered by the sender; the default) or none (every state)");
   f->Double("net-delay-ms", &net_delay_ms, 0, 10000, "MS",
-            "free-running mode, network lab: hear each peer state this much later than it "
-            "arrives (run_swarm.sh --netns passes network.delay_ms)");
+            "free-running mode: hear each peer state this much later than it arrives (a fallback "
+            "for a host whose lab cannot hold packets; run_swarm.sh --netns delays the packets "
+            "themselves and does not pass it)");
   f->Bool("quiet", &quiet, "print only failures");
 }
 

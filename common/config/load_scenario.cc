@@ -122,6 +122,7 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("network.loss", s.network.loss, Closed(0, 1));
   v.Double("network.rate_kbit", s.network.rate_kbit, Closed(0, 1e7));
   v.Double("network.delay_ms", s.network.delay_ms, Closed(0, 10000));
+  v.Double("network.jitter_ms", s.network.jitter_ms, Closed(0, 10000));
   v.Choice("network.scope", s.network.scope, {"agents", "all"});
   v.Partitions("network.partitions", s.network.partitions);
   v.Int("output.metrics_every", s.output.metrics_every, AtLeast(1));
@@ -471,6 +472,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
   if (!inside(s.team.start_x_m, s.team.start_y_m))
     v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m),
            "team start must lie inside the field");
+  if (s.network.jitter_ms > s.network.delay_ms)
+    v.Fail("network.jitter_ms", FormatDouble(s.network.jitter_ms),
+           "must not exceed network.delay_ms (a packet's delay is uniform in [delay - jitter, delay + "
+           "jitter])");
   for (size_t i = 0; i < s.network.partitions.size(); ++i) {
     const Partition& p = s.network.partitions[i];
     const std::string key = "network.partitions[" + std::to_string(i) + "]";

@@ -79,7 +79,8 @@ comm:
 network:                    # the network lab (run_swarm.sh --netns) only: real packets impaired
   loss: 0.0                 # per packet, nftables
   rate_kbit: 0.0            # per agent, tbf; 0 = unlimited
-  delay_ms: 0.0             # per packet, held in an NFQUEUE
+  delay_ms: 0.0             # per packet, on the sender's egress (tc netem, or the NFQUEUE delay stage)
+  jitter_ms: 0.0            # each packet's delay uniform in [delay_ms - jitter_ms, delay_ms + jitter_ms]
   scope: agents             # agents: only between agents; all: every packet of the lab
   partitions: []            # [{from_s: 60, until_s: 120, groups: [[0, 1, 2], [3, 4]]}]
 

@@ -9,7 +9,7 @@ number and string forms: tests/unit/test_supervisor.py compares them).
 
 Command line (for scripts/run_swarm.sh):
   scenario.py swarm-fields < DUMP.json
-prints one line "uavs dt_s loss rate_kbit delay_ms scope partitions": what run_swarm.sh needs
+prints one line "uavs dt_s loss rate_kbit delay_ms jitter_ms scope partitions": what run_swarm.sh needs
 of the scenario (partitions as from/until/ids|ids;..., or '-' when there are none).
 """
 import json
@@ -124,7 +124,7 @@ def swarm_fields(doc):
                                    "|".join(",".join(str(i) for i in g) for g in p["groups"]))
                      for p in n["partitions"])
     return " ".join(str(x) for x in (doc["team"]["uavs"], doc["dt_s"], n["loss"], n["rate_kbit"],
-                                     n["delay_ms"], n["scope"], parts or "-"))
+                                     n["delay_ms"], n["jitter_ms"], n["scope"], parts or "-"))
 
 
 def main(argv):

@@ -86,6 +86,12 @@ TEST(LoadScenarioTest, CrossFieldRules) {
   EXPECT_NE(big.find("radius 315 m"), std::string::npos) << big;
   EXPECT_NE(big.find("leaves the field"), std::string::npos) << big;
   EXPECT_EQ(ErrorOf("team:\n  uavs: 1000\n  start_x_m: 500\n  start_y_m: 500\n"), "");
+  // A packet's delay is uniform in [delay - jitter, delay + jitter]: never negative.
+  EXPECT_EQ(ErrorOf("network:\n  delay_ms: 40\n  jitter_ms: 10\n"), "");
+  EXPECT_EQ(ErrorOf("network:\n  delay_ms: 10\n  jitter_ms: 10\n"), "");
+  EXPECT_NE(ErrorOf("network:\n  delay_ms: 10\n  jitter_ms: 20\n")
+                .find("network.jitter_ms = 20.0: must not exceed network.delay_ms"),
+            std::string::npos);
 }
 
 TEST(LoadScenarioTest, MissingAndUnparsableFiles) {

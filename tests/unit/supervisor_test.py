@@ -190,4 +190,4 @@ def test_check_verdicts():
 def test_swarm_fields():
     out = subprocess.run([SIM, "--dump-config", "--json"], capture_output=True, text=True,
                          check=True).stdout
-    assert scenario.swarm_fields(json.loads(out)) == "10 0.1 0.0 0.0 0.0 agents -"
+    assert scenario.swarm_fields(json.loads(out)) == "10 0.1 0.0 0.0 0.0 0.0 agents -"

@@ -1,0 +1,208 @@
+// The network lab's delay stage: a userspace hold on the packet path, for
+// kernels without tc netem (this one). iptables-legacy's NFQUEUE target hands
+// every packet a node sends into the lab's scope to this process (one per
+// node's namespace); it holds each for delay_ms plus a uniform jitter in
+// [-jitter_ms, +jitter_ms] and then lets it go (NF_ACCEPT), in arrival order
+// per destination: a packet is never released before one queued ahead of it
+// to the same address, so no link reorders, and a packet that arrives hard
+// behind a later-drawn one to the same address waits for it (the books below
+// show what that did to the mean). Packets to different addresses (a state
+// sent to nine peers back to back) are delayed independently.
+//
+//   delay_stage --queue N --delay-ms D [--jitter-ms J] [--seed S] [--max-held K]
+//
+// At SIGTERM/SIGINT it releases what it holds and prints one line of books:
+// packets, mean and max delay applied, packets dropped for a full hold, and
+// the CPU it spent per packet.
+#include <arpa/inet.h>
+#include <libnetfilter_queue/libnetfilter_queue.h>
+#include <linux/netfilter.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <queue>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+double Now() {
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+struct Held {
+  uint32_t id;
+  double arrived, release;
+  bool operator>(const Held& o) const { return release > o.release; }
+};
+
+struct Stage {
+  nfq_q_handle* q = nullptr;
+  double delay_s = 0, jitter_s = 0;
+  size_t max_held = 10000;
+  std::mt19937_64 rng;
+  // Earliest release first.
+  std::priority_queue<Held, std::vector<Held>, std::greater<Held>> held;
+  std::unordered_map<uint32_t, double> last_release;  // by destination address
+  uint64_t packets = 0, overflow = 0;
+  double delay_sum = 0, delay_max = 0;
+};
+
+int OnPacket(nfq_q_handle* q, nfgenmsg*, nfq_data* nfa, void* data) {
+  Stage& st = *static_cast<Stage*>(data);
+  const nfqnl_msg_packet_hdr* ph = nfq_get_msg_packet_hdr(nfa);
+  if (!ph) return 0;
+  const uint32_t id = ntohl(ph->packet_id);
+  const double now = Now();
+  if (st.held.size() >= st.max_held) {  // bounded: beyond it a packet is dropped, and counted
+    ++st.overflow;
+    return nfq_set_verdict(q, id, NF_DROP, 0, nullptr);
+  }
+  std::uniform_real_distribution<double> u(-st.jitter_s, st.jitter_s);
+  double release = now + st.delay_s + (st.jitter_s > 0 ? u(st.rng) : 0.0);
+  unsigned char* pkt = nullptr;
+  uint32_t dst = 0;  // the IPv4 destination (bytes 16-19 of the header)
+  if (nfq_get_payload(nfa, &pkt) >= 20) std::memcpy(&dst, pkt + 16, 4);
+  double& last = st.last_release[dst];
+  if (release < last) release = last;  // no reordering on a link
+  last = release;
+  st.held.push({id, now, release});
+  return 0;
+}
+
+void ReleaseDue(Stage& st, double now, bool all) {
+  while (!st.held.empty() && (all || st.held.top().release <= now)) {
+    const Held h = st.held.top();
+    st.held.pop();
+    nfq_set_verdict(st.q, h.id, NF_ACCEPT, 0, nullptr);
+    const double d = now - h.arrived;
+    ++st.packets;
+    st.delay_sum += d;
+    if (d > st.delay_max) st.delay_max = d;
+  }
+}
+
+[[noreturn]] void Usage(const char* why) {
+  std::fprintf(stderr,
+               "delay_stage: %s\nusage: delay_stage --queue N --delay-ms D [--jitter-ms J] "
+               "[--seed S] [--max-held K]\n",
+               why);
+  std::exit(2);
+}
+
+double Number(const char* flag, const char* v, double lo, double hi) {
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(v, &end);
+  if (errno || end == v || *end || !(x >= lo && x <= hi))
+    Usage((std::string(flag) + " = " + v + ": must be a number in [" + std::to_string(lo) + ", " +
+           std::to_string(hi) + "]")
+              .c_str());
+  return x;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Stage st;
+  int queue = -1;
+  uint64_t seed = 1;
+  for (int i = 1; i < argc; i += 2) {
+    const std::string f = argv[i];
+    if (i + 1 >= argc) Usage((f + " needs a value").c_str());
+    const char* v = argv[i + 1];
+    if (f == "--queue") queue = static_cast<int>(Number("--queue", v, 0, 65535));
+    else if (f == "--delay-ms") st.delay_s = Number("--delay-ms", v, 0, 10000) / 1000;
+    else if (f == "--jitter-ms") st.jitter_s = Number("--jitter-ms", v, 0, 10000) / 1000;
+    else if (f == "--seed") seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
+    else if (f == "--max-held") st.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
+    else Usage(("unknown flag " + f).c_str());
+  }
+  if (queue < 0) Usage("--queue is required");
+  if (st.jitter_s > st.delay_s) Usage("--jitter-ms must not exceed --delay-ms (no negative delay)");
+  st.rng.seed(seed);
+
+  nfq_handle* h = nfq_open();
+  if (!h) {
+    std::fprintf(stderr, "delay_stage: nfq_open: %s (needs root and nfnetlink_queue)\n",
+                 std::strerror(errno));
+    return 1;
+  }
+  nfq_bind_pf(h, AF_INET);  // needed by old kernels, a no-op on new ones
+  st.q = nfq_create_queue(h, static_cast<uint16_t>(queue), &OnPacket, &st);
+  if (!st.q) {
+    std::fprintf(stderr, "delay_stage: cannot bind queue %d: %s\n", queue, std::strerror(errno));
+    nfq_close(h);
+    return 1;
+  }
+  nfq_set_mode(st.q, NFQNL_COPY_PACKET, 20);  // the IP header only
+  nfq_set_queue_maxlen(st.q, static_cast<uint32_t>(st.max_held + 1024));
+  nfnl_rcvbufsiz(nfq_nfnlh(h), 8 << 20);
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  const int fd = nfq_fd(h);
+  std::printf("delay_stage: queue %d, delay %.1f ms, jitter +-%.1f ms (uniform), in order per destination\n", queue,
+              st.delay_s * 1e3, st.jitter_s * 1e3);
+  std::fflush(stdout);
+  alignas(8) char buf[65536];
+  while (!g_stop) {
+    double now = Now();
+    ReleaseDue(st, now, false);
+    int wait_ms = 200;
+    if (!st.held.empty()) {
+      const double dt = st.held.top().release - now;
+      wait_ms = dt <= 0 ? 0 : static_cast<int>(dt * 1000) + 0;
+      if (wait_ms > 200) wait_ms = 200;
+    }
+    pollfd p{fd, POLLIN, 0};
+    // Sub-millisecond waits: poll takes whole ms, so the last part is a short sleep.
+    if (!st.held.empty() && wait_ms == 0) {
+      const double dt = st.held.top().release - Now();
+      if (dt > 0) {
+        timespec ts{0, static_cast<long>(dt * 1e9)};
+        nanosleep(&ts, nullptr);
+      }
+      continue;
+    }
+    const int r = poll(&p, 1, wait_ms);
+    if (r < 0 && errno != EINTR) break;
+    if (r > 0) {
+      for (int k = 0; k < 64; ++k) {  // drain what is there, bounded
+        const ssize_t n = recv(fd, buf, sizeof buf, MSG_DONTWAIT);
+        if (n <= 0) break;
+        nfq_handle_packet(h, buf, static_cast<int>(n));
+      }
+    }
+  }
+  ReleaseDue(st, Now(), true);
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double cpu = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
+                     1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  std::printf(
+      "delay_stage: %llu packets, delay mean %.2f ms max %.2f ms, %llu dropped for a full hold, "
+      "%.1f us of CPU a packet\n",
+      static_cast<unsigned long long>(st.packets),
+      st.packets ? 1e3 * st.delay_sum / st.packets : 0.0, 1e3 * st.delay_max,
+      static_cast<unsigned long long>(st.overflow), st.packets ? 1e6 * cpu / st.packets : 0.0);
+  nfq_destroy_queue(st.q);
+  nfq_close(h);
+  return 0;
+}
