@@ -40,6 +40,15 @@ fail() {
   exit 1
 }
 ok() { echo "ok: $*"; }
+# A test of the network lab: lab LAB (= the test's domain), removed on exit,
+# even on failure; the test is skipped unless root.
+LAB=$DOMAIN
+nl() { bash "$ROOT/scripts/netlab.sh" "$@"; }
+lab_cleanup() { local rc=$?; nl down "$LAB" > /dev/null 2>&1; (exit $rc); cleanup; }
+use_lab() {
+  trap lab_cleanup EXIT
+  [ "$(id -u)" -eq 0 ] || { echo "SKIP: the network lab needs root"; exit 0; }
+}
 # Rows (steps) the ground station has written so far.
 rows() { local n; n=$(cat "$1/metrics.csv" 2>/dev/null | wc -l); echo $(( n > 0 ? n - 1 : 0 )); }
 wait_rows() {  # dir n timeout_s

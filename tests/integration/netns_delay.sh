@@ -8,11 +8,7 @@
 #   - bad input: jitter_ms above delay_ms, and a host without a way to delay
 #     packets: one line, exit 2, no lab left behind.
 source "$(dirname "$0")/lib.sh"
-LAB=$DOMAIN
-lab_cleanup() { local rc=$?; bash "$ROOT/scripts/netlab.sh" down "$LAB" > /dev/null 2>&1; (exit $rc); cleanup; }
-trap lab_cleanup EXIT
-[ "$(id -u)" -eq 0 ] || { echo "SKIP: the network lab needs root"; exit 0; }
-nl() { bash "$ROOT/scripts/netlab.sh" "$@"; }
+use_lab
 no_lab() { [ -z "$(ip netns list | grep "^wf$LAB-")" ]; }
 
 # Ping through the delay stages.

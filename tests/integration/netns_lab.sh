@@ -13,11 +13,7 @@
 #   - lockstep with 10% loss on ALL the lab's packets (scope all) equals wildfire_sim;
 #   - a run whose fire server is killed fails and leaves no namespace behind.
 source "$(dirname "$0")/lib.sh"
-LAB=$DOMAIN
-lab_cleanup() { local rc=$?; bash "$ROOT/scripts/netlab.sh" down "$LAB" > /dev/null 2>&1; (exit $rc); cleanup; }
-trap lab_cleanup EXIT
-[ "$(id -u)" -eq 0 ] || { echo "SKIP: the network lab needs root"; exit 0; }
-nl() { bash "$ROOT/scripts/netlab.sh" "$@"; }
+use_lab
 
 # Refusals.
 if command -v setpriv > /dev/null; then
