@@ -65,7 +65,8 @@ void GroundStationApp::Stop() {
 
 void GroundStationApp::Hold() {
   if (!live_server_ || !o_.live.hold) return;
-  std::fprintf(stderr, "ground_station: the run is over; the live view stays up at %s until Ctrl-C\n",
+  std::fprintf(stderr,
+               "ground_station: the run is over; the live view stays up at %s until Ctrl-C\n",
                live_server_->url().c_str());
   std::unique_lock<std::mutex> lock(hold_mu_);
   hold_cv_.wait(lock, [this] { return stopped_; });
@@ -102,10 +103,14 @@ void GroundStationApp::Finish(bool completed) {
 namespace {
 const char* EndName(RunState state) {
   switch (state) {
-    case RunState::kDone: return "done";
-    case RunState::kClockLost: return "fire server lost";
-    case RunState::kFailed: return "failed";
-    default: return "interrupted";
+    case RunState::kDone:
+      return "done";
+    case RunState::kClockLost:
+      return "fire server lost";
+    case RunState::kFailed:
+      return "failed";
+    default:
+      return "interrupted";
   }
 }
 }  // namespace

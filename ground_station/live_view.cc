@@ -1,11 +1,10 @@
 #include "live_view.h"
 
 #include <arpa/inet.h>
+#include <httplib.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
-
-#include <httplib.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -29,8 +28,7 @@ double WallNow() {
 }
 
 std::string Base64(const std::vector<uint8_t>& in) {
-  static const char* kAlphabet =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((in.size() + 2) / 3 * 4);
   size_t i = 0;
@@ -85,7 +83,8 @@ void LiveFlags::Check(const FlagSet& flags) const {
   if (inet_pton(AF_INET, bind.c_str(), &a.sin_addr) != 1)
     throw ConfigError("--live-bind " + bind + ": not an IPv4 address", "--live-bind", bind);
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) throw ConfigError(std::string("--live: no socket: ") + std::strerror(errno), "--live");
+  if (fd < 0)
+    throw ConfigError(std::string("--live: no socket: ") + std::strerror(errno), "--live");
   const int one = 1;
   setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);  // as the server will
   const int rc = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
@@ -99,8 +98,8 @@ void LiveFlags::Check(const FlagSet& flags) const {
 
 // ---- LiveState ----
 
-void LiveState::Publish(std::string frame, std::shared_ptr<const std::string> raster,
-                        int raster_id, std::vector<Point> new_points) {
+void LiveState::Publish(std::string frame, std::shared_ptr<const std::string> raster, int raster_id,
+                        std::vector<Point> new_points) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     frame_ = std::move(frame);
@@ -257,11 +256,16 @@ std::shared_ptr<const std::string> LiveSink::Raster(const FireView& view) {
   }
   const double bm = g.cell_m * block, ox = cx0 * g.cell_m, oy = cy0 * g.cell_m;
   nlohmann::json fire_box;  // [x0, y0, x1, y1] of what burns [m], null before the fire
-  if (bx1 >= 0)
-    fire_box = {ox + bx0 * bm, oy + by0 * bm, ox + (bx1 + 1) * bm, oy + (by1 + 1) * bm};
-  nlohmann::json j = {{"id", raster_id_ + 1}, {"revision", view.revision()}, {"x0_m", ox},
-                      {"y0_m", oy},           {"nx", nx},                     {"ny", ny},
-                      {"cell_m", bm},         {"fire_box", fire_box},         {"data", Base64(px)}};
+  if (bx1 >= 0) fire_box = {ox + bx0 * bm, oy + by0 * bm, ox + (bx1 + 1) * bm, oy + (by1 + 1) * bm};
+  nlohmann::json j = {{"id", raster_id_ + 1},
+                      {"revision", view.revision()},
+                      {"x0_m", ox},
+                      {"y0_m", oy},
+                      {"nx", nx},
+                      {"ny", ny},
+                      {"cell_m", bm},
+                      {"fire_box", fire_box},
+                      {"data", Base64(px)}};
   return std::make_shared<const std::string>(j.dump());
 }
 
@@ -302,13 +306,15 @@ void LiveSink::Frame(int step, const FireView& view, const std::vector<UavState>
         if ((alive[i].p - alive[j].p).squaredNorm() <= r2)
           links.push_back({alive[i].id, alive[j].id});
   }
-  nlohmann::json cut;  // the lab's scheduled partition in force at t (only a --netns run applies it)
+  nlohmann::json
+      cut;  // the lab's scheduled partition in force at t (only a --netns run applies it)
   for (const Partition& p : s_.network.partitions)
     if (t >= p.from_s && t < p.until_s) cut = p.groups;
   nlohmann::json events = nlohmann::json::array();
   const size_t first = events_.size() > 12 ? events_.size() - 12 : 0;
   for (size_t i = first; i < events_.size(); ++i)
-    events.push_back({{"step", events_[i].step}, {"uav", events_[i].uav}, {"kind", events_[i].kind}});
+    events.push_back(
+        {{"step", events_[i].step}, {"uav", events_[i].uav}, {"kind", events_[i].kind}});
   const TeamMetrics& m = rec_->last();
   nlohmann::json j = {
       {"state", "running"},
@@ -377,27 +383,29 @@ LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
     auto cursor = std::make_shared<LiveState::Cursor>();
     live_->CountStream();
     const double until = for_s > 0 ? WallNow() + for_s : -1;
-    res.set_chunked_content_provider(
-        "text/event-stream", [this, cursor, until](size_t, httplib::DataSink& sink) {
-          std::string ev;
-          const bool more = live_->Next(cursor.get(), 0.5, &ev);
-          if (!ev.empty() && !sink.write(ev.data(), ev.size())) return false;
-          if (!more || (until > 0 && WallNow() >= until)) {
-            static const std::string kEnd = "event: end\ndata: {}\n\n";
-            sink.write(kEnd.data(), kEnd.size());
-            sink.done();
-            return true;
-          }
-          if (ev.empty()) {
-            static const std::string kAlive = ": alive\n\n";
-            if (!sink.write(kAlive.data(), kAlive.size())) return false;
-          }
-          return true;
-        });
+    res.set_chunked_content_provider("text/event-stream",
+                                     [this, cursor, until](size_t, httplib::DataSink& sink) {
+                                       std::string ev;
+                                       const bool more = live_->Next(cursor.get(), 0.5, &ev);
+                                       if (!ev.empty() && !sink.write(ev.data(), ev.size()))
+                                         return false;
+                                       if (!more || (until > 0 && WallNow() >= until)) {
+                                         static const std::string kEnd = "event: end\ndata: {}\n\n";
+                                         sink.write(kEnd.data(), kEnd.size());
+                                         sink.done();
+                                         return true;
+                                       }
+                                       if (ev.empty()) {
+                                         static const std::string kAlive = ": alive\n\n";
+                                         if (!sink.write(kAlive.data(), kAlive.size()))
+                                           return false;
+                                       }
+                                       return true;
+                                     });
   });
   if (!svr.bind_to_port(f_.bind, f_.port))
-    throw ConfigError("--live " + std::to_string(f_.port) + ": cannot listen on " + f_.bind +
-                          ":" + std::to_string(f_.port) + " (in use, or not this host's address)",
+    throw ConfigError("--live " + std::to_string(f_.port) + ": cannot listen on " + f_.bind + ":" +
+                          std::to_string(f_.port) + " (in use, or not this host's address)",
                       "--live", std::to_string(f_.port));
   thread_ = std::thread([this] { server_->listen_after_bind(); });
   // httplib's stop() before its loop has started is lost (the loop then runs

@@ -7,8 +7,7 @@ int main(int argc, char** argv) {
   StationOptions o;
   FlagSet flags("ground_station", "Hears the whole team over DDS and writes the run directory.");
   o.AddTo(&flags);
-  return RunProcessMain<GroundStationApp>(argc, argv, flags, o,
-                                          [&](const Scenario&) {
+  return RunProcessMain<GroundStationApp>(argc, argv, flags, o, [&](const Scenario&) {
     flags.Require("out");
     o.live.Check(flags);
   });

@@ -126,12 +126,18 @@ int main(int argc, char** argv) {
     const std::string f = argv[i];
     if (i + 1 >= argc) Usage((f + " needs a value").c_str());
     const char* v = argv[i + 1];
-    if (f == "--queue") queue = static_cast<int>(Number("--queue", v, 0, 65535));
-    else if (f == "--delay-ms") st.delay_s = Number("--delay-ms", v, 0, 10000) / 1000;
-    else if (f == "--jitter-ms") st.jitter_s = Number("--jitter-ms", v, 0, 10000) / 1000;
-    else if (f == "--seed") seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
-    else if (f == "--max-held") st.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
-    else Usage(("unknown flag " + f).c_str());
+    if (f == "--queue")
+      queue = static_cast<int>(Number("--queue", v, 0, 65535));
+    else if (f == "--delay-ms")
+      st.delay_s = Number("--delay-ms", v, 0, 10000) / 1000;
+    else if (f == "--jitter-ms")
+      st.jitter_s = Number("--jitter-ms", v, 0, 10000) / 1000;
+    else if (f == "--seed")
+      seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
+    else if (f == "--max-held")
+      st.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
+    else
+      Usage(("unknown flag " + f).c_str());
   }
   if (queue < 0) Usage("--queue is required");
   if (st.jitter_s > st.delay_s) Usage("--jitter-ms must not exceed --delay-ms (no negative delay)");
@@ -158,8 +164,10 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
   const int fd = nfq_fd(h);
-  std::printf("delay_stage: queue %d, delay %.1f ms, jitter +-%.1f ms (uniform), in order per destination\n", queue,
-              st.delay_s * 1e3, st.jitter_s * 1e3);
+  std::printf(
+      "delay_stage: queue %d, delay %.1f ms, jitter +-%.1f ms (uniform), in order per "
+      "destination\n",
+      queue, st.delay_s * 1e3, st.jitter_s * 1e3);
   std::fflush(stdout);
   alignas(8) char buf[65536];
   while (!g_stop) {
@@ -194,8 +202,8 @@ int main(int argc, char** argv) {
   ReleaseDue(st, Now(), true);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  const double cpu = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
-                     1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  const double cpu =
+      ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   std::printf(
       "delay_stage: %llu packets, delay mean %.2f ms max %.2f ms, %llu dropped for a full hold, "
       "%.1f us of CPU a packet\n",

@@ -473,9 +473,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
     v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m),
            "team start must lie inside the field");
   if (s.network.jitter_ms > s.network.delay_ms)
-    v.Fail("network.jitter_ms", FormatDouble(s.network.jitter_ms),
-           "must not exceed network.delay_ms (a packet's delay is uniform in [delay - jitter, delay + "
-           "jitter])");
+    v.Fail(
+        "network.jitter_ms", FormatDouble(s.network.jitter_ms),
+        "must not exceed network.delay_ms (a packet's delay is uniform in [delay - jitter, delay + "
+        "jitter])");
   for (size_t i = 0; i < s.network.partitions.size(); ++i) {
     const Partition& p = s.network.partitions[i];
     const std::string key = "network.partitions[" + std::to_string(i) + "]";

@@ -96,7 +96,8 @@ struct NetworkConfig {
   double loss = 0.0;     // probability a packet is dropped (nftables, per packet)
   double rate_kbit = 0;  // each agent's outgoing rate limit (tbf), 0: unlimited
   double delay_ms = 0;   // extra one-way latency of each packet, on the sender's egress
-  double jitter_ms = 0;  // each packet's delay uniform in [delay_ms - jitter_ms, delay_ms + jitter_ms]
+  double jitter_ms =
+      0;  // each packet's delay uniform in [delay_ms - jitter_ms, delay_ms + jitter_ms]
   // agents: between agents only (the fire server is the UAVs' own cameras and
   // the ground station the experimenter's log); all: every packet of the lab.
   std::string scope = "agents";

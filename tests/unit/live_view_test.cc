@@ -43,7 +43,8 @@ Sent Take(LiveState& live, LiveState::Cursor* c) {
   std::string ev;
   EXPECT_TRUE(live.Next(c, 0.0, &ev));
   EXPECT_EQ(ev.rfind("event: frame\ndata: ", 0), 0u) << ev.substr(0, 40);
-  const nlohmann::json j = nlohmann::json::parse(ev.substr(std::string("event: frame\ndata: ").size()));
+  const nlohmann::json j =
+      nlohmann::json::parse(ev.substr(std::string("event: frame\ndata: ").size()));
   return {j["frame"], j["points"], j.contains("raster") ? j["raster"] : nlohmann::json()};
 }
 
@@ -100,10 +101,10 @@ TEST_F(LiveSinkTest, RasterLevelsMarkTheBorderBandAndTheCore) {
   LiveSink sink(s, false, &rec, &live);
   FireView view(GridSpec::FromConfig(s.field));
   std::vector<float> tile(64 * 64, 0.0f);
-  tile[0] = 4.0f;     // below I_min (5): no fire
-  tile[1] = 5.0f;     // I_min: the band's first level
-  tile[2] = 99.0f;    // just below I_max (100): the band's top
-  tile[3] = 100.0f;   // I_max: the core
+  tile[0] = 4.0f;    // below I_min (5): no fire
+  tile[1] = 5.0f;    // I_min: the band's first level
+  tile[2] = 99.0f;   // just below I_max (100): the band's top
+  tile[3] = 100.0f;  // I_max: the core
   view.SetTile(0, tile.data());
   view.SetRevision(0, 0, 1.0);
   sink.Record(0, view, {Uav(0, 10, 10, 20)}, nullptr);
@@ -117,8 +118,8 @@ TEST_F(LiveSinkTest, RasterLevelsMarkTheBorderBandAndTheCore) {
   };
   std::vector<int> px;
   for (int g = 0; g < 2; ++g) {
-    const uint32_t v = val(b64[4 * g]) << 18 | val(b64[4 * g + 1]) << 12 | val(b64[4 * g + 2]) << 6 |
-                       val(b64[4 * g + 3]);
+    const uint32_t v = val(b64[4 * g]) << 18 | val(b64[4 * g + 1]) << 12 |
+                       val(b64[4 * g + 2]) << 6 | val(b64[4 * g + 3]);
     px.push_back(v >> 16 & 255), px.push_back(v >> 8 & 255), px.push_back(v & 255);
   }
   EXPECT_EQ(px[0], 0);
