@@ -186,7 +186,7 @@ void LiveSink::Record(int step, const FireView& view, const std::vector<UavState
     pending_.push_back({step, step * s_.dt_s, m.cost, m.border_covered_frac, m.min_sep_m,
                         m.agents_alive, heard_components_});
   }
-  if (last_frame_ >= 0 && now - last_frame_ < frame_period_s_ && step != s_.steps) return;
+  if (last_frame_ >= 0 && now - last_frame_ < kFramePeriodS && step != s_.steps) return;
   last_frame_ = now;
   if (!free_running_) return Frame(step, view, alive);
   // Free running, the step's heard links follow at once (WriteHeard): the frame waits for them.

@@ -118,7 +118,7 @@ class LiveSink : public RowSink {
   Camera cam_;
   RunRecorder* rec_;
   LiveState* live_;
-  double frame_period_s_ = 1.0 / 3;  // 3 updates a second (the page wants 2 or more)
+  static constexpr double kFramePeriodS = 1.0 / 3;  // 3 updates a second (the page wants 2 or more)
   int point_every_ = 1;
   double started_ = -1, last_frame_ = -1;
   // Free running: the frame of a step waits for its heard links.

@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
     int wait_ms = 200;
     if (!st.held.empty()) {
       const double dt = st.held.top().release - now;
-      wait_ms = dt <= 0 ? 0 : static_cast<int>(dt * 1000) + 0;
+      wait_ms = dt <= 0 ? 0 : static_cast<int>(dt * 1000);
       if (wait_ms > 200) wait_ms = 200;
     }
     pollfd p{fd, POLLIN, 0};
