@@ -63,6 +63,10 @@ wildfire::ExitCode Run(const wildfire::Scenario& s, const SimOptions& o) {
 
 int main(int argc, char** argv) {
   using namespace wildfire;
+  // First thing: a stop that comes while the scenario loads still ends the run with its
+  // summary ("completed": false), not by the default action with nothing written.
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   SimOptions o;
   FlagSet flags("wildfire_sim",
                 "Runs the paper's UAV team tracking a wildfire, all in one process (no DDS),\n"
@@ -87,8 +91,6 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (check_only) return o.scenario.CheckPassed();
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
     return static_cast<int>(Run(s, o));
   } catch (const std::exception& e) {  // a ConfigError exits 2, any other 1 (--check --json: JSON)
     return ReportError("wildfire_sim", argc, argv, e);

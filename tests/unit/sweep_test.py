@@ -57,6 +57,17 @@ def point_pid(run_dir, timeout_s=30.0):
     pytest.fail("no process runs %s after %g s" % (run_dir, timeout_s))
 
 
+def wait_running(run_dir, timeout_s=30.0):
+    """Waits until the point in run_dir has recorded a step (its metrics.csv has a row)."""
+    path = os.path.join(run_dir, "metrics.csv")
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if os.path.isfile(path) and read(path).count("\n") >= 2:
+            return
+        time.sleep(0.05)
+    pytest.fail("%s has no recorded step after %g s" % (run_dir, timeout_s))
+
+
 def no_process_of(text):
     left = processes_with(text)
     assert not left, "processes outlived the sweep: %s" % left
@@ -317,6 +328,9 @@ axes:
         p = sweep_bg(spec, "--out", out, log=log)
         try:
             point_pid(os.path.join(out, "runs", "inprocess__steps=200001__seed=1"))
+            # On the resumed sweep both long points start together: the signal must find the
+            # one that ran longest inside its run, not still loading (its summary is asserted).
+            wait_running(os.path.join(out, "runs", "inprocess__steps=200000__seed=1"))
             t0 = time.monotonic()
             p.send_signal(sig)
             rc = finish(p)
