@@ -189,7 +189,7 @@ AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running
       in_(node, s, &drops_),
       state_writer_(node.CreateStateWriter(free_running)),
       tile_reader_(node.CreateTileReader()),
-      filter_radius_m_(s.comm.range_m + RangeFilterFactory::kMarginM) {
+      filter_radius_m_(HearingRangeM(s) + RangeFilterFactory::kMarginM) {
   if (free_running) {
     // The peers' states are taken at each step of the agent's own loop, not as
     // they come: waking for each would cost a wake-up per peer per period.

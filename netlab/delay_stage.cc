@@ -10,6 +10,11 @@
 // sent to nine peers back to back) are delayed independently.
 //
 //   delay_stage --queue N --delay-ms D [--jitter-ms J] [--seed S] [--max-held K]
+//               [--books FILE]
+//
+// --books: every second, a line per destination it released packets to in that
+// second: "monotonic_s,dst,packets,delay_ms_mean" (CLOCK_MONOTONIC, the clock
+// scripts/lab_radio.py samples the bridge's counters on; it joins the two).
 //
 // At SIGTERM/SIGINT it releases what it holds and prints one line of books:
 // packets, mean and max delay applied, packets dropped for a full hold, and
@@ -46,7 +51,7 @@ double Now() {
 }
 
 struct Held {
-  uint32_t id;
+  uint32_t id, dst;
   double arrived, release;
   bool operator>(const Held& o) const { return release > o.release; }
 };
@@ -61,7 +66,22 @@ struct Stage {
   std::unordered_map<uint32_t, double> last_release;  // by destination address
   uint64_t packets = 0, overflow = 0;
   double delay_sum = 0, delay_max = 0;
+  // --books: this second's packets and delay sum by destination.
+  FILE* books = nullptr;
+  double next_books = 0;
+  std::unordered_map<uint32_t, std::pair<uint64_t, double>> second;
 };
+
+void WriteBooks(Stage& st, double now) {
+  for (const auto& [dst, c] : st.second) {
+    char addr[INET_ADDRSTRLEN];
+    inet_ntop(AF_INET, &dst, addr, sizeof addr);
+    std::fprintf(st.books, "%.3f,%s,%llu,%.3f\n", now, addr,
+                 static_cast<unsigned long long>(c.first), 1e3 * c.second / c.first);
+  }
+  std::fflush(st.books);
+  st.second.clear();
+}
 
 int OnPacket(nfq_q_handle* q, nfgenmsg*, nfq_data* nfa, void* data) {
   Stage& st = *static_cast<Stage*>(data);
@@ -81,7 +101,7 @@ int OnPacket(nfq_q_handle* q, nfgenmsg*, nfq_data* nfa, void* data) {
   double& last = st.last_release[dst];
   if (release < last) release = last;  // no reordering on a link
   last = release;
-  st.held.push({id, now, release});
+  st.held.push({id, dst, now, release});
   return 0;
 }
 
@@ -94,13 +114,22 @@ void ReleaseDue(Stage& st, double now, bool all) {
     ++st.packets;
     st.delay_sum += d;
     if (d > st.delay_max) st.delay_max = d;
+    if (st.books) {
+      auto& c = st.second[h.dst];
+      ++c.first;
+      c.second += d;
+    }
+  }
+  if (st.books && (all || now >= st.next_books)) {
+    WriteBooks(st, now);
+    st.next_books = now + 1.0;
   }
 }
 
 [[noreturn]] void Usage(const char* why) {
   std::fprintf(stderr,
                "delay_stage: %s\nusage: delay_stage --queue N --delay-ms D [--jitter-ms J] "
-               "[--seed S] [--max-held K]\n",
+               "[--seed S] [--max-held K] [--books FILE]\n",
                why);
   std::exit(2);
 }
@@ -136,7 +165,11 @@ int main(int argc, char** argv) {
       seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
     else if (f == "--max-held")
       st.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
-    else
+    else if (f == "--books") {
+      st.books = std::fopen(v, "w");
+      if (!st.books) Usage((std::string("--books ") + v + ": " + std::strerror(errno)).c_str());
+      std::fprintf(st.books, "monotonic_s,dst,packets,delay_ms_mean\n");
+    } else
       Usage(("unknown flag " + f).c_str());
   }
   if (queue < 0) Usage("--queue is required");

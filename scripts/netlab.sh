@@ -28,8 +28,12 @@
 # the bridge (secured runs discover peers by multicast), nothing else.
 #
 # Impairments, from the scenario's network: section (strict, like the rest):
-#   loss       each packet dropped with this probability (nftables numgen, on the
-#              sender's egress, so once per packet)
+#   loss       each packet dropped with this probability (nftables numgen, once per
+#              packet: between agents on the bridge, by pair, so that the distance
+#              radio can change it; other packets on the sender's egress)
+#   radio      model distance: the loss of a pair from the UAVs' distance, and all
+#              of it beyond the range (scripts/lab_radio.py, which run_swarm.sh
+#              starts in every lab run: it also writes the network's books)
 #   rate_kbit  the sender's egress rate (htb class for the impaired traffic)
 #   delay_ms, jitter_ms
 #              every packet in scope held on the sender's egress for delay_ms
@@ -128,19 +132,21 @@ stage_bin="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin/delay_stag
 delay_stage_on() {  # ns dst delay_ms jitter_ms books_dir seed
   local ns="$1" log="$5/delay_$1.log"
   mkdir -p "$5" || return 1
-  ip netns exec "$ns" "$stage_bin" --queue 0 --delay-ms "$3" --jitter-ms "$4" --seed "$6" > "$log" 2>&1 &
+  ip netns exec "$ns" "$stage_bin" --queue 0 --delay-ms "$3" --jitter-ms "$4" --seed "$6" \
+    --books "$5/delay_$1.csv" > "$log" 2>&1 &
   for _ in $(seq 1 100); do grep -q '^delay_stage: queue' "$log" 2>/dev/null && break; sleep 0.02; done
   grep -q '^delay_stage: queue' "$log" || { cat "$log" >&2; return 1; }
   ip netns exec "$ns" iptables-legacy -t mangle -A POSTROUTING -d "$2" -j NFQUEUE --queue-num 0
 }
 
-# Impairs a node's egress to `dst` (a prefix or address set): loss, rate, delay.
-impair() {  # ns dst loss rate_kbit [delay_ms jitter_ms method books seed]
-  local ns="$1" dst="$2" loss="$3" rate="$4" delay="${5:-0}" jitter="${6:-0}" method="${7:-none}"
-  if awk -v l="$loss" 'BEGIN { exit !(l > 0) }'; then
-    local per_mille
-    per_mille="$(awk -v l="$loss" 'BEGIN { printf "%d", l * 1000 + 0.5 }')"
-    ip netns exec "$ns" nft add rule inet wildfire out ip daddr "$dst" numgen random mod 1000 '<' "$per_mille" drop ||
+per_mille() { awk -v l="$1" 'BEGIN { printf "%d", l * 1000 + 0.5 }'; }
+
+# Impairs a node's egress to `dst` (a prefix or address set): loss (to loss_dst,
+# '-' for none: packets between agents lose on the bridge), rate, delay.
+impair() {  # ns dst loss_dst loss rate_kbit [delay_ms jitter_ms method books seed]
+  local ns="$1" dst="$2" loss_dst="$3" loss="$4" rate="$5" delay="${6:-0}" jitter="${7:-0}" method="${8:-none}"
+  if [ "$loss_dst" != - ] && awk -v l="$loss" 'BEGIN { exit !(l > 0) }'; then
+    ip netns exec "$ns" nft add rule inet wildfire out ip daddr "$loss_dst" numgen random mod 1000 '<' "$(per_mille "$loss")" drop ||
       return 1
   fi
   local delayed=0 netem=0
@@ -157,7 +163,7 @@ impair() {  # ns dst loss rate_kbit [delay_ms jitter_ms method books seed]
     # packets whose drawn delays cross unless told not to, which its pfifo child prevents.
     [ $netem -eq 1 ] && { ip netns exec "$ns" tc qdisc add dev eth0 parent 1:2 handle 20: netem delay "${delay}ms" "${jitter}ms" || return 1; }
   fi
-  if [ $delayed -eq 1 ] && [ "$method" = nfqueue ]; then delay_stage_on "$ns" "$dst" "$delay" "$jitter" "$8" "$9" || return 1; fi
+  if [ $delayed -eq 1 ] && [ "$method" = nfqueue ]; then delay_stage_on "$ns" "$dst" "$delay" "$jitter" "$9" "${10}" || return 1; fi
   return 0
 }
 
@@ -201,31 +207,59 @@ case "$cmd" in
     ip netns add "wf$lab-br" || fail "namespace wf$lab-br"
     ip -n "wf$lab-br" link add br0 type bridge mcast_snooping 0 || fail "bridge"
     ip -n "wf$lab-br" link set br0 up || fail "bridge up"
-    # Partitions: the bridge drops frames between cut pairs (scripts/netlab.sh cut).
-    ip netns exec "wf$lab-br" nft -f - <<EOF || fail "the bridge's partition table"
+    # The bridge carries every packet between two agents, once: it keeps the network's
+    # books (tx, rx: RTPS user-data packets per ordered pair, the odd ports of the
+    # RTPS port rule), drops what a partition cuts (cut: scripts/netlab.sh cut), and
+    # loses packets by pair: a packet from A to B is dropped when a draw in
+    # [0, 1000) falls in A . B's interval of lose ([0, 1000 p - 1], p the pair's
+    # loss: network.loss for all pairs here; the distance radio, scripts/lab_radio.py,
+    # rewrites it from the UAVs' positions).
+    ip netns exec "wf$lab-br" nft -f - <<EOF || fail "the bridge's table"
 table bridge wildfire {
   set cut { type ipv4_addr . ipv4_addr; }
+  set tx { type ipv4_addr . ipv4_addr; counter; }
+  set rx { type ipv4_addr . ipv4_addr; counter; }
+  set lose { type ipv4_addr . ipv4_addr . mark; flags interval; }
   chain cross {
     type filter hook forward priority 0; policy accept;
+    udp dport & 1 == 1 ip saddr . ip daddr @tx
     ip saddr . ip daddr @cut drop
+    meta mark set numgen random mod 1000
+    ip saddr . ip daddr . meta mark @lose drop
+    udp dport & 1 == 1 ip saddr . ip daddr @rx
   }
 }
 EOF
+    pairs="" lost="" pm="$(per_mille "$loss")"
+    for ((i = 0; i < agents; i++)); do
+      for ((j = 0; j < agents; j++)); do
+        [ $i -eq $j ] && continue
+        pairs+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)), "
+        [ "$pm" -gt 0 ] && lost+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)) . 0-$((pm - 1)), "
+      done
+    done
+    if [ -n "$pairs" ]; then
+      { echo "add element bridge wildfire tx { ${pairs%, } }"
+        echo "add element bridge wildfire rx { ${pairs%, } }"
+        [ -n "$lost" ] && echo "add element bridge wildfire lose { ${lost%, } }"
+      } | ip netns exec "wf$lab-br" nft -f - || fail "the bridge's pairs"
+    fi
     add_node "$lab" fs 0 || fail "fire server node"
     add_node "$lab" gs 0 || fail "ground station node"
     add_node "$lab" watch 0 || fail "watcher node"
     for ((i = 0; i < agents; i++)); do add_node "$lab" agent "$i" || fail "agent $i node"; done
-    # Agents talk to agents in 198.18.L.128/25; scope all impairs the whole /24.
+    # Agents talk to agents in 198.18.L.128/25 (their losses on the bridge); scope all
+    # impairs the whole /24, the rest of it on the sender's egress.
     if [ "$scope" = all ]; then
       for ns in "wf$lab-fs" "wf$lab-gs"; do
-        impair "$ns" "198.18.$lab.0/24" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" 1000 || fail "impairments of $ns"
+        impair "$ns" "198.18.$lab.0/24" "198.18.$lab.0/24" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" 1000 || fail "impairments of $ns"
       done
-      dst="198.18.$lab.0/24"
+      dst="198.18.$lab.0/24" loss_dst="198.18.$lab.0/25"
     else
-      dst="198.18.$lab.128/25"
+      dst="198.18.$lab.128/25" loss_dst=-
     fi
     for ((i = 0; i < agents; i++)); do
-      impair "wf$lab-a$i" "$dst" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" "$i" || fail "impairments of agent $i"
+      impair "wf$lab-a$i" "$dst" "$loss_dst" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" "$i" || fail "impairments of agent $i"
     done
     echo "netlab: lab $lab up: $agents agents on 198.18.$lab.0/24 (fire server .1, ground station .2, watcher .3, agents .128+);" \
       "loss $loss, rate ${rate} kbit (0: unlimited), delay ${delay} +- ${jitter} ms ($method), scope $scope"

@@ -106,7 +106,7 @@ if ! resolved="$("$bin/wildfire_sim" "${scenario[@]}" --dump-config --json 2>&1)
   echo "run_swarm: $resolved" >&2; exit 2
 fi
 fields="$(/usr/bin/python3 "$root/scripts/wildfire/scenario.py" swarm-fields <<< "$resolved")" || exit 1
-read -r n dt net_loss net_rate net_delay net_jitter net_scope net_parts <<< "$fields"
+read -r n dt net_loss net_rate net_delay net_jitter net_scope net_radio net_parts <<< "$fields"
 common=("${scenario[@]}" --domain "$domain")
 [ -n "$keystore" ] && [ $secure -eq 0 ] && { echo "run_swarm: --keystore takes effect only with --secure" >&2; exit 2; }
 [ -n "$speed" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --speed takes effect only with --realtime" >&2; exit 2; }
@@ -119,9 +119,13 @@ if [ $netns -eq 1 ]; then
     { echo "run_swarm: --netns runs Fast DDS over UDPv4 only (no --transport $transport)" >&2; exit 2; }
   transport=udp
   [ "$n" -le 127 ] || { echo "run_swarm: --netns: team.uavs = $n: the lab holds at most 127 agents" >&2; exit 2; }
-elif [ "$net_loss $net_rate $net_delay $net_jitter $net_scope $net_parts" != "0.0 0.0 0.0 0.0 agents -" ]; then
+  # Lockstep runs its radio in software (comm.range_m, comm.loss) and needs every state
+  # delivered; the distance radio drops what the range cuts, for ever.
+  [ "$net_radio" = fixed ] || [ $realtime -eq 1 ] ||
+    { echo "run_swarm: network.radio.model = distance needs --realtime (lockstep applies its own radio and waits for every state)" >&2; exit 2; }
+elif [ "$net_loss $net_rate $net_delay $net_jitter $net_scope $net_radio $net_parts" != "0.0 0.0 0.0 0.0 agents fixed -" ]; then
   echo "run_swarm: the scenario's network: section (loss $net_loss, rate_kbit $net_rate, delay_ms $net_delay, jitter_ms $net_jitter," \
-    "scope $net_scope, partitions $net_parts) takes effect only with --netns" >&2
+    "scope $net_scope, radio ${net_radio%%/*}, partitions $net_parts) takes effect only with --netns" >&2
   exit 2
 fi
 [ -n "$transport" ] && common+=(--transport "$transport")
@@ -276,6 +280,13 @@ for ((i = 0; i < n; i++)); do
   if [ "$n" -gt 30 ] && [ $(( (i + 1) % 10 )) -eq 0 ]; then sleep 0.2; fi
 done
 [ $quiet -eq 1 ] || echo "run_swarm: $n agents, fire server and ground station on DDS domain $domain; results in $out" >&2
+# The network's radio (the distance model) and its books (network.csv, radio.csv),
+# from the station's uavs.csv (scripts/lab_radio.py); in every lab run.
+radio_pid=""
+if [ $netns -eq 1 ]; then
+  /usr/bin/python3 "$root/scripts/lab_radio.py" "$out" "$domain" "$n" "$dt" "$net_loss" "$net_radio" "$out/logs/lab" > "$out/logs/radio.log" 2>&1 &
+  radio_pid=$!
+fi
 # Scheduled partitions, on the run's simulated time (the station's last row):
 # cut at from_s, healed at until_s, logged to partitions.csv (scripts/lab_schedule.py).
 scheduler_pid=""
@@ -343,6 +354,12 @@ for pid in "${pids[@]}"; do
   fi
 done
 [ -n "$scheduler_pid" ] && { kill "$scheduler_pid" 2>/dev/null; wait "$scheduler_pid" 2>/dev/null; }
+# The radio ends with the run's summary, after its last books; SIGTERM does the same.
+if [ -n "$radio_pid" ]; then
+  kill -TERM "$radio_pid" 2>/dev/null
+  for _ in $(seq 1 100); do kill -0 "$radio_pid" 2>/dev/null || break; sleep 0.05; done
+  kill -KILL "$radio_pid" 2>/dev/null; wait "$radio_pid" 2>/dev/null
+fi
 [ -n "$relay_pid" ] && { kill "$relay_pid" 2>/dev/null; wait "$relay_pid" 2>/dev/null; }
 stop_all
 lab_down

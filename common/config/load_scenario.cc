@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -54,8 +55,14 @@ Range AtLeast(double lo) { return {lo, kInf, false, false}; }
 Range Any() { return {}; }
 
 std::string FormatDouble(double v) {
+  // The shortest text that reads back as v (0.1, not 0.10000000000000001), with at
+  // least the integer part's digits (20, not 2e+01).
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  const double digits = std::fabs(v) >= 1 ? std::floor(std::log10(std::fabs(v))) + 1 : 1;
+  for (int precision = static_cast<int>(std::min(17.0, digits)); precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v || v != v) break;
+  }
   // Keep a decimal point or exponent so YAML readers see a float.
   std::string s = buf;
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
@@ -125,6 +132,10 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("network.jitter_ms", s.network.jitter_ms, Closed(0, 10000));
   v.Choice("network.scope", s.network.scope, {"agents", "all"});
   v.Partitions("network.partitions", s.network.partitions);
+  v.Choice("network.radio.model", s.network.radio.model, {"fixed", "distance"});
+  v.Double("network.radio.range_m", s.network.radio.range_m, NonNegative());
+  v.Double("network.radio.loss_at_range", s.network.radio.loss_at_range, Closed(0, 1));
+  v.Double("network.radio.exponent", s.network.radio.exponent, Positive());
   v.Int("output.metrics_every", s.output.metrics_every, AtLeast(1));
   v.Int("output.fire_every", s.output.fire_every, AtLeast(0));
   v.Bool("output.progress", s.output.progress);
@@ -477,6 +488,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
         "network.jitter_ms", FormatDouble(s.network.jitter_ms),
         "must not exceed network.delay_ms (a packet's delay is uniform in [delay - jitter, delay + "
         "jitter])");
+  if (RadioByDistance(s.network) && s.comm.loss > 0)
+    v.Fail("comm.loss", FormatDouble(s.comm.loss),
+           "must be 0 with network.radio.model distance (the network applies the loss: "
+           "network.loss at 0 m, network.radio.loss_at_range at the range)");
   for (size_t i = 0; i < s.network.partitions.size(); ++i) {
     const Partition& p = s.network.partitions[i];
     const std::string key = "network.partitions[" + std::to_string(i) + "]";

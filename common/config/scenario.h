@@ -102,7 +102,21 @@ struct NetworkConfig {
   // the ground station the experimenter's log); all: every packet of the lab.
   std::string scope = "agents";
   std::vector<Partition> partitions;
+  // The radio (network.radio): fixed, loss is the same at every distance and
+  // the agents keep their own range rule; distance, the lab's bridge drops a
+  // packet between two agents d apart with p(d) = loss + (loss_at_range - loss)
+  // (d / range_m)^exponent, and every packet beyond range_m, from their live
+  // positions; the agents then hear what the network lets through.
+  struct Radio {
+    std::string model = "fixed";
+    double range_m = 0;  // 0: comm.range_m
+    double loss_at_range = 0.6;
+    double exponent = 2;
+  } radio;
 };
+
+// The distance radio is on: the network, not the agents, decides who hears whom.
+inline bool RadioByDistance(const NetworkConfig& n) { return n.radio.model == "distance"; }
 
 struct OutputConfig {
   int metrics_every = 1;
@@ -124,5 +138,12 @@ struct Scenario {
   NetworkConfig network;
   OutputConfig output;
 };
+
+// The range beyond which the network drops every packet between two agents
+// (network.radio.range_m, 0: comm.range_m); the agents' own range without the distance radio.
+inline double HearingRangeM(const Scenario& s) {
+  if (RadioByDistance(s.network) && s.network.radio.range_m > 0) return s.network.radio.range_m;
+  return s.comm.range_m;
+}
 
 }  // namespace wildfire

@@ -83,6 +83,12 @@ network:                    # the network lab (run_swarm.sh --netns) only: real 
   jitter_ms: 0.0            # each packet's delay uniform in [delay_ms - jitter_ms, delay_ms + jitter_ms]
   scope: agents             # agents: only between agents; all: every packet of the lab
   partitions: []            # [{from_s: 60, until_s: 120, groups: [[0, 1, 2], [3, 4]]}]
+  radio:
+    model: fixed            # fixed: loss at every distance, the agents keep comm.range_m;
+                            # distance: the bridge drops by distance (below), agents hear what passes
+    range_m: 0.0            # beyond it every packet between two agents is dropped; 0 = comm.range_m
+    loss_at_range: 0.6      # p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent
+    exponent: 2.0
 
 output:
   metrics_every: 1          # metrics every step (cheap: a sweep over FOV row segments)

@@ -9,16 +9,18 @@ number and string forms: tests/unit/test_supervisor.py compares them).
 
 Command line (for scripts/run_swarm.sh):
   scenario.py swarm-fields < DUMP.json
-prints one line "uavs dt_s loss rate_kbit delay_ms jitter_ms scope partitions": what run_swarm.sh needs
-of the scenario (partitions as from/until/ids|ids;..., or '-' when there are none).
+prints one line "uavs dt_s loss rate_kbit delay_ms jitter_ms scope radio partitions": what
+run_swarm.sh needs of the scenario (radio: fixed, or distance/range_m/loss_at_range/exponent with
+the range resolved; partitions as from/until/ids|ids;..., or '-' when there are none).
 """
 import json
+import math
 import subprocess
 import sys
 
 # Keys the loader reads as one of a few words (config/load_scenario.cc, v.Choice): the YAML dump
 # writes them plain, every other string quoted.
-CHOICE_KEYS = ("network.scope",)
+CHOICE_KEYS = ("network.scope", "network.radio.model")
 
 
 class ProgramError(Exception):
@@ -70,8 +72,13 @@ def check(sim, args=()):
 
 
 def yaml_number(v):
-    """A float as the C++ dump writes it (%.17g, with a '.0' when it would read as an int)."""
-    text = "%.17g" % v
+    """A float as the C++ dump writes it: the shortest %g text that reads back as v, with at
+    least the integer part's digits, and a '.0' when it would read as an int."""
+    digits = math.floor(math.log10(abs(v))) + 1 if math.isfinite(v) and abs(v) >= 1 else 1
+    for precision in range(min(17, digits), 18):
+        text = "%.*g" % (precision, v)
+        if v != v or float(text) == v:
+            break
     if not any(c in text for c in ".eEn"):
         text += ".0"
     return text
@@ -123,8 +130,14 @@ def swarm_fields(doc):
     parts = ";".join("%s/%s/%s" % (p["from_s"], p["until_s"],
                                    "|".join(",".join(str(i) for i in g) for g in p["groups"]))
                      for p in n["partitions"])
+    r = n["radio"]
+    radio = r["model"]
+    if radio == "distance":
+        radio = "distance/%s/%s/%s" % (r["range_m"] or doc["comm"]["range_m"], r["loss_at_range"],
+                                       r["exponent"])
     return " ".join(str(x) for x in (doc["team"]["uavs"], doc["dt_s"], n["loss"], n["rate_kbit"],
-                                     n["delay_ms"], n["jitter_ms"], n["scope"], parts or "-"))
+                                     n["delay_ms"], n["jitter_ms"], n["scope"], radio,
+                                     parts or "-"))
 
 
 def main(argv):

@@ -94,6 +94,31 @@ TEST(LoadScenarioTest, CrossFieldRules) {
             std::string::npos);
 }
 
+TEST(LoadScenarioTest, RadioSection) {
+  const std::string on = "network:\n  radio:\n    model: distance\n";
+  EXPECT_EQ(ErrorOf(on + "    loss_at_range: 0.6\n    exponent: 2\n    range_m: 90\n"), "");
+  EXPECT_EQ(ErrorOf(on + "    loss_at_range: 1.2\n"),
+            "test.yaml: network.radio.loss_at_range = 1.2: must be in [0, 1]");
+  EXPECT_EQ(ErrorOf(on + "    loss_at_range: -0.1\n"),
+            "test.yaml: network.radio.loss_at_range = -0.1: must be in [0, 1]");
+  EXPECT_EQ(ErrorOf(on + "    exponent: 0\n"),
+            "test.yaml: network.radio.exponent = 0: must be > 0");
+  EXPECT_NE(ErrorOf(on + "    range: 90\n").find("unknown key 'network.radio.range'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("network:\n  radio:\n    model: cone\n").find("network.radio.model = cone"),
+            std::string::npos);
+  // The network applies the loss under the distance radio: the agents' own loss must be off.
+  EXPECT_NE(ErrorOf(on + "comm:\n  loss: 0.1\n").find("comm.loss = 0.1: must be 0 with"),
+            std::string::npos);
+  Scenario s = LoadScenarioFromString(on, "test.yaml");
+  EXPECT_TRUE(RadioByDistance(s.network));
+  EXPECT_EQ(HearingRangeM(s), s.comm.range_m);  // range_m 0: comm.range_m
+  s.network.radio.range_m = 70;
+  EXPECT_EQ(HearingRangeM(s), 70);
+  s.network.radio.model = "fixed";
+  EXPECT_EQ(HearingRangeM(s), s.comm.range_m);
+}
+
 TEST(LoadScenarioTest, MissingAndUnparsableFiles) {
   try {
     LoadScenarioFile("/nonexistent/scenario.yaml");

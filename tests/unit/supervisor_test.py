@@ -187,7 +187,14 @@ def test_check_verdicts():
     assert p.returncode == 2 and "--json takes effect only with --dump-config or --check" in p.stderr
 
 
-def test_swarm_fields():
+def test_swarm_fields(tmp_path):
     out = subprocess.run([SIM, "--dump-config", "--json"], capture_output=True, text=True,
                          check=True).stdout
-    assert scenario.swarm_fields(json.loads(out)) == "10 0.1 0.0 0.0 0.0 0.0 agents -"
+    assert scenario.swarm_fields(json.loads(out)) == "10 0.1 0.0 0.0 0.0 0.0 agents fixed -"
+    # The distance radio's range resolves to comm.range_m when it is not given.
+    cfg = tmp_path / "radio.yaml"
+    cfg.write_text("comm: {range_m: 80}\nnetwork: {radio: {model: distance, exponent: 3}}\n")
+    out = subprocess.run([SIM, "--config", str(cfg), "--dump-config", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    assert scenario.swarm_fields(json.loads(out)) == \
+        "10 0.1 0.0 0.0 0.0 0.0 agents distance/80.0/0.6/3.0 -"

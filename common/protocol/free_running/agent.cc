@@ -40,9 +40,10 @@ void FreeRunningAgent::OnPeerState(const StateMsg& m, double age_s, double now_s
   const int sender = m.state.id;
   if (m.join || sender == id_ || status_ != Status::kFlying) return;
   ++received_;
-  // The radio: in range of where this UAV is now, and not lost by the seeded model.
-  if ((m.state.p - self_.p).norm() > s_.comm.range_m) return;
-  if (link_.Lost(id_, sender, m.state.step)) {
+  // The radio: in range of where this UAV is now, and not lost by the seeded model;
+  // with the distance radio the network has done both (what arrives was heard).
+  if (!RadioByDistance(s_.network) && (m.state.p - self_.p).norm() > s_.comm.range_m) return;
+  if (!RadioByDistance(s_.network) && link_.Lost(id_, sender, m.state.step)) {
     ++self_.msgs_dropped;
     return;
   }

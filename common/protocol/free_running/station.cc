@@ -63,7 +63,7 @@ void FreeRunningStation::OnState(const StateMsg& m, const Sender& from, double n
   // What the sender sent while each other agent was in range.
   for (const auto& [other, a] : agents_)
     if (other != id && now_s - a.heard_s <= alive_s_ &&
-        (a.last.state.p - m.state.p).norm() <= s_.comm.range_m)
+        (a.last.state.p - m.state.p).norm() <= HearingRangeM(s_))
       ++sent_in_range_[{other, id}];
   Agent& a = agents_[id];
   a.last = m;

@@ -1,0 +1,258 @@
+#!/usr/bin/python3
+"""The network lab's radio and its books (run_swarm.sh --netns runs it in every lab run).
+
+  lab_radio.py RUN_DIR LAB UAVS DT_S LOSS RADIO [BOOKS_DIR]
+
+RADIO is "fixed" or "distance/RANGE_M/LOSS_AT_RANGE/EXPONENT" (scenario.py swarm-fields).
+
+The lab's bridge drops a packet from agent A to agent B when a draw in [0, 1000) falls in
+the pair's interval of the set `lose` (scripts/netlab.sh up fills it with network.loss).
+With the distance radio this process keeps that interval at 1000 p(d), where d is the pair's
+distance in the ground station's latest complete step of RUN_DIR/uavs.csv and
+
+    p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent   for d <= range_m, 1 beyond.
+
+Each update is one nftables transaction (one line to a long-lived `nft -i`) holding only the
+pairs whose interval changed, so the network always has one consistent picture. Every update
+is a row of RUN_DIR/radio.csv: wall_s, step (of the positions), lag_steps (how many steps the
+station had recorded past them once the update was in place), pairs_changed, apply_ms.
+
+Every second of wall time, and once at the end, the bridge's counters (RTPS user-data packets
+per ordered pair, before and after its drops) go to RUN_DIR/network.csv:
+t_s,src,dst,dist_m,packets,dropped,delay_ms_mean, a row for each pair that carried a packet
+in the interval (t_s: the run's simulated time at the sample; dist_m: the pair's mean distance
+over the steps of the interval; delay_ms_mean: what the sender's delay stage, whose books are
+BOOKS_DIR/delay_wf<LAB>-a<i>.csv, held the pair's packets for in its seconds that ended in the
+interval, empty without a stage). In every lab run.
+
+Ends when the run ends (its summary is written) or on SIGTERM, after the last books; bounded.
+"""
+import math
+import os
+import re
+import select
+import signal
+import subprocess
+import sys
+import time
+
+POLL_S = 0.02
+BOOKS_EVERY_S = 1.0
+COUNTER = re.compile(r"198\.18\.\d+\.(\d+) \. 198\.18\.\d+\.(\d+) counter packets (\d+)")
+
+
+class Tail:
+    """New complete lines of a growing file."""
+
+    def __init__(self, path):
+        self.path, self.f, self.rest = path, None, b""
+
+    def lines(self):
+        if self.f is None:
+            try:
+                self.f = open(self.path, "rb")
+            except OSError:
+                return []
+        data = self.rest + self.f.read()
+        cut = data.rfind(b"\n") + 1
+        self.rest = data[cut:]
+        return data[:cut].decode(errors="replace").splitlines()
+
+
+class Positions:
+    """The UAVs' positions of the station's latest complete step (uavs.csv)."""
+
+    def __init__(self, path):
+        self.tail = Tail(path)
+        self.step, self.pos = -1, {}  # the latest complete step
+        self.open_step, self.open = -1, {}
+        self.seen = -1  # the latest step with any row
+
+    def poll(self):
+        """True when a new step is complete."""
+        new = False
+        for line in self.tail.lines():
+            f = line.split(",")
+            if len(f) < 5 or not f[0].isdigit():
+                continue  # the header
+            step, uav = int(f[0]), int(f[1])
+            if step != self.open_step:
+                if self.open:
+                    self.step, self.pos, new = self.open_step, self.open, True
+                self.open_step, self.open = step, {}
+            self.open[uav] = (float(f[2]), float(f[3]), float(f[4]))
+            self.seen = step
+        return new
+
+    def close(self):
+        if self.open:
+            self.step, self.pos, self.open = self.open_step, self.open, {}
+
+
+def per_mille(d, loss, radio):
+    if radio is None:
+        return int(loss * 1000 + 0.5)
+    range_m, at_range, exponent = radio
+    if d > range_m:
+        return 1000
+    p = loss + (at_range - loss) * (d / range_m) ** exponent
+    return min(1000, max(0, int(p * 1000 + 0.5)))
+
+
+def main():
+    run, lab, uavs, dt, loss, radio_arg = sys.argv[1:7]
+    books_dir = sys.argv[7] if len(sys.argv) > 7 else None
+    lab, uavs, dt, loss = int(lab), int(uavs), float(dt), float(loss)
+    radio = None
+    if radio_arg != "fixed":
+        _, r, a, e = radio_arg.split("/")
+        radio = (float(r), float(a), float(e))
+    stop = []
+    signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+    addr = lambda i: "198.18.%d.%d" % (lab, 128 + i)
+    nft_cmd = ["ip", "netns", "exec", "wf%d-br" % lab, "nft", "-i"]
+    updater = subprocess.Popen(nft_cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True, bufsize=1)
+    lister = subprocess.Popen(nft_cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True, bufsize=1)
+
+    def listing(what):
+        """The nft listing of one statement: it ends with the table's closing brace."""
+        lister.stdin.write(what + "\n")
+        lister.stdin.flush()
+        out = []
+        for line in lister.stdout:
+            out.append(line)
+            if line.rstrip() == "}":
+                break
+        return "".join(out)
+
+    def counters(name):
+        return {(int(a) - 128, int(b) - 128): int(n)
+                for a, b, n in COUNTER.findall(listing("list set bridge wildfire " + name))}
+
+    positions = Positions(os.path.join(run, "uavs.csv"))
+    pm0 = per_mille(0, loss, None)
+    current = {(i, j): pm0 for i in range(uavs) for j in range(uavs) if i != j}
+    radio_f = open(os.path.join(run, "radio.csv"), "w", buffering=1)
+    radio_f.write("wall_s,step,lag_steps,pairs_changed,apply_ms\n")
+    books = open(os.path.join(run, "network.csv"), "w", buffering=1)
+    books.write("t_s,src,dst,dist_m,packets,dropped,delay_ms_mean\n")
+    last_tx, last_rx = {}, {}
+    t0 = time.monotonic()
+    deadline = t0 + 24 * 3600
+    next_books = t0 + BOOKS_EVERY_S
+
+    def dist(i, j):
+        a, b = positions.pos.get(i), positions.pos.get(j)
+        return math.dist(a, b) if a and b else None
+
+    dist_sum = {}  # by ordered pair: [sum, steps] of its distance over the books' interval
+    stages = [(i, Tail(os.path.join(books_dir, "delay_wf%d-a%d.csv" % (lab, i))))
+              for i in range(uavs)] if books_dir else []
+
+    def add_distances():
+        for i in positions.pos:
+            for j in positions.pos:
+                if i < j:
+                    d = dist(i, j)
+                    for pair in ((i, j), (j, i)):
+                        acc = dist_sum.setdefault(pair, [0.0, 0])
+                        acc[0] += d
+                        acc[1] += 1
+
+    def stage_delays(until):
+        """(src, dst) -> [packets, delay sum in ms] of the stages' seconds that ended by `until`."""
+        out = {}
+        for src, tail in stages:
+            for line in tail.lines():
+                f = line.split(",")
+                if len(f) != 4 or f[0] == "monotonic_s":
+                    continue
+                dst = int(f[1].rsplit(".", 1)[1]) - 128
+                if dst < 0:
+                    continue  # to the fire server or the station (scope all)
+                acc = out.setdefault((src, dst), [0, 0.0])
+                acc[0] += int(f[2])
+                acc[1] += int(f[2]) * float(f[3])
+        return out
+
+    def element(pair, pm):
+        return "%s . %s . 0-%d" % (addr(pair[0]), addr(pair[1]), pm - 1)
+
+    def update():
+        old, new = [], []
+        for pair, pm in current.items():
+            d = dist(*pair)
+            if d is None:
+                continue
+            want = per_mille(d, loss, radio)
+            if want != pm:
+                if pm > 0:
+                    old.append(element(pair, pm))
+                if want > 0:
+                    new.append(element(pair, want))
+                current[pair] = want
+        if not old and not new:
+            return
+        started = time.monotonic()
+        stmts = []
+        if old:
+            stmts.append("delete element bridge wildfire lose { %s }" % ", ".join(old))
+        if new:
+            stmts.append("add element bridge wildfire lose { %s }" % ", ".join(new))
+        # One line, one transaction; the echo after it says the transaction is done.
+        updater.stdin.write("; ".join(stmts) + "\nlist set bridge wildfire cut\n")
+        updater.stdin.flush()
+        for line in updater.stdout:
+            if line.startswith("Error"):
+                print("lab_radio: nft refused an update: %s" % line.strip(), file=sys.stderr)
+            if line.rstrip() == "}":
+                break
+        apply_ms = 1000 * (time.monotonic() - started)
+        positions.poll()
+        radio_f.write("%.3f,%d,%d,%d,%.2f\n" % (started - t0, positions.step,
+                                                  max(0, positions.seen - positions.step),
+                                                  max(len(old), len(new)), apply_ms))
+
+    def take_books():
+        tx, rx = counters("tx"), counters("rx")
+        delays = stage_delays(time.monotonic())
+        t_s = max(positions.step, 0) * dt
+        for pair in sorted(tx):
+            sent = tx[pair] - last_tx.get(pair, 0)
+            if sent <= 0:
+                continue
+            got = rx.get(pair, 0) - last_rx.get(pair, 0)
+            acc = dist_sum.get(pair)
+            d = acc[0] / acc[1] if acc and acc[1] else dist(*pair)
+            held = delays.get(pair)
+            books.write("%g,%d,%d,%s,%d,%d,%s\n" % (
+                t_s, pair[0], pair[1], "" if d is None else "%.2f" % d, sent, max(0, sent - got),
+                "%.2f" % (held[1] / held[0]) if held else ""))
+        last_tx.update(tx)
+        last_rx.update(rx)
+        dist_sum.clear()
+
+    while not stop and time.monotonic() < deadline:
+        ended = os.path.exists(os.path.join(run, "summary.json"))
+        if positions.poll():
+            add_distances()
+            if radio is not None:
+                update()
+        now = time.monotonic()
+        if now >= next_books:
+            take_books()
+            next_books = now + BOOKS_EVERY_S
+        if ended:
+            break
+        select.select([], [], [], POLL_S)
+    positions.close()
+    take_books()
+    for p in (updater, lister):
+        p.stdin.close()
+        p.wait(timeout=10)
+
+
+if __name__ == "__main__":
+    main()
