@@ -1,14 +1,16 @@
 #!/usr/bin/python3
 """The network lab's radio and its books (run_swarm.sh --netns runs it in every lab run).
 
-  lab_radio.py RUN_DIR LAB UAVS DT_S LOSS RADIO [BOOKS_DIR]
+  lab_radio.py RUN_DIR LAB UAVS DT_S LOSS RADIO [BOOKS_DIR [INITIAL_UAVS_CSV]]
 
 RADIO is "fixed" or "distance/RANGE_M/LOSS_AT_RANGE/EXPONENT" (scenario.py swarm-fields).
 
 The lab's bridge drops a packet from agent A to agent B when a draw in [0, 1000) falls in
 the pair's interval of the set `lose` (scripts/netlab.sh up fills it with network.loss).
 With the distance radio this process keeps that interval at 1000 p(d), where d is the pair's
-distance in the ground station's latest complete step of RUN_DIR/uavs.csv and
+distance in the ground station's latest complete step of RUN_DIR/uavs.csv (complete when
+every UAV has its row, or the next step begins; before the first, the team's start positions,
+step 0 of INITIAL_UAVS_CSV; "lab_radio: ready" on stdout once they are in place) and
 
     p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent   for d <= range_m, 1 beyond.
 
@@ -62,8 +64,8 @@ class Tail:
 class Positions:
     """The UAVs' positions of the station's latest complete step (uavs.csv)."""
 
-    def __init__(self, path):
-        self.tail = Tail(path)
+    def __init__(self, path, uavs):
+        self.tail, self.uavs = Tail(path), uavs
         self.step, self.pos = -1, {}  # the latest complete step
         self.open_step, self.open = -1, {}
         self.seen = -1  # the latest step with any row
@@ -82,6 +84,9 @@ class Positions:
                 self.open_step, self.open = step, {}
             self.open[uav] = (float(f[2]), float(f[3]), float(f[4]))
             self.seen = step
+            if len(self.open) == self.uavs:  # every UAV's row: complete now
+                self.step, self.pos, new = step, self.open, True
+                self.open = {}
         return new
 
     def close(self):
@@ -102,6 +107,7 @@ def per_mille(d, loss, radio):
 def main():
     run, lab, uavs, dt, loss, radio_arg = sys.argv[1:7]
     books_dir = sys.argv[7] if len(sys.argv) > 7 else None
+    initial = sys.argv[8] if len(sys.argv) > 8 else None
     lab, uavs, dt, loss = int(lab), int(uavs), float(dt), float(loss)
     radio = None
     if radio_arg != "fixed":
@@ -131,7 +137,7 @@ def main():
         return {(int(a) - 128, int(b) - 128): int(n)
                 for a, b, n in COUNTER.findall(listing("list set bridge wildfire " + name))}
 
-    positions = Positions(os.path.join(run, "uavs.csv"))
+    positions = Positions(os.path.join(run, "uavs.csv"), uavs)
     pm0 = per_mille(0, loss, None)
     current = {(i, j): pm0 for i in range(uavs) for j in range(uavs) if i != j}
     radio_f = open(os.path.join(run, "radio.csv"), "w", buffering=1)
@@ -234,6 +240,15 @@ def main():
         last_rx.update(rx)
         dist_sum.clear()
 
+    if initial and radio is not None:
+        with open(initial) as f:
+            for line in f:
+                v = line.split(",")
+                if v[0] == "0":
+                    positions.pos[int(v[1])] = (float(v[2]), float(v[3]), float(v[4]))
+        positions.step = 0
+        update()
+    print("lab_radio: ready", flush=True)
     while not stop and time.monotonic() < deadline:
         ended = os.path.exists(os.path.join(run, "summary.json"))
         if positions.poll():

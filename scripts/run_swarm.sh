@@ -251,6 +251,23 @@ if [ $netns -eq 1 ]; then
   [ $quiet -eq 1 ] || cat "$out/logs/netlab.log" >&2
   fs_ip=198.18.$domain.1
 fi
+# The network's radio (the distance model) and its books (network.csv, radio.csv),
+# from the station's uavs.csv (scripts/lab_radio.py); in every lab run.
+radio_pid=""
+if [ $netns -eq 1 ]; then
+  initial=""
+  if [ "$net_radio" != fixed ]; then
+    # The team's start positions (step 0 of a one-step in-process run): the radio is in
+    # place for them before any agent sends.
+    "$bin/wildfire_sim" "${scenario[@]}" --steps 1 --out "$out/logs/lab/start" --no-plots --quiet > /dev/null 2>&1 &&
+      initial="$out/logs/lab/start/uavs.csv" && rm -rf "$out/logs/lab/start/fire"
+  fi
+  /usr/bin/python3 "$root/scripts/lab_radio.py" "$out" "$domain" "$n" "$dt" "$net_loss" "$net_radio" "$out/logs/lab" $initial > "$out/logs/radio.log" 2>&1 &
+  radio_pid=$!
+  for _ in $(seq 1 200); do grep -q '^lab_radio: ready' "$out/logs/radio.log" 2>/dev/null && break; kill -0 $radio_pid 2>/dev/null || break; sleep 0.05; done
+  grep -q '^lab_radio: ready' "$out/logs/radio.log" ||
+    { cat "$out/logs/radio.log" >&2; echo "run_swarm: the lab's radio did not start" >&2; stop_all; exit 1; }
+fi
 server_at=1; [ "$discovery_mode" = simple ] && server_at=""
 net_args() {  # role id: where the process's Fast DDS listens (the lab only)
   [ $netns -eq 1 ] || return 0
@@ -280,13 +297,6 @@ for ((i = 0; i < n; i++)); do
   if [ "$n" -gt 30 ] && [ $(( (i + 1) % 10 )) -eq 0 ]; then sleep 0.2; fi
 done
 [ $quiet -eq 1 ] || echo "run_swarm: $n agents, fire server and ground station on DDS domain $domain; results in $out" >&2
-# The network's radio (the distance model) and its books (network.csv, radio.csv),
-# from the station's uavs.csv (scripts/lab_radio.py); in every lab run.
-radio_pid=""
-if [ $netns -eq 1 ]; then
-  /usr/bin/python3 "$root/scripts/lab_radio.py" "$out" "$domain" "$n" "$dt" "$net_loss" "$net_radio" "$out/logs/lab" > "$out/logs/radio.log" 2>&1 &
-  radio_pid=$!
-fi
 # Scheduled partitions, on the run's simulated time (the station's last row):
 # cut at from_s, healed at until_s, logged to partitions.csv (scripts/lab_schedule.py).
 scheduler_pid=""
