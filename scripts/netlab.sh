@@ -241,7 +241,7 @@ EOF
     if [ -n "$pairs" ]; then
       { echo "add element bridge wildfire tx { ${pairs%, } }"
         echo "add element bridge wildfire rx { ${pairs%, } }"
-        [ -n "$lost" ] && echo "add element bridge wildfire lose { ${lost%, } }"
+        if [ -n "$lost" ]; then echo "add element bridge wildfire lose { ${lost%, } }"; fi
       } | ip netns exec "wf$lab-br" nft -f - || fail "the bridge's pairs"
     fi
     add_node "$lab" fs 0 || fail "fire server node"
