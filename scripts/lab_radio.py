@@ -5,9 +5,10 @@
 
 RADIO is "fixed" or "distance/RANGE_M/LOSS_AT_RANGE/EXPONENT" (scenario.py swarm-fields).
 
-The lab's bridge drops a packet from agent A to agent B when a draw in [0, 1000) falls in
-the pair's interval of the set `lose` (scripts/netlab.sh up fills it with network.loss).
-With the distance radio this process keeps that interval at 1000 p(d), where d is the pair's
+The lab's bridge sends a packet from agent A to agent B through the chain of the pair's loss
+level in its map `radio` (level k drops with probability k / 200; scripts/netlab.sh up sets
+every pair to network.loss). With the distance radio this process keeps a pair's level at
+200 p(d), moved when it is HYSTERESIS levels off (or the pair crosses the range), where d is the pair's
 distance in the ground station's latest complete step of RUN_DIR/uavs.csv (complete when
 every UAV has its row, or the next step begins; before the first, the team's start positions,
 step 0 of INITIAL_UAVS_CSV; "lab_radio: ready" on stdout once they are in place) and
@@ -39,6 +40,8 @@ import sys
 import time
 
 POLL_S = 0.02
+LEVELS = 200  # the bridge's loss levels: level k drops k / LEVELS of the packets
+HYSTERESIS = 2  # a pair's level moves when the wanted one is this far off: p within 0.01
 BOOKS_EVERY_S = 1.0
 COUNTER = re.compile(r"198\.18\.\d+\.(\d+) \. 198\.18\.\d+\.(\d+) counter packets (\d+)")
 
@@ -94,14 +97,14 @@ class Positions:
             self.step, self.pos, self.open = self.open_step, self.open, {}
 
 
-def per_mille(d, loss, radio):
+def level(d, loss, radio):
     if radio is None:
-        return int(loss * 1000 + 0.5)
+        return int(loss * LEVELS + 0.5)
     range_m, at_range, exponent = radio
     if d > range_m:
-        return 1000
+        return LEVELS
     p = loss + (at_range - loss) * (d / range_m) ** exponent
-    return min(1000, max(0, int(p * 1000 + 0.5)))
+    return min(LEVELS - 1, max(0, int(p * LEVELS + 0.5)))  # within range never all
 
 
 def main():
@@ -138,8 +141,8 @@ def main():
                 for a, b, n in COUNTER.findall(listing("list set bridge wildfire " + name))}
 
     positions = Positions(os.path.join(run, "uavs.csv"), uavs)
-    pm0 = per_mille(0, loss, None)
-    current = {(i, j): pm0 for i in range(uavs) for j in range(uavs) if i != j}
+    level0 = level(0, loss, None)
+    current = {(i, j): level0 for i in range(uavs) for j in range(uavs) if i != j}
     radio_f = open(os.path.join(run, "radio.csv"), "w", buffering=1)
     radio_f.write("wall_s,step,lag_steps,pairs_changed,apply_ms\n")
     books = open(os.path.join(run, "network.csv"), "w", buffering=1)
@@ -183,19 +186,23 @@ def main():
                 acc[1] += int(f[2]) * float(f[3])
         return out
 
-    def element(pair, pm):
-        return "%s . %s . 0-%d" % (addr(pair[0]), addr(pair[1]), pm - 1)
+    def key(pair):
+        return "%s . %s" % (addr(pair[0]), addr(pair[1]))
 
-    def update():
+    def element(pair, k):
+        return "%s : %s" % (key(pair), "drop" if k >= LEVELS else "jump l%d" % k)
+
+    def update(exact=False):
         old, new = [], []
-        for pair, pm in current.items():
+        for pair, k in current.items():
             d = dist(*pair)
             if d is None:
                 continue
-            want = per_mille(d, loss, radio)
-            if want != pm:
-                if pm > 0:
-                    old.append(element(pair, pm))
+            want = level(d, loss, radio)
+            if want != k and (exact or abs(want - k) >= HYSTERESIS or want in (0, LEVELS)
+                              or k == LEVELS):
+                if k > 0:
+                    old.append(key(pair))
                 if want > 0:
                     new.append(element(pair, want))
                 current[pair] = want
@@ -204,9 +211,9 @@ def main():
         started = time.monotonic()
         stmts = []
         if old:
-            stmts.append("delete element bridge wildfire lose { %s }" % ", ".join(old))
+            stmts.append("delete element bridge wildfire radio { %s }" % ", ".join(old))
         if new:
-            stmts.append("add element bridge wildfire lose { %s }" % ", ".join(new))
+            stmts.append("add element bridge wildfire radio { %s }" % ", ".join(new))
         # One line, one transaction; the echo after it says the transaction is done.
         updater.stdin.write("; ".join(stmts) + "\nlist set bridge wildfire cut\n")
         updater.stdin.flush()
@@ -247,7 +254,7 @@ def main():
                 if v[0] == "0":
                     positions.pos[int(v[1])] = (float(v[2]), float(v[3]), float(v[4]))
         positions.step = 0
-        update()
+        update(exact=True)
     print("lab_radio: ready", flush=True)
     while not stop and time.monotonic() < deadline:
         ended = os.path.exists(os.path.join(run, "summary.json"))

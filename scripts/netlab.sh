@@ -29,8 +29,9 @@
 #
 # Impairments, from the scenario's network: section (strict, like the rest):
 #   loss       each packet dropped with this probability (nftables numgen, once per
-#              packet: between agents on the bridge, by pair, so that the distance
-#              radio can change it; other packets on the sender's egress)
+#              packet: between agents on the bridge, by pair and in steps of 0.005,
+#              so that the distance radio can change it; other packets on the
+#              sender's egress, in steps of 0.001)
 #   radio      model distance: the loss of a pair from the UAVs' distance, and all
 #              of it beyond the range (scripts/lab_radio.py, which run_swarm.sh
 #              starts in every lab run: it also writes the network's books)
@@ -210,38 +211,39 @@ case "$cmd" in
     # The bridge carries every packet between two agents, once: it keeps the network's
     # books (tx, rx: RTPS user-data packets per ordered pair, the odd ports of the
     # RTPS port rule), drops what a partition cuts (cut: scripts/netlab.sh cut), and
-    # loses packets by pair: a packet from A to B is dropped when a draw in
-    # [0, 1000) falls in A . B's interval of lose ([0, 1000 p - 1], p the pair's
-    # loss: network.loss for all pairs here; the distance radio, scripts/lab_radio.py,
-    # rewrites it from the UAVs' positions).
-    ip netns exec "wf$lab-br" nft -f - <<EOF || fail "the bridge's table"
-table bridge wildfire {
-  set cut { type ipv4_addr . ipv4_addr; }
-  set tx { type ipv4_addr . ipv4_addr; counter; }
-  set rx { type ipv4_addr . ipv4_addr; counter; }
-  set lose { type ipv4_addr . ipv4_addr . mark; flags interval; }
-  chain cross {
-    type filter hook forward priority 0; policy accept;
-    udp dport & 1 == 1 ip saddr . ip daddr @tx
-    ip saddr . ip daddr @cut drop
-    meta mark set numgen random mod 1000
-    ip saddr . ip daddr . meta mark @lose drop
-    udp dport & 1 == 1 ip saddr . ip daddr @rx
-  }
-}
-EOF
-    pairs="" lost="" pm="$(per_mille "$loss")"
+    # loses packets by pair: the map radio sends a pair's packets to the chain of its
+    # loss level, l<k> dropping a packet with probability k/200 (k = 200: drop; no
+    # element: no loss). network.loss for all pairs here; the distance radio
+    # (scripts/lab_radio.py) rewrites the map from the UAVs' positions.
+    {
+      echo "table bridge wildfire {"
+      echo "  set cut { type ipv4_addr . ipv4_addr; }"
+      echo "  set tx { type ipv4_addr . ipv4_addr; counter; }"
+      echo "  set rx { type ipv4_addr . ipv4_addr; counter; }"
+      echo "  map radio { type ipv4_addr . ipv4_addr : verdict; }"
+      for ((k = 1; k < 200; k++)); do echo "  chain l$k { numgen random mod 1000 < $((5 * k)) drop; }"; done
+      echo "  chain cross {"
+      echo "    type filter hook forward priority 0; policy accept;"
+      echo "    udp dport & 1 == 1 ip saddr . ip daddr @tx"
+      echo "    ip saddr . ip daddr @cut drop"
+      echo "    ip saddr . ip daddr vmap @radio"
+      echo "    udp dport & 1 == 1 ip saddr . ip daddr @rx"
+      echo "  }"
+      echo "}"
+    } | ip netns exec "wf$lab-br" nft -f - || fail "the bridge's table"
+    pairs="" lost="" level="$(awk -v l="$loss" 'BEGIN { printf "%d", l * 200 + 0.5 }')"
+    verdict="jump l$level"; [ "$level" -ge 200 ] && verdict=drop
     for ((i = 0; i < agents; i++)); do
       for ((j = 0; j < agents; j++)); do
         [ $i -eq $j ] && continue
         pairs+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)), "
-        [ "$pm" -gt 0 ] && lost+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)) . 0-$((pm - 1)), "
+        [ "$level" -gt 0 ] && lost+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)) : $verdict, "
       done
     done
     if [ -n "$pairs" ]; then
       { echo "add element bridge wildfire tx { ${pairs%, } }"
         echo "add element bridge wildfire rx { ${pairs%, } }"
-        if [ -n "$lost" ]; then echo "add element bridge wildfire lose { ${lost%, } }"; fi
+        if [ -n "$lost" ]; then echo "add element bridge wildfire radio { ${lost%, } }"; fi
       } | ip netns exec "wf$lab-br" nft -f - || fail "the bridge's pairs"
     fi
     add_node "$lab" fs 0 || fail "fire server node"
