@@ -11,10 +11,10 @@ set:
 axes:
   network.radio.loss_at_range: [0.2, 0.5, 0.8]
   network.radio.exponent: [1, 2, 4]
-  network.delay_ms: [0, 50]
+  network.delay_ms: [0, 10]     # wall ms: at speed 10 that is 0.1 simulated s
 seeds: [1, 2, 3]
 modes: [realtime-netns]
-speed: 5                    # realtime: 5x faster than the simulated clock (300 s -> 60 s a run)
+speed: 10                   # realtime: 10x faster than the simulated clock (300 s -> 30 s a run)
 figures:
   - mean_border_covered_frac_from_1500
   - min_sep_after_500_m
