@@ -231,7 +231,7 @@ void AgentLink::SendState(const StateMsg& m) {
     if (!peer_writer_) return;
   } else {
     if (!TryWrite(state_writer_, ToMsg(m, cam_))) ++write_failures_;
-    if (!TryWrite(peer_writer_, ToPeerMsg(m))) ++write_failures_;
+    if (m.beacon && !TryWrite(peer_writer_, ToPeerMsg(m))) ++write_failures_;
   }
   if (m.join) return;
   // The filter trails the agent: moved once the agent drifted kRecentreM from its centre.

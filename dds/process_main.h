@@ -21,7 +21,7 @@
 
 namespace wildfire {
 
-// `Options` has `scenario` (ScenarioFlags) and `dds` (DdsOptions); `check`
+// `Options` has `scenario` (ScenarioFlags), `dds` (DdsOptions) and `mode` (ModeFlags); `check`
 // throws ConfigError for a bad combination of flags and scenario.
 template <class App, class Options>
 int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
@@ -43,6 +43,7 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
       return 0;
     }
     o.dds.Check(flags);
+    o.mode.Check(s);
     if (check) check(s);
     if (check_only) return o.scenario.CheckPassed();
     sigset_t signals;

@@ -7,15 +7,19 @@
 #   recv/step  peer states an agent received per step it ran (after the writers' range filter)
 #   heard      % of received states the radio rule accepted (in range, not lost)
 #   cpu        user + system CPU seconds of all processes per wall second
+# --beacon S: one more run per case with comm.beacon_period_s S (a UAV's state to its
+# peers every S simulated s; interest shown as range/bS).
 #
-#   scripts/bench_realtime.sh [--steps K] [--compare] N:X ...    (default 10:10 30:10 30:5 30:2)
+#   scripts/bench_realtime.sh [--steps K] [--compare] [--beacon S] N:X ...
+#                                                    (default 10:10 30:10 30:5 30:2)
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-steps=1500 compare=0
+steps=1500 compare=0 beacon=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps="$2"; shift 2 ;;
     --compare) compare=1; shift ;;
+    --beacon) beacon="$2"; shift 2 ;;
     *) break ;;
   esac
 done
@@ -23,16 +27,19 @@ cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(10:10 30:10 30:5 30:2)
 [ -x "$root/build/bin/uav_agent" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
 work="$(mktemp -d /tmp/wildfire_rt.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
+[ -n "$beacon" ] && printf 'comm:\n  beacon_period_s: %s\n' "$beacon" > "$work/beacon.yaml"
 echo "== $(nproc) cores, $(uname -m), $(date -u +%F), $steps steps per run, the paper scenario"
 printf '%6s %6s %8s %10s %8s %10s %7s %6s %7s\n' agents speed interest overruns steps recv/step heard cpu wall_s
 for c in "${cases[@]}"; do
   n="${c%%:*}" x="${c##*:}"
   interests=(range); [ $compare -eq 1 ] && interests+=(none)
+  [ -n "$beacon" ] && interests+=("range/b$beacon")
   for interest in "${interests[@]}"; do
-    out="$work/n$n-x$x-$interest"
+    out="$work/n$n-x$x-${interest//\//-}"
+    cfg=(); [ "${interest#*/b}" != "$interest" ] && cfg=(--config "$work/beacon.yaml")
     t0=$(date +%s.%N)
-    bash "$root/scripts/run_swarm.sh" --realtime --uavs "$n" --speed "$x" --interest "$interest" --steps "$steps" \
-      --no-plots --quiet --out "$out" > "$out.log" 2>&1
+    bash "$root/scripts/run_swarm.sh" --realtime --uavs "$n" --speed "$x" --interest "${interest%%/*}" --steps "$steps" \
+      "${cfg[@]}" --no-plots --quiet --out "$out" > "$out.log" 2>&1
     rc=$?
     wall=$(echo "$(date +%s.%N) - $t0" | bc)
     # Children's CPU (the run's processes were waited for by run_swarm, a child of ours).

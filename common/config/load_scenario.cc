@@ -126,6 +126,7 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("comm.loss", s.comm.loss, Closed(0, 1));
   v.Int("comm.delay_steps", s.comm.delay_steps, Closed(0, 1000));
   v.Double("comm.max_age_s", s.comm.max_age_s, Open(0, 1e6));
+  v.Double("comm.beacon_period_s", s.comm.beacon_period_s, Closed(0, 1e6));
   v.Double("network.loss", s.network.loss, Closed(0, 1));
   v.Double("network.rate_kbit", s.network.rate_kbit, Closed(0, 1e7));
   v.Double("network.delay_ms", s.network.delay_ms, Closed(0, 10000));
@@ -442,6 +443,17 @@ void Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
 
 Scenario DefaultScenario() { return Scenario{}; }
 
+void CheckLockstepScenario(const Scenario& s, bool free_running) {
+  if (!free_running && s.comm.beacon_period_s > 0) {
+    const std::string v = FormatDouble(s.comm.beacon_period_s);
+    const std::string rule =
+        "free-running only (run_swarm.sh --realtime): lockstep and wildfire_sim send every "
+        "state every step, as the paper";
+    throw ConfigError("comm.beacon_period_s = " + v + ": " + rule, "comm.beacon_period_s", v,
+                      rule);
+  }
+}
+
 void ValidateScenario(const Scenario& scenario, const std::string& source) {
   Scenario s = scenario;
   Validator v(source);
@@ -488,6 +500,16 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
         "network.jitter_ms", FormatDouble(s.network.jitter_ms),
         "must not exceed network.delay_ms (a packet's delay is uniform in [delay - jitter, delay + "
         "jitter])");
+  if (s.comm.beacon_period_s > 0) {
+    const double k = std::round(s.comm.beacon_period_s / s.dt_s);
+    if (k < 1 || std::fabs(k * s.dt_s - s.comm.beacon_period_s) > 1e-9 * s.comm.beacon_period_s)
+      v.Fail("comm.beacon_period_s", FormatDouble(s.comm.beacon_period_s),
+             "must be a whole number of steps (dt_s = " + FormatDouble(s.dt_s) + ")");
+    if (s.comm.beacon_period_s > s.comm.max_age_s)
+      v.Fail("comm.beacon_period_s", FormatDouble(s.comm.beacon_period_s),
+             "must not exceed comm.max_age_s = " + FormatDouble(s.comm.max_age_s) +
+                 " (a neighbour's state would expire before its next beacon)");
+  }
   if (RadioByDistance(s.network) && s.comm.loss > 0)
     v.Fail("comm.loss", FormatDouble(s.comm.loss),
            "must be 0 with network.radio.model distance (the network applies the loss: "

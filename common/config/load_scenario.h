@@ -46,6 +46,10 @@ Scenario LoadScenarioFile(const std::string& path);
 // Checks every range and cross-field rule; throws ConfigError naming `source`.
 void ValidateScenario(const Scenario& s, const std::string& source);
 
+// The keys only free-running runs may set (comm.beacon_period_s): a ConfigError
+// for a run that sends every state every step (lockstep, wildfire_sim).
+void CheckLockstepScenario(const Scenario& s, bool free_running);
+
 // The resolved scenario as YAML that loads back to the same values.
 std::string DumpScenario(const Scenario& s);
 // The same scenario as one JSON object: the YAML dump's keys, nested and ordered the same way,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "config/flags.h"
+#include "config/load_scenario.h"
 
 namespace wildfire {
 
@@ -14,6 +15,8 @@ struct ModeFlags {
     flags->Double("speed", &speed, 0.01, 1000, "X",
                   "free-running mode: simulated seconds per wall second (default 10)");
   }
+  // What only free-running runs may set.
+  void Check(const Scenario& s) const { CheckLockstepScenario(s, realtime); }
 };
 
 }  // namespace wildfire

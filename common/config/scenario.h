@@ -3,6 +3,8 @@
 // overrides any subset (see load_scenario.h). Units are SI unless the suffix says so.
 #pragma once
 
+#include <cmath>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -81,6 +83,10 @@ struct CommConfig {
   // Free-running mode: a neighbour's state is used while younger than this
   // (simulated seconds since it arrived).
   double max_age_s = 1.0;
+  // Free-running mode: a UAV sends its state to its peers every beacon_period_s
+  // (simulated s, a whole number of steps); 0: every step, the paper. An
+  // experiment knob that trades the neighbours' freshness for deliveries.
+  double beacon_period_s = 0.0;
 };
 
 // A scheduled cut of the network lab: from from_s to until_s (simulated
@@ -138,6 +144,12 @@ struct Scenario {
   NetworkConfig network;
   OutputConfig output;
 };
+
+// Every how many steps a UAV sends its state to its peers (comm.beacon_period_s).
+inline int BeaconEverySteps(const Scenario& s) {
+  return s.comm.beacon_period_s > 0 ? static_cast<int>(std::lround(s.comm.beacon_period_s / s.dt_s))
+                                    : 1;
+}
 
 // The range beyond which the network drops every packet between two agents
 // (network.radio.range_m, 0: comm.range_m); the agents' own range without the distance radio.

@@ -119,6 +119,29 @@ TEST(LoadScenarioTest, RadioSection) {
   EXPECT_EQ(HearingRangeM(s), s.comm.range_m);
 }
 
+TEST(LoadScenarioTest, BeaconPeriod) {
+  EXPECT_EQ(ErrorOf("comm:\n  beacon_period_s: 0.5\n"), "");
+  EXPECT_NE(ErrorOf("comm:\n  beacon_period_s: 0.25\n").find("must be a whole number of steps"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("comm:\n  beacon_period_s: 0.05\n").find("must be a whole number of steps"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("comm:\n  beacon_period_s: 2\n").find("must not exceed comm.max_age_s"),
+            std::string::npos);
+  const Scenario s = LoadScenarioFromString("comm:\n  beacon_period_s: 0.5\n", "test.yaml");
+  EXPECT_EQ(BeaconEverySteps(s), 5);
+  EXPECT_EQ(BeaconEverySteps(DefaultScenario()), 1);
+  CheckLockstepScenario(s, true);
+  CheckLockstepScenario(DefaultScenario(), false);
+  try {
+    CheckLockstepScenario(s, false);
+    FAIL() << "lockstep with a beacon period";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("comm.beacon_period_s = 0.5: free-running only"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(LoadScenarioTest, MissingAndUnparsableFiles) {
   try {
     LoadScenarioFile("/nonexistent/scenario.yaml");

@@ -73,6 +73,7 @@ void FreeRunningAgent::Step(double now_s) {
   out.view_revision = view_->view().revision();
   for (const auto& [sender, l] : links_) out.links.push_back(l);
   out.overruns = static_cast<int>(overruns_);
+  out.beacon = self_.step % BeaconEverySteps(s_) == 0;
   out_->SendState(out);
   self_.msgs_dropped = 0;  // losses of the next period
   ++steps_;

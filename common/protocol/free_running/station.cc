@@ -60,9 +60,10 @@ void FreeRunningStation::OnState(const StateMsg& m, const Sender& from, double n
     if (w.size() < 4) w.insert(from.writer);
     return;
   }
-  // What the sender sent while each other agent was in range.
+  // What the sender sent its peers (its beacon steps) while each other agent was in range.
+  const bool beacon = m.state.step % BeaconEverySteps(s_) == 0;
   for (const auto& [other, a] : agents_)
-    if (other != id && now_s - a.heard_s <= alive_s_ &&
+    if (beacon && other != id && now_s - a.heard_s <= alive_s_ &&
         (a.last.state.p - m.state.p).norm() <= HearingRangeM(s_))
       ++sent_in_range_[{other, id}];
   Agent& a = agents_[id];

@@ -243,6 +243,22 @@ TEST_F(FreeRunningAgentTest, UsesAPeerStateOnlyWhileYoungerThanMaxAgeAndReportsT
   EXPECT_GT(LastSent().links[0].age_s, s_.comm.max_age_s);
 }
 
+TEST_F(FreeRunningAgentTest, SendsItsStateToItsPeersOnlyOnBeaconSteps) {
+  EXPECT_TRUE([&] {
+    Start(0);
+    return LastSent().beacon;
+  }()) << "every step by default (the paper)";
+  s_.comm.beacon_period_s = 3 * s_.dt_s;  // every third step
+  ValidateScenario(s_, "test");
+  agent_ = std::make_unique<FreeRunningAgent>(s_, 1, kSpeed, TestTimeouts(), &view_, &out_);
+  Start(0);
+  const double period = s_.dt_s / kSpeed;
+  for (int k = 1; k <= 6; ++k) agent_->Poll(k * period);
+  ASSERT_EQ(out_.sent.size(), 7u) << "telemetry every step";
+  for (const StateMsg& m : out_.sent)
+    EXPECT_EQ(m.beacon, m.state.step % 3 == 0) << "step " << m.state.step;
+}
+
 TEST_F(FreeRunningAgentTest, IgnoresItsOwnStateJoinsAndStatesBeforeItFlies) {
   agent_->OnPeerState(Peer(0, Vec3(100, 100, 60)), 0, 0);
   EXPECT_EQ(agent_->received(), 0) << "not flying yet";
@@ -376,6 +392,32 @@ TEST_F(FreeRunningStationTest, CountsMessagesAsLockstepDoesDueWithinRangeHeardOr
   ASSERT_GT(next, row);
   EXPECT_EQ(rows_.delivered_at[next], 2);
   EXPECT_EQ(rows_.dropped_at[next], 0 + 1) << "uav 0 heard both; uav 1 again none of uav 0's";
+}
+
+TEST_F(FreeRunningStationTest, CountsAsDueOnlyTheStatesSentOnBeaconSteps) {
+  s_.comm.beacon_period_s = 2 * s_.dt_s;
+  ValidateScenario(s_, "test");
+  station_ =
+      std::make_unique<FreeRunningStation>(s_, kSpeed, &rows_, &view_, &out_, TestTimeouts());
+  station_->OnTick(Tick(0), 0);
+  station_->Poll(0);
+  station_->OnState(State(0, Vec3(100, 100, 60)), AgentSender(0), 0);
+  // uav 1's telemetry of steps 1 to 6: its beacons are steps 2, 4 and 6.
+  for (int step = 1; step <= 6; ++step) {
+    StateMsg m = State(1, Vec3(150, 100, 60));
+    m.state.step = step;
+    station_->OnState(m, AgentSender(1), 0);
+  }
+  LinkStat from_1;
+  from_1.sender = 1;
+  from_1.heard = 2;
+  from_1.age_s = 0.1;
+  station_->OnState(State(0, Vec3(100, 100, 60), {from_1}), AgentSender(0), 0);
+  station_->Poll(s_.dt_s / kSpeed + 1e-9);
+  const int row = rows_.steps.back();
+  EXPECT_EQ(rows_.delivered_at[row], 2);
+  // 3 beacons due, 2 heard: 1 lost; and uav 0's second state (step 0, a beacon) uav 1 did not hear.
+  EXPECT_EQ(rows_.dropped_at[row], 1 + 1) << "telemetry of steps 1, 3 and 5 was not due";
 }
 
 TEST_F(FreeRunningStationTest, AnAgentUnheardForTooLongIsLost) {
