@@ -39,3 +39,31 @@ print("ok: sees fire at", s["all_see_fire_step"], "border", round(s["mean_border
       "min sep", round(s["min_sep_after_500_m"], 1), "overruns", s["overruns"], "ratios", min(ratios), max(ratios))
 PY
 ok "free-running paper scenario: the paper's behaviour, overruns counted, links.csv"
+
+# comm.beacon_period_s: a UAV's state to its peers every 5th step; telemetry every step.
+printf 'comm:\n  beacon_period_s: 0.5\n' > "$WORK/beacon.yaml"
+"$ROOT/scripts/run_swarm.sh" --realtime --speed 10 --config "$WORK/beacon.yaml" --uavs 6 --steps 300 --domain $DOMAIN \
+  --out "$WORK/beacon" --no-plots --quiet > "$WORK/beacon.log" 2>&1 || { cat "$WORK/beacon.log"; fail "the beacon run failed"; }
+/usr/bin/python3 - "$WORK/beacon" <<'PY' || fail "the beacon period"
+import csv, json, sys
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+rows = list(csv.DictReader(open(run + "/metrics.csv")))
+assert s["completed"] and len(rows) == 301, (s["completed"], len(rows))
+links = [r for r in csv.DictReader(open(run + "/links.csv")) if int(r["sent_in_range"]) > 0]
+sent = max(int(r["sent_in_range"]) for r in links)
+# 300 steps, a beacon at every multiple of 5: at most 61 states a pair, not 300.
+assert 45 <= sent <= 61, ("states sent a pair", sent)
+heard = sum(int(r["heard"]) for r in links)
+due = sum(int(r["sent_in_range"]) for r in links)
+assert 0.95 * due <= heard <= 1.05 * due, (heard, due)
+dropped = s["msgs_dropped"] / max(1, s["msgs_delivered"] + s["msgs_dropped"])
+assert dropped < 0.02, ("the station counted telemetry as due", s["msgs_delivered"], s["msgs_dropped"])
+ages = [float(r["neighbor_age_max_s"]) for r in rows[100:] if r["neighbor_age_max_s"] not in ("", "nan")]
+assert ages and 0.4 <= max(ages) <= 1.0, ("neighbours' age with a 0.5 s beacon", max(ages))
+print("ok: beacon 0.5 s: at most %d states a pair in 300 steps, heard %d of %d due, max neighbour age %.2f s"
+      % (sent, heard, due, max(ages)))
+PY
+msg="$("$ROOT/scripts/run_swarm.sh" --config "$WORK/beacon.yaml" --uavs 2 --steps 10 --domain $DOMAIN --out "$WORK/beacon_ls" 2>&1)"; rc=$?
+[ $rc -eq 2 ] && grep -q "comm.beacon_period_s = 0.5: free-running only" <<< "$msg" || fail "lockstep with a beacon period: rc $rc: $msg"
+ok "comm.beacon_period_s: peers every 5th step, telemetry every step, lockstep refuses"
