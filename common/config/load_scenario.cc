@@ -449,8 +449,7 @@ void CheckLockstepScenario(const Scenario& s, bool free_running) {
     const std::string rule =
         "free-running only (run_swarm.sh --realtime): lockstep and wildfire_sim send every "
         "state every step, as the paper";
-    throw ConfigError("comm.beacon_period_s = " + v + ": " + rule, "comm.beacon_period_s", v,
-                      rule);
+    throw ConfigError("comm.beacon_period_s = " + v + ": " + rule, "comm.beacon_period_s", v, rule);
   }
 }
 

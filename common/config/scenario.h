@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cmath>
-
 #include <cstdint>
 #include <string>
 #include <vector>
