@@ -72,9 +72,15 @@ class Positions:
         self.step, self.pos = -1, {}  # the latest complete step
         self.open_step, self.open = -1, {}
         self.seen = -1  # the latest step with any row
+        self.fresh = False  # a step completed since take_fresh()
+
+    def take_fresh(self):
+        """True once for each poll that completed a step (or several)."""
+        fresh, self.fresh = self.fresh, False
+        return fresh
 
     def poll(self):
-        """True when a new step is complete."""
+        """Reads what the station wrote since; marks a new complete step fresh."""
         new = False
         for line in self.tail.lines():
             f = line.split(",")
@@ -90,7 +96,7 @@ class Positions:
             if len(self.open) == self.uavs:  # every UAV's row: complete now
                 self.step, self.pos, new = step, self.open, True
                 self.open = {}
-        return new
+        self.fresh = self.fresh or new
 
     def close(self):
         if self.open:
@@ -208,7 +214,7 @@ def main():
                 current[pair] = want
         if not old and not new:
             return
-        started = time.monotonic()
+        started, applied = time.monotonic(), positions.step
         stmts = []
         if old:
             stmts.append("delete element bridge wildfire radio { %s }" % ", ".join(old))
@@ -223,9 +229,9 @@ def main():
             if line.rstrip() == "}":
                 break
         apply_ms = 1000 * (time.monotonic() - started)
-        positions.poll()
-        radio_f.write("%.3f,%d,%d,%d,%.2f\n" % (started - t0, positions.step,
-                                                  max(0, positions.seen - positions.step),
+        positions.poll()  # how far the station got meanwhile (a step it completed stays fresh)
+        radio_f.write("%.3f,%d,%d,%d,%.2f\n" % (started - t0, applied,
+                                                  max(0, positions.seen - applied),
                                                   max(len(old), len(new)), apply_ms))
 
     def take_books():
@@ -258,7 +264,8 @@ def main():
     print("lab_radio: ready", flush=True)
     while not stop and time.monotonic() < deadline:
         ended = os.path.exists(os.path.join(run, "summary.json"))
-        if positions.poll():
+        positions.poll()
+        if positions.take_fresh():
             add_distances()
             if radio is not None:
                 update()
