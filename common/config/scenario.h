@@ -149,6 +149,8 @@ inline int BeaconEverySteps(const Scenario& s) {
   return s.comm.beacon_period_s > 0 ? static_cast<int>(std::lround(s.comm.beacon_period_s / s.dt_s))
                                     : 1;
 }
+// Step k's state goes to the peers too (the agents send by it, the station counts by it).
+inline bool IsBeaconStep(const Scenario& s, int step) { return step % BeaconEverySteps(s) == 0; }
 
 // The range beyond which the network drops every packet between two agents
 // (network.radio.range_m, 0: comm.range_m); the agents' own range without the distance radio.

@@ -112,8 +112,7 @@ struct StateMsg {
   // so far, and how many of its loops missed their period.
   std::vector<LinkStat> links;
   int overruns = 0;
-  // Free-running: sent to the peers too (comm.beacon_period_s; a beacon step is
-  // one whose step is a multiple of BeaconEverySteps, which the station relies on).
+  // Free-running: sent to the peers too (IsBeaconStep, which the station counts by).
   bool beacon = true;
 };
 

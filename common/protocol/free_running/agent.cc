@@ -42,10 +42,12 @@ void FreeRunningAgent::OnPeerState(const StateMsg& m, double age_s, double now_s
   ++received_;
   // The radio: in range of where this UAV is now, and not lost by the seeded model;
   // with the distance radio the network has done both (what arrives was heard).
-  if (!RadioByDistance(s_.network) && (m.state.p - self_.p).norm() > s_.comm.range_m) return;
-  if (!RadioByDistance(s_.network) && link_.Lost(id_, sender, m.state.step)) {
-    ++self_.msgs_dropped;
-    return;
+  if (!RadioByDistance(s_.network)) {
+    if ((m.state.p - self_.p).norm() > s_.comm.range_m) return;
+    if (link_.Lost(id_, sender, m.state.step)) {
+      ++self_.msgs_dropped;
+      return;
+    }
   }
   ++heard_total_;
   latest_[sender] = {m.state, now_s, age_s};
@@ -73,7 +75,7 @@ void FreeRunningAgent::Step(double now_s) {
   out.view_revision = view_->view().revision();
   for (const auto& [sender, l] : links_) out.links.push_back(l);
   out.overruns = static_cast<int>(overruns_);
-  out.beacon = self_.step % BeaconEverySteps(s_) == 0;
+  out.beacon = IsBeaconStep(s_, self_.step);
   out_->SendState(out);
   self_.msgs_dropped = 0;  // losses of the next period
   ++steps_;
