@@ -1,5 +1,5 @@
-// Times the in-process paper scenario and its parts: the fire step, the
-// controller (per UAV), the metrics, and the run-directory output.
+// Times the in-process paper scenario and its parts: the clock (frame, tick, radio),
+// the agents with the fire beside them, the metrics, and the run-directory output.
 // Usage: wildfire_bench [--config FILE] [--steps K] [--uavs N]
 #include <chrono>
 #include <cstdio>
@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
       RunRecorder rec(out_dir, s);
       World w(s, LoadRosGrid(s), 2, &rec);
       while (!w.finished()) w.Step();
+      w.Flush();
+      w.Flush();
       rec.Finish({});
     }
     const double t_full = secs(t1, Clock::now());
@@ -86,13 +88,13 @@ int main(int argc, char** argv) {
     std::printf("  world + metrics (no output)  %8.3f s   %8.0f steps/s\n", t_world, k / t_world);
     std::printf("  as wildfire_sim (with output)%8.3f s   %8.0f steps/s\n", t_full, k / t_full);
     std::printf(
-        "  clock (fire, frame, radio)   %8.1f us/step (%zu sources, %zu front points at the end)\n",
+        "  clock (frame, tick, radio)   %8.1f us/step (%zu sources, %zu front points at the end)\n",
         1e6 * t_fire / k, world.fire().sources().size(), world.fire().front_points());
-    std::printf("  controller                   %8.1f us/step/UAV\n",
-                1e6 * t_agents / k / s.team.uavs);
+    std::printf("  agents and fire, 2 threads   %8.1f us/step (%.1f us/step/UAV with the fire)\n",
+                1e6 * t_agents / k, 1e6 * t_agents / k / s.team.uavs);
     std::printf("  metrics                      %8.1f us/step\n", 1e6 * t_metrics / k);
-    std::printf("  agents' half, 1 thread       %8.3f s; 2 threads %.3f s (%.2fx)\n", t_threads[1],
-                t_threads[2], t_threads[1] / t_threads[2]);
+    std::printf("  agents' half (+ fire), 1 thread %5.3f s; 2 threads %.3f s (%.2fx)\n",
+                t_threads[1], t_threads[2], t_threads[1] / t_threads[2]);
     std::printf("  output (rows, npy)           %8.1f us/step\n", 1e6 * (t_full - t_world) / k);
     return 0;
   } catch (const std::exception& e) {

@@ -46,6 +46,7 @@ wildfire::ExitCode Run(const wildfire::Scenario& s, const SimOptions& o) {
     world.Step();
     progress.Update(world.step(), s.steps, rec.last());
   }
+  world.Flush();
   progress.Done();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (g_stop) rec.Event(world.step(), "interrupted", -1, "");

@@ -15,7 +15,7 @@ void RunRecorder::WriteHeard(int step, const std::vector<HeardRow>& rows) {
 void RunRecorder::Record(int step, const FireView& view, const std::vector<UavState>& alive,
                          const FreeRunningColumns* extra) {
   if (view.revision() != stats_revision_ || view.epoch() != stats_epoch_) {
-    stats_ = FireStats(cam_, view);  // once per published revision
+    stats_.Rebuild(cam_, view);  // once per published revision
     stats_revision_ = view.revision();
     stats_epoch_ = view.epoch();
   }

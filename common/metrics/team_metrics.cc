@@ -7,14 +7,18 @@
 
 namespace wildfire {
 
-FireStats::FireStats(const Camera& cam, const FireView& view) {
+void FireStats::Rebuild(const Camera& cam, const FireView& view) {
   box_ = view.active_box();
+  width_ = 0;
+  fire_cells_ = border_cells_ = 0;
+  phi_sum_ = 0.0;
   if (box_.empty()) return;
   width_ = box_.x1 - box_.x0 + 1;
   const int rows = box_.y1 - box_.y0 + 1;
-  phi_prefix_.assign(static_cast<size_t>(rows) * (width_ + 1), 0.0);
-  fire_prefix_.assign(phi_prefix_.size(), 0);
-  border_prefix_.assign(phi_prefix_.size(), 0);
+  // Every entry is written below (each row's first is its 0), so no fill.
+  phi_prefix_.resize(static_cast<size_t>(rows) * (width_ + 1));
+  fire_prefix_.resize(phi_prefix_.size());
+  border_prefix_.resize(phi_prefix_.size());
   const float* cells = &view.cells()[0];
   const GridSpec& g = view.grid();
   const double scale = view.scale(), i_min = cam.i_min, i_max = cam.i_max, kappa = cam.kappa;
@@ -24,6 +28,8 @@ FireStats::FireStats(const Camera& cam, const FireView& view) {
     double* phi_p = &phi_prefix_[base];
     int* fire_p = &fire_prefix_[base];
     int* border_p = &border_prefix_[base];
+    phi_p[0] = 0.0;
+    fire_p[0] = border_p[0] = 0;
     // Branch-free: in Q when I >= I_min, on the border when also I < I_max, and
     // the importance of Camera::Phi.
     for (int i = 0; i < width_; ++i) {

@@ -21,7 +21,10 @@ namespace wildfire {
 class FireStats {
  public:
   FireStats() = default;
-  FireStats(const Camera& cam, const FireView& view);
+  FireStats(const Camera& cam, const FireView& view) { Rebuild(cam, view); }
+  // The sums of a new view, in the buffers of the last (no allocation once they are large
+  // enough: the station rebuilds once per frame, about 1 MB of sums in the paper run).
+  void Rebuild(const Camera& cam, const FireView& view);
 
   int fire_cells() const { return fire_cells_; }
   int border_cells() const { return border_cells_; }

@@ -46,6 +46,7 @@ World::World(const Scenario& s, std::vector<double> ros_grid, int threads, RunRe
       clock_(s, std::move(ros_grid), t_, wire_.get()),
       station_(s, rec, &view_, wire_.get(), t_),
       pool_(threads) {
+  clock_.SetCallerStepsFire(true);  // StepAgents steps it beside the agents
   for (int i = 0; i < s.team.uavs; ++i) {
     slots_.push_back(std::make_unique<Slot>());
     agents_.push_back(std::make_unique<LockstepAgent>(s, i, AgentSender(i).writer, t_, &view_,
@@ -79,19 +80,24 @@ void World::Deliver() {
   }
 }
 
-// The station records the new step; the team's states are read off the agents.
-void World::Settle() {
-  station_.Poll(0);
-  uavs_.clear();
-  for (const auto& a : agents_)
-    if (a->status() == LockstepAgent::Status::kFlying) uavs_.push_back(a->state());
-}
-
 void World::StepAgents() {
-  // Assemble the frame once, here, so the agents only read it from their threads.
+  // Assemble the frame once, here, so the agents and the station only read it from
+  // their threads. The station records the current step (the clock's last tick) beside
+  // the agents' controller steps: it reads the same frame, its own messages and
+  // nothing an agent writes, and its status only updates the clock's record of it.
+  // So does the fire's step to k + 1 (the clock's own, as the fire server steps it while
+  // the members compute). The station, the costliest task (metrics and the run
+  // directory), starts first, then the fire.
   view_.Prepare(frame_);
   view_.Freeze(true);
-  pool_.Run(static_cast<int>(agents_.size()), [&](int i) { agents_[i]->Poll(0); });
+  pool_.Run(static_cast<int>(agents_.size()) + 2, [&](int i) {
+    if (i == 0)
+      station_.Poll(0);
+    else if (i == 1)
+      clock_.StepFire();
+    else
+      agents_[i - 2]->Poll(0);
+  });
   view_.Freeze(false);
 }
 
@@ -99,6 +105,19 @@ void World::StepClock() {
   Deliver();
   clock_.Poll(0);
   Settle();
+}
+
+void World::Flush() {
+  view_.Prepare(frame_);
+  station_.Poll(0);
+}
+
+// The new step's view and team, read off the frame and the agents.
+void World::Settle() {
+  view_.Prepare(frame_);
+  uavs_.clear();
+  for (const auto& a : agents_)
+    if (a->status() == LockstepAgent::Status::kFlying) uavs_.push_back(a->state());
 }
 
 }  // namespace wildfire

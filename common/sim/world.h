@@ -9,7 +9,10 @@
 //                     and sends its state of step k + 1;
 //                   the clock steps the fire to k + 1 (every fire.publish_every
 //                     steps its changed tiles go out), sends tick k + 1 and the
-//                     radios, and the station records step k + 1.
+//                     radios;
+//                   the station records step k + 1 while the agents step from
+//                     k + 1 (it reads the same frame and nothing they write), as
+//                     the distributed station records behind the clock.
 //
 // Every process of the distributed system runs the same objects on what DDS
 // delivers, so the two runs agree byte for byte.
@@ -45,10 +48,13 @@ class World {
     StepClock();
   }
   // The two halves of a step, timed apart by the benchmark: every agent's
-  // controller step (k -> k+1), then the clock's (fire, frame, tick k + 1,
-  // radios) and the station's record of step k + 1.
+  // controller step (k -> k+1) beside the station's record of step k, then the
+  // clock's (fire, frame, tick k + 1, radios).
   void StepAgents();
   void StepClock();
+  // The station records what the clock has sent and it has not (the last step, after
+  // a stop). Step() does this too; call it before reading the run directory.
+  void Flush();
 
   int step() const { return clock_.step(); }
   bool finished() const { return clock_.phase() == LockstepClock::Phase::kFinished; }

@@ -326,6 +326,13 @@ void LockstepClock::Advance(double now_s) {
   if (k_ >= s_.steps) phase_ = Phase::kFinished;
 }
 
+void LockstepClock::StepFire() {
+  if (phase_ != Phase::kRunning || fire_stepped_) return;
+  fire_.Step();
+  fire_stepped_ = true;
+  batch_due_ = fire_.step() % s_.fire.publish_every == 0;
+}
+
 double LockstepClock::Poll(double now_s) {
   if (phase_ == Phase::kStarting) {
     TryStart(now_s);
@@ -333,11 +340,7 @@ double LockstepClock::Poll(double now_s) {
   }
   while (phase_ == Phase::kRunning) {
     // The fire steps while the members compute; a frame goes out when stations allow.
-    if (!fire_stepped_) {
-      fire_.Step();
-      fire_stepped_ = true;
-      batch_due_ = fire_.step() % s_.fire.publish_every == 0;
-    }
+    if (!caller_steps_fire_) StepFire();
     double wake = kNever;
     if (batch_due_ && !batch_sent_) {
       if (!StationsAllow(true, now_s, &wake)) return wake;
@@ -369,6 +372,10 @@ double LockstepClock::Poll(double now_s) {
             " ms: the machine may have stalled; waiting longer before dropping anyone");
       }
       return wake;
+    }
+    if (!fire_stepped_) {  // the caller did not step it beside the members
+      StepFire();
+      continue;
     }
     if (!StationsAllow(false, now_s, &wake)) return wake;
     Advance(now_s);

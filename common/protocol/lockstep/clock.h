@@ -64,6 +64,13 @@ class LockstepClock : public ClockRole {
   // Runs the protocol as far as the messages so far allow. Returns when it
   // wants to be polled again at the latest (kNever: only a message can move it).
   double Poll(double now_s) override;
+  // Steps the fire to k + 1 if it is not there yet, the first thing Poll does while the
+  // members compute. It touches the fire alone (no message, no member, no view), so an
+  // in-process caller may run it on another thread beside the members' steps.
+  void StepFire();
+  // The caller runs StepFire itself, beside the members' steps (wildfire_sim): Poll then
+  // steps the fire only when every member has answered and it has not been stepped.
+  void SetCallerStepsFire(bool yes) { caller_steps_fire_ = yes; }
 
   Phase phase() const { return phase_; }
   RunState run_state() const override;
@@ -143,6 +150,7 @@ class LockstepClock : public ClockRole {
   FrameRef frame_;             // the frame of tick k
   FrameRef next_frame_;        // the frame of tick k + 1
   bool fire_stepped_ = false;  // the fire is at k + 1
+  bool caller_steps_fire_ = false;
   bool batch_due_ = false, batch_sent_ = false;
   FramePublisher frames_;
   double tick_sent_s_ = 0;
