@@ -1,6 +1,7 @@
 #include "sim/worker_pool.h"
 
 #include <chrono>
+#include <exception>
 
 namespace wildfire {
 
@@ -18,7 +19,14 @@ WorkerPool::~WorkerPool() {
 }
 
 void WorkerPool::Work() {
-  for (int i = next_.fetch_add(1); i < n_; i = next_.fetch_add(1)) (*fn_)(i);
+  for (int i = next_.fetch_add(1); i < n_; i = next_.fetch_add(1)) {
+    try {
+      (*fn_)(i);
+    } catch (...) {  // Run rethrows it on the caller's thread, once every index is done
+      std::lock_guard<std::mutex> lock(error_mu_);
+      if (!error_) error_ = std::current_exception();
+    }
+  }
 }
 
 namespace {
@@ -73,6 +81,12 @@ void WorkerPool::Run(int n, const std::function<void(int)>& fn) {
     std::unique_lock<std::mutex> lock(mu_);
     done_.wait(lock, [&] { return busy_.load() == 0; });
   }
+  std::exception_ptr error;
+  {
+    std::lock_guard<std::mutex> lock(error_mu_);
+    error.swap(error_);
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace wildfire

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -21,6 +22,8 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
+  // An exception thrown by fn(i) on any thread is rethrown here once every index has run
+  // (the first one, if several threw).
   void Run(int n, const std::function<void(int)>& fn);
   int threads() const { return static_cast<int>(helpers_.size()) + 1; }
 
@@ -37,6 +40,8 @@ class WorkerPool {
   std::atomic<int> busy_{0};
   std::atomic<long> generation_{0};
   bool quit_ = false;
+  std::mutex error_mu_;
+  std::exception_ptr error_;
 };
 
 }  // namespace wildfire

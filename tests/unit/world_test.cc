@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include "sim/worker_pool.h"
 
 namespace wildfire {
 namespace {
@@ -12,6 +17,29 @@ Scenario Short(int uavs, int steps) {
   s.team.uavs = uavs;
   s.steps = steps;
   return s;
+}
+
+// A task that throws on a helper thread (the station's record on a full disk) reaches the
+// caller of Run, after every other index has run, and the pool keeps working.
+TEST(WorkerPoolTest, AnExceptionOnAnyThreadReachesTheCaller) {
+  WorkerPool pool(2);
+  for (int rep = 0; rep < 50; ++rep) {
+    std::atomic<int> ran{0};
+    const int thrower = rep % 8;
+    try {
+      pool.Run(8, [&](int i) {
+        ++ran;
+        if (i == thrower) throw std::runtime_error("task " + std::to_string(i));
+      });
+      FAIL() << "nothing thrown";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), "task " + std::to_string(thrower));
+    }
+    EXPECT_EQ(ran.load(), 8);
+  }
+  std::atomic<int> ran{0};
+  pool.Run(8, [&](int) { ++ran; });
+  EXPECT_EQ(ran.load(), 8);
 }
 
 TEST(WorldTest, SameSeedSameRun) {
