@@ -361,7 +361,7 @@ struct DdsNode::Entities {
   dds::Topic* state = nullptr;
   dds::Topic* peer = nullptr;
   dds::ContentFilteredTopic* peer_filtered = nullptr;  // an agent's range-filtered view of peer
-  dds::ContentFilteredTopic* state_joins = nullptr;  // the free-running fire server's view of state
+  dds::ContentFilteredTopic* state_joins = nullptr;    // uav_state, joins only (CreateJoinReader)
   dds::Topic* station = nullptr;
 };
 
@@ -645,11 +645,11 @@ dds::DataReader* DdsNode::CreateStateReader(bool reliable, bool free_running) {
                     StateInstances(s_));
 }
 dds::DataReader* DdsNode::CreateJoinReader() {
-  // Free-running, the fire server needs the joins only, not the team's telemetry:
-  // a filter evaluated by each writer before it sends (range_filter.h).
+  // The free-running fire server and the lockstep station need the joins only, not the
+  // team's states: a filter evaluated by each writer before it sends (range_filter.h).
   e_->state_joins = e_->participant.p->create_contentfilteredtopic(
-      "wildfire/uav_state/joins", e_->state, RangeFilterFactory::kJoinsExpression, {},
-      RangeFilterFactory::kJoinsClassName);
+      "wildfire/uav_state/joins", e_->state, RangeFilterFactory::kJoinsExpression,
+      {std::to_string(s_.team.uavs)}, RangeFilterFactory::kJoinsClassName);
   if (!e_->state_joins) throw std::runtime_error("cannot create the joins-only uav_state topic");
   return MakeReader(e_->state_subscriber, e_->state_joins, "state_reader_clock",
                     StateInstances(s_));

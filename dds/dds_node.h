@@ -144,7 +144,8 @@ class DdsNode {
   // `reliable`: every state (the station); else best effort (the clock, which
   // repairs a loss itself, and every reader in the free-running mode).
   dds::DataReader* CreateStateReader(bool reliable, bool free_running = false);
-  // The free-running fire server: wildfire/uav_state, join requests only (writer-side filter).
+  // wildfire/uav_state, join requests only (writer-side filter; best effort, as joins repeat):
+  // the free-running fire server and the lockstep station.
   dds::DataReader* CreateJoinReader();
   dds::DataReader* CreateStationReader();
 

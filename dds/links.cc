@@ -282,7 +282,10 @@ StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
       status_writer_(node.CreateStationWriter()),
       tick_reader_(node.CreateTickReader()),
       tile_reader_(node.CreateTileReader()),
-      state_reader_(node.CreateStateReader(true, free_running)) {
+      // Lockstep, a step's states come in its tick (the clock's, which checked each
+      // writer): from the agents the station needs only their joins, so an agent
+      // sends each state once, to the clock. Free running, every agent's telemetry.
+      state_reader_(free_running ? node.CreateStateReader(true, true) : node.CreateJoinReader()) {
   wait_.Add(tick_reader_);
   wait_.Add(tile_reader_);
   // Free running, the states are taken when a row is due (the station's own clock).

@@ -9,12 +9,14 @@
 #include <cstring>
 #include <limits>
 
+#include "dds/convert.h"
 #include "wildfire.h"
 
 namespace wildfire {
 namespace {
 
 using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+constexpr double kMaxTeam = 1000;  // the largest team.uavs (load_scenario.cc)
 
 // A serialized sample as its writer sent it; false when it does not parse.
 template <class Msg>
@@ -51,15 +53,21 @@ class RangeFilter final : public dds::IContentFilter {
   double radius2_;
 };
 
-// Free-running, the fire server reads wildfire/uav_state for the joins only.
+// The joins, and the samples the reader must count as bad (range_filter.h).
 class JoinFilter final : public dds::IContentFilter {
  public:
+  explicit JoinFilter(int team_size) : team_size_(team_size) {}
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&,
                 const GUID_t&) const override {
     msg::StateSample m;
-    if (!Parse(payload, &m)) return false;
-    return m.join();
+    if (!Parse(payload, &m) || m.join()) return true;
+    StateMsg s;
+    std::string why;
+    return !FromMsg(m, team_size_, &s, &why);
   }
+
+ private:
+  int team_size_;
 };
 
 // A whole, finite number, or false.
@@ -83,10 +91,13 @@ ReturnCode_t RangeFilterFactory::create_content_filter(const char* filter_class_
   // must be a finite number, the radius non-negative, or the filter is refused
   // (Fast DDS then does not match that reader).
   if (std::strcmp(filter_class_name, kJoinsClassName) == 0) {
+    double team = 0;
     if (std::strcmp(type_name, "wildfire::msg::StateSample") != 0 ||
-        filter_parameters.length() != 0)
+        filter_parameters.length() != 1 || !Number(filter_parameters[0], &team) || team < 1 ||
+        team > kMaxTeam || team != std::floor(team))
       return ReturnCode_t::RETCODE_BAD_PARAMETER;
-    if (!filter_instance) filter_instance = new JoinFilter();
+    delete static_cast<JoinFilter*>(filter_instance);
+    filter_instance = new JoinFilter(static_cast<int>(team));
     return ReturnCode_t::RETCODE_OK;
   }
   if (std::strcmp(filter_class_name, kClassName) != 0 ||

@@ -32,9 +32,13 @@ class RangeFilterFactory : public dds::IContentFilterFactory {
  public:
   static constexpr const char* kClassName = "WILDFIRE_RANGE";
   static constexpr const char* kExpression = "|p - (%0, %1, %2)| <= %3";
-  // The second class: wildfire/uav_state samples that are join requests.
+  // The second class: wildfire/uav_state samples that are join requests, for the readers
+  // that need nothing else (the free-running fire server, the lockstep station, which
+  // has a step's states in its tick). A sample no reader could use (it does not parse,
+  // or FromMsg refuses it for a team of %0 UAVs) passes too, so that the reader drops
+  // and counts it as it does any bad sample: the filter takes away only honest states.
   static constexpr const char* kJoinsClassName = "WILDFIRE_JOINS";
-  static constexpr const char* kJoinsExpression = "join";
+  static constexpr const char* kJoinsExpression = "join or unusable for a team of %0";
   // How far past comm.range_m a state still passes, and how far the agent may
   // drift from the centre before it is moved: the 15 m between them is what the
   // agent may cover while a new centre reaches the writers (at 10 m/s and

@@ -410,21 +410,45 @@ TEST(RangeFilterTest, RefusesHostileParameters) {
   EXPECT_FALSE(create({"1", "2", "3", "4"}, "wildfire::msg::StateSample"));
 }
 
-TEST(RangeFilterTest, JoinsFilterPassesJoinsOnly) {
+// The joins filter passes the joins and what the reader must count as bad, and takes
+// away only honest states (the lockstep station and the free-running fire server).
+TEST(RangeFilterTest, JoinsFilterPassesJoinsAndBadSamples) {
   RangeFilterFactory f;
-  dds::IContentFilter* filter = nullptr;
-  ASSERT_EQ(
-      f.create_content_filter(RangeFilterFactory::kJoinsClassName, "wildfire::msg::StateSample",
-                              nullptr, RangeFilterFactory::kJoinsExpression, Params(), filter),
-      ReturnCode_t::RETCODE_OK);
+  auto create = [&](std::vector<const char*> p) {
+    Params seq;
+    seq.length(p.size());
+    for (size_t i = 0; i < p.size(); ++i) seq[i] = p[i];
+    dds::IContentFilter* filter = nullptr;
+    if (f.create_content_filter(RangeFilterFactory::kJoinsClassName, "wildfire::msg::StateSample",
+                                nullptr, RangeFilterFactory::kJoinsExpression, seq,
+                                filter) != ReturnCode_t::RETCODE_OK)
+      return static_cast<dds::IContentFilter*>(nullptr);
+    return filter;
+  };
+  for (auto bad : std::vector<std::vector<const char*>>{
+           {}, {"0"}, {"-3"}, {"2.5"}, {"1001"}, {"nan"}, {"ten"}, {"10", "10"}})
+    EXPECT_EQ(create(bad), nullptr) << (bad.empty() ? "no parameter" : bad[0]);
+  dds::IContentFilter* filter = create({"10"});
+  ASSERT_NE(filter, nullptr);
   const Camera cam = Camera::FromConfig(CameraConfig{});
+  auto passes = [&](const StateMsg& m) {
+    return filter->evaluate(Serialize<msg::StateSamplePubSubType>(ToMsg(m, cam)),
+                            dds::IContentFilter::FilterSampleInfo(), {});
+  };
   StateMsg s = SomeStateMsg();
   s.join = true;
-  EXPECT_TRUE(filter->evaluate(Serialize<msg::StateSamplePubSubType>(ToMsg(s, cam)),
-                               dds::IContentFilter::FilterSampleInfo(), {}));
+  EXPECT_TRUE(passes(s));
   s.join = false;
-  EXPECT_FALSE(filter->evaluate(Serialize<msg::StateSamplePubSubType>(ToMsg(s, cam)),
-                                dds::IContentFilter::FilterSampleInfo(), {}));
+  EXPECT_FALSE(passes(s));  // an honest state: the tick carries it
+  StateMsg outside = s;     // an id outside the team of 10
+  outside.state.id = 12;
+  EXPECT_TRUE(passes(outside));
+  StateMsg nonfinite = s;
+  nonfinite.state.p.x() = kNaN;
+  EXPECT_TRUE(passes(nonfinite));
+  eprosima::fastrtps::rtps::SerializedPayload_t junk(8);  // does not parse
+  junk.length = 3;
+  EXPECT_TRUE(filter->evaluate(junk, dds::IContentFilter::FilterSampleInfo(), {}));
   EXPECT_EQ(f.delete_content_filter(RangeFilterFactory::kJoinsClassName, filter),
             ReturnCode_t::RETCODE_OK);
 }
