@@ -169,6 +169,8 @@ int BarrierCoordinator(const Options& o) {
   long resends = 0;
   msg::StateSample m;
   dds::SampleInfo info;
+  // Bounded as the agents are: a step nobody completes within it is a failure, named.
+  const double limit = NowSeconds() + 60 + o.steps * 0.1;
   for (int k = 0; k < warmup + o.steps; ++k) {
     if (k == warmup) start = NowSeconds();
     std::vector<bool> answered(o.agents, false);
@@ -187,6 +189,15 @@ int BarrierCoordinator(const Options& o) {
         }
       }
       if (left == 0) break;
+      if (NowSeconds() > limit) {
+        std::string silent;
+        for (int i = 0; i < o.agents; ++i)
+          if (!answered[i]) silent += " " + std::to_string(i);
+        std::fprintf(stderr,
+                     "dds_floor: step %d not complete by the time limit; silent agents:%s\n", k + 1,
+                     silent.c_str());
+        return 1;
+      }
       if (NowSeconds() - sent >
           t.resend_s) {  // best effort: resend to the silent, as the clock does
         for (int i = 0; i < o.agents; ++i)

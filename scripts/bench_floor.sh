@@ -34,14 +34,33 @@ echo "== $(nproc) cores, $(uname -m), $(date -u +%F), Fast DDS $(dpkg-query -W -
 
 # Lockstep.
 k="${steps:-6000}"
-w="$("$bin/dds_floor" --mode barrier --agents 10 --steps "$k" --domain "$(domain)")" || { echo "bench_floor: the barrier failed" >&2; exit 1; }
+short=$((k / 10))
+# CPU per step of all the processes, start-up and shutdown taken out: the CPU of a run
+# of k steps less that of a run of k / 10, over the steps between.
+cpu_k=0 cpu_short=0
+per_step_ms() { printf %.3f "$(echo "scale=6; 1000 * ($cpu_k - $cpu_short) / ($k - $short)" | bc)"; }
+c0="$(children_cpu)"; w="$("$bin/dds_floor" --mode barrier --agents 10 --steps "$k" --domain "$(domain)")" || { echo "bench_floor: the barrier failed" >&2; exit 1; }
+cpu_k="$(echo "$(children_cpu) - $c0" | bc)"
+c0="$(children_cpu)"; "$bin/dds_floor" --mode barrier --agents 10 --steps "$short" --domain "$(domain)" > /dev/null || { echo "bench_floor: the barrier failed" >&2; exit 1; }
+cpu_short="$(echo "$(children_cpu) - $c0" | bc)"
+floor_cpu="$(per_step_ms)"
 l="$("$bin/dds_floor" --mode barrier --agents 10 --steps "$k" --answer listener --domain "$(domain)")" || { echo "bench_floor: the barrier failed" >&2; exit 1; }
 floor_w="$(field steps_per_s "$w")" floor_l="$(field steps_per_s "$l")"
 best="$(echo "if ($floor_w > $floor_l) $floor_w else $floor_l" | bc)"
-bash "$root/scripts/run_swarm.sh" --uavs 10 ${steps:+--steps "$steps"} --no-plots --quiet --out "$work/lockstep" > "$work/lockstep.log" 2>&1 ||
-  { cat "$work/lockstep.log" >&2; echo "bench_floor: the lockstep run failed" >&2; exit 1; }
+lockstep() {  # steps out
+  bash "$root/scripts/run_swarm.sh" --uavs 10 --steps "$1" --no-plots --quiet --out "$work/$2" > "$work/$2.log" 2>&1 ||
+    { cat "$work/$2.log" >&2; echo "bench_floor: the lockstep run failed" >&2; exit 1; }
+}
+c0="$(children_cpu)"; lockstep "$k" lockstep; cpu_k="$(echo "$(children_cpu) - $c0" | bc)"
+c0="$(children_cpu)"; lockstep "$short" lockstep_short; cpu_short="$(echo "$(children_cpu) - $c0" | bc)"
+ours_cpu="$(per_step_ms)"
+c0="$(children_cpu)"; "$bin/wildfire_sim" --quiet --no-plots --steps "$k" --out "$work/sim" > /dev/null; cpu_k="$(echo "$(children_cpu) - $c0" | bc)"
+c0="$(children_cpu)"; "$bin/wildfire_sim" --quiet --no-plots --steps "$short" --out "$work/sim_short" > /dev/null; cpu_short="$(echo "$(children_cpu) - $c0" | bc)"
+model_cpu="$(per_step_ms)"
 rate="$(/usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(round(s['steps'] / s['wall_s'], 1))" "$work/lockstep/summary.json")"
 echo "lockstep, 10 agents: floor $floor_w steps/s (WaitSet), $floor_l (listener); the paper run steps at $rate steps/s: $(printf %.2f "$(echo "scale=3; $rate / $best" | bc)")x the best floor"
+echo "  CPU per step (all processes, runs of $k less runs of $short steps): floor $floor_cpu ms (WaitSet); the paper run $ours_cpu ms; its model alone in one process (wildfire_sim) $model_cpu ms"
+echo "  so on $(nproc) cores the paper run cannot step faster than $(echo "scale=0; 1000 * $(nproc) / $ours_cpu" | bc) steps/s at its CPU per step (the floor: $(echo "scale=0; 1000 * $(nproc) / $floor_cpu" | bc))"
 
 # Free running.
 e="$("$bin/dds_floor" --mode exchange --agents 30 --rate 100 --seconds 6 --domain "$(domain)")" || { echo "bench_floor: the exchange failed" >&2; exit 1; }
