@@ -70,10 +70,12 @@
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_reader>
 
-  <!-- wildfire/uav_state: reliable for the ground station, which must record every
-       state; the clock reads best effort (a late state gets the radio sent again);
-       volatile (a joiner repeats its join until admitted); deep enough for a station
-       200 steps behind. The heartbeat is set in code. (Disabling positive
+  <!-- wildfire/uav_state, lockstep: the clock reads best effort (a late state gets the
+       radio sent again); the station reads only the joins, through a writer-side filter
+       (a step's states reach it in the tick), so no reader of it is reliable now. The
+       writer stays reliable, so that a reliable reader (a DDS tool's) still matches;
+       volatile (a joiner repeats its join until admitted); deep enough for a reliable
+       reader 200 steps behind. The heartbeat is set in code. (Disabling positive
        acknowledgements was tried: Fast DDS 2.9.1 asserts when a write is slower than
        the keep duration, and killed agents on a loaded machine.) -->
   <data_writer profile_name="state_writer">
