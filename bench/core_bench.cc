@@ -77,7 +77,6 @@ int main(int argc, char** argv) {
       World w(s, LoadRosGrid(s), 2, &rec);
       while (!w.finished()) w.Step();
       w.Flush();
-      w.Flush();
       rec.Finish({});
     }
     const double t_full = secs(t1, Clock::now());

@@ -35,28 +35,35 @@ echo "== $(nproc) cores, $(uname -m), $(date -u +%F), Fast DDS $(dpkg-query -W -
 # Lockstep.
 k="${steps:-6000}"
 short=$((k / 10))
-# CPU per step of all the processes, start-up and shutdown taken out: the CPU of a run
-# of k steps less that of a run of k / 10, over the steps between.
-cpu_k=0 cpu_short=0
-per_step_ms() { printf %.3f "$(echo "scale=6; 1000 * ($cpu_k - $cpu_short) / ($k - $short)" | bc)"; }
-c0="$(children_cpu)"; w="$("$bin/dds_floor" --mode barrier --agents 10 --steps "$k" --domain "$(domain)")" || { echo "bench_floor: the barrier failed" >&2; exit 1; }
-cpu_k="$(echo "$(children_cpu) - $c0" | bc)"
-c0="$(children_cpu)"; "$bin/dds_floor" --mode barrier --agents 10 --steps "$short" --domain "$(domain)" > /dev/null || { echo "bench_floor: the barrier failed" >&2; exit 1; }
-cpu_short="$(echo "$(children_cpu) - $c0" | bc)"
-floor_cpu="$(per_step_ms)"
-l="$("$bin/dds_floor" --mode barrier --agents 10 --steps "$k" --answer listener --domain "$(domain)")" || { echo "bench_floor: the barrier failed" >&2; exit 1; }
+# CPU seconds of every process `"$@"` started, into $cpu (not in a subshell: the
+# children's CPU is read off this shell's own /proc entry).
+cpu_of() { local c0; c0="$(children_cpu)"; "$@" || return 1; cpu="$(echo "$(children_cpu) - $c0" | bc)"; }
+# CPU per step, in ms, of `RUN STEPS NAME`, into $ms: a run of k steps less a run of
+# k / 10 over the steps between, so start-up and shutdown drop out.
+per_step_ms() {
+  local long
+  cpu_of "$1" "$k" "$2" || return 1; long="$cpu"
+  cpu_of "$1" "$short" "$2_short" || return 1
+  ms="$(printf %.3f "$(echo "scale=6; 1000 * ($long - $cpu) / ($k - $short)" | bc)")"
+}
+barrier() {  # STEPS NAME [ANSWER]: the line it prints in $work/NAME.txt
+  "$bin/dds_floor" --mode barrier --agents 10 --steps "$1" --answer "${3:-waitset}" --domain "$(domain)" > "$work/$2.txt" ||
+    { echo "bench_floor: the barrier failed" >&2; return 1; }
+}
+lockstep() {  # STEPS NAME
+  bash "$root/scripts/run_swarm.sh" --uavs 10 --steps "$1" --no-plots --quiet --out "$work/$2" > "$work/$2.log" 2>&1 ||
+    { cat "$work/$2.log" >&2; echo "bench_floor: the lockstep run failed" >&2; return 1; }
+}
+in_process() {  # STEPS NAME
+  "$bin/wildfire_sim" --quiet --no-plots --steps "$1" --out "$work/$2" > /dev/null || { echo "bench_floor: wildfire_sim failed" >&2; return 1; }
+}
+per_step_ms barrier waitset || exit 1; floor_cpu="$ms"
+barrier "$k" listener listener || exit 1
+w="$(cat "$work/waitset.txt")" l="$(cat "$work/listener.txt")"
 floor_w="$(field steps_per_s "$w")" floor_l="$(field steps_per_s "$l")"
 best="$(echo "if ($floor_w > $floor_l) $floor_w else $floor_l" | bc)"
-lockstep() {  # steps out
-  bash "$root/scripts/run_swarm.sh" --uavs 10 --steps "$1" --no-plots --quiet --out "$work/$2" > "$work/$2.log" 2>&1 ||
-    { cat "$work/$2.log" >&2; echo "bench_floor: the lockstep run failed" >&2; exit 1; }
-}
-c0="$(children_cpu)"; lockstep "$k" lockstep; cpu_k="$(echo "$(children_cpu) - $c0" | bc)"
-c0="$(children_cpu)"; lockstep "$short" lockstep_short; cpu_short="$(echo "$(children_cpu) - $c0" | bc)"
-ours_cpu="$(per_step_ms)"
-c0="$(children_cpu)"; "$bin/wildfire_sim" --quiet --no-plots --steps "$k" --out "$work/sim" > /dev/null; cpu_k="$(echo "$(children_cpu) - $c0" | bc)"
-c0="$(children_cpu)"; "$bin/wildfire_sim" --quiet --no-plots --steps "$short" --out "$work/sim_short" > /dev/null; cpu_short="$(echo "$(children_cpu) - $c0" | bc)"
-model_cpu="$(per_step_ms)"
+per_step_ms lockstep lockstep || exit 1; ours_cpu="$ms"
+per_step_ms in_process sim || exit 1; model_cpu="$ms"
 rate="$(/usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(round(s['steps'] / s['wall_s'], 1))" "$work/lockstep/summary.json")"
 echo "lockstep, 10 agents: floor $floor_w steps/s (WaitSet), $floor_l (listener); the paper run steps at $rate steps/s: $(printf %.2f "$(echo "scale=3; $rate / $best" | bc)")x the best floor"
 echo "  CPU per step (all processes, runs of $k less runs of $short steps): floor $floor_cpu ms (WaitSet); the paper run $ours_cpu ms; its model alone in one process (wildfire_sim) $model_cpu ms"
@@ -65,12 +72,13 @@ echo "  so on $(nproc) cores the paper run cannot step faster than $(echo "scale
 # Free running.
 e="$("$bin/dds_floor" --mode exchange --agents 30 --rate 100 --seconds 6 --domain "$(domain)")" || { echo "bench_floor: the exchange failed" >&2; exit 1; }
 floor_us="$(field cpu_us_per_delivery "$e")" floor_late="$(field late_loops "$e")"
-cpu0="$(children_cpu)"
+realtime() {
+  bash "$root/scripts/run_swarm.sh" --realtime --uavs 30 --speed 10 --steps "$rt_steps" --no-plots --quiet --out "$work/rt" > "$work/rt.log" 2>&1 ||
+    { cat "$work/rt.log" >&2; echo "bench_floor: the free-running run failed" >&2; return 1; }
+}
 t0=$(date +%s.%N)
-bash "$root/scripts/run_swarm.sh" --realtime --uavs 30 --speed 10 --steps "$rt_steps" --no-plots --quiet --out "$work/rt" > "$work/rt.log" 2>&1 ||
-  { cat "$work/rt.log" >&2; echo "bench_floor: the free-running run failed" >&2; exit 1; }
+cpu_of realtime || exit 1
 wall=$(echo "$(date +%s.%N) - $t0" | bc)
-cpu="$(echo "$(children_cpu) - $cpu0" | bc)"
 read -r received loops overruns < <(cat "$work"/rt/logs/uav_agent_*.log | /usr/bin/python3 -c '
 import re, sys
 r = l = o = 0

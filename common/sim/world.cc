@@ -107,10 +107,7 @@ void World::StepClock() {
   Settle();
 }
 
-void World::Flush() {
-  view_.Prepare(frame_);
-  station_.Poll(0);
-}
+void World::Flush() { station_.Poll(0); }  // Settle prepared the view of its tick
 
 // The new step's view and team, read off the frame and the agents.
 void World::Settle() {
