@@ -11,8 +11,9 @@ disjoint ranges:
   AUTO_DOMAINS  [20, 119]   what run_swarm.sh (without --domain) and sweep.py pick themselves:
                             the first free one walking the range from an offset derived from
                             the caller's pid;
-  TEST_DOMAINS  [120, 232]  the tests' own, one per test derived from its pid (232 is the
-                            highest domain whose ports Fast DDS can form).
+  TEST_DOMAINS  [120, 231]  the tests' own, one per test derived from its pid (a domain's
+                            participant ports are 7400 + 250 D + 10 + 2 id: on 232 they run
+                            past 65535 from the 62nd participant, and swarm_100 met it).
 So a test never collides with a run or a sweep that someone starts beside it.
 
 Process groups. Every program is started in a session (and so a process group) of its own;
@@ -39,7 +40,7 @@ import sys
 import time
 
 AUTO_DOMAINS = (20, 119)
-TEST_DOMAINS = (120, 232)
+TEST_DOMAINS = (120, 231)
 SHM_DIR = "/dev/shm"
 SHM_PREFIXES = ("fastrtps", "fastdds", "fast_datasharing")
 NETNS_DIR = "/run/netns"

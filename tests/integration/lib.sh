@@ -1,5 +1,5 @@
 # Helpers for the multi-process tests: a DDS domain per test derived from the
-# process id (in the tests' own range [120, 232], apart from the [20, 119] that
+# process id (in the tests' own range [120, 231], apart from the [20, 119] that
 # run_swarm.sh and sweep.py pick themselves: scripts/wildfire/supervisor.py), a
 # scratch directory, and a trap that kills every process the test started and
 # removes their Fast DDS shared-memory files, even on failure.

@@ -84,3 +84,13 @@ refuse "--speed takes effect only with --realtime" -- --speed 5
 refuse "--clock-silence-s = 0: must be in [1, 100000]" -- --clock-silence-s 0
 refuse "--station-timeout-s = x: must be a number" -- --station-timeout-s x
 ok "bad values refused up front: one line, exit 2, nothing started"
+
+# 4. A domain whose ports cannot hold the team: every process says so and exits, rather
+# than run deaf (participant ports past 65535: uavs 61-99 of 100 were never heard on 232).
+for prog in "fire_server --steps 1" "uav_agent --id 70"; do
+  msg="$(timeout 30 "$BIN"/$prog --uavs 100 --domain 232 2>&1)"; rc=$?
+  [ $rc -ne 0 ] && [ $rc -ne 124 ] || fail "$prog on domain 232 with 100 agents exited $rc: $msg"
+  grep -q "domain 232 has no UDP ports for a team of 100.*use a domain <= 231" <<< "$msg" ||
+    fail "$prog did not name the port problem: $msg"
+done
+ok "a domain too high for the team's ports: named, exit non-zero"
