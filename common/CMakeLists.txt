@@ -13,6 +13,7 @@ add_library(wildfire_core STATIC
   io/run_writer.cc
   metrics/run_summary.cc
   metrics/team_metrics.cc
+  model/coverage.cc
   model/fire_model.cc
   model/fire_view.cc
   protocol/frame_publisher.cc

@@ -5,9 +5,91 @@
 #include <limits>
 #include <numeric>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace wildfire {
 
-void FireStats::Rebuild(const Camera& cam, const FireView& view) {
+#if defined(__x86_64__) || defined(__i386__)
+#define WILDFIRE_STATS_AVX 1
+namespace {
+
+// A block's prefix sums, its rows one per lane, each lane doing the scalar loop's
+// operations on its row in the same order (IEEE add, multiply and min, no fused
+// multiply-add), so every sum has the scalar loop's bits. Counts are exact in doubles.
+__attribute__((target("avx"))) void RebuildBlockAvx(const float* const* src, int width,
+                                                    double scale, double i_min, double i_max,
+                                                    double kappa, double* phi, int* fire,
+                                                    int* border) {
+  const __m256d vs = _mm256_set1_pd(scale), lo = _mm256_set1_pd(i_min), hi = _mm256_set1_pd(i_max),
+                k = _mm256_set1_pd(kappa), one = _mm256_set1_pd(1.0);
+  __m256d p0 = _mm256_setzero_pd(), p1 = p0, f0 = p0, f1 = p0, b0 = p0, b1 = p0;
+  _mm256_storeu_pd(phi, p0);
+  _mm256_storeu_pd(phi + 4, p0);
+  for (int j = 0; j < 8; ++j) fire[j] = border[j] = 0;
+  for (int i = 0; i < width; ++i) {
+    const __m256d I0 =
+        _mm256_mul_pd(_mm256_cvtps_pd(_mm_set_ps(src[3][i], src[2][i], src[1][i], src[0][i])), vs);
+    const __m256d I1 =
+        _mm256_mul_pd(_mm256_cvtps_pd(_mm_set_ps(src[7][i], src[6][i], src[5][i], src[4][i])), vs);
+    const __m256d q0 = _mm256_cmp_pd(I0, lo, _CMP_GE_OQ), q1 = _mm256_cmp_pd(I1, lo, _CMP_GE_OQ);
+    const __m256d e0 = _mm256_and_pd(q0, _mm256_cmp_pd(I0, hi, _CMP_LT_OQ));
+    const __m256d e1 = _mm256_and_pd(q1, _mm256_cmp_pd(I1, hi, _CMP_LT_OQ));
+    p0 = _mm256_add_pd(
+        p0, _mm256_and_pd(q0, _mm256_mul_pd(k, _mm256_sub_pd(hi, _mm256_min_pd(I0, hi)))));
+    p1 = _mm256_add_pd(
+        p1, _mm256_and_pd(q1, _mm256_mul_pd(k, _mm256_sub_pd(hi, _mm256_min_pd(I1, hi)))));
+    f0 = _mm256_add_pd(f0, _mm256_and_pd(q0, one));
+    f1 = _mm256_add_pd(f1, _mm256_and_pd(q1, one));
+    b0 = _mm256_add_pd(b0, _mm256_and_pd(e0, one));
+    b1 = _mm256_add_pd(b1, _mm256_and_pd(e1, one));
+    const size_t at = static_cast<size_t>(i + 1) * 8;
+    _mm256_storeu_pd(phi + at, p0);
+    _mm256_storeu_pd(phi + at + 4, p1);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(fire + at), _mm256_cvtpd_epi32(f0));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(fire + at + 4), _mm256_cvtpd_epi32(f1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(border + at), _mm256_cvtpd_epi32(b0));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(border + at + 4), _mm256_cvtpd_epi32(b1));
+  }
+}
+
+}  // namespace
+#endif
+
+// The scalar loop, one row after another: in Q when I >= I_min, on the border when
+// also I < I_max, and the importance of Camera::Phi (branch-free).
+void FireStats::RebuildBlock(const float* const* src, double scale, double i_min, double i_max,
+                             double kappa, size_t base, bool vector) {
+  double* phi = &phi_prefix_[base];
+  int* fire = &fire_prefix_[base];
+  int* border = &border_prefix_[base];
+#ifdef WILDFIRE_STATS_AVX
+  static const bool avx = __builtin_cpu_supports("avx");
+  if (vector && avx)
+    return RebuildBlockAvx(src, width_, scale, i_min, i_max, kappa, phi, fire, border);
+#endif
+  (void)vector;
+  for (int lane = 0; lane < kBlock; ++lane) {
+    double p = 0.0;
+    int f = 0, b = 0;
+    phi[lane] = 0.0;
+    fire[lane] = border[lane] = 0;
+    for (int i = 0; i < width_; ++i) {
+      const double I = static_cast<double>(src[lane][i]) * scale;
+      const bool q = I >= i_min;
+      p = p + (q ? kappa * (i_max - std::min(I, i_max)) : 0.0);
+      f += q;
+      b += q & (I < i_max);
+      const size_t at = static_cast<size_t>(i + 1) * kBlock + lane;
+      phi[at] = p;
+      fire[at] = f;
+      border[at] = b;
+    }
+  }
+}
+
+void FireStats::Rebuild(const Camera& cam, const FireView& view, bool vector) {
   box_ = view.active_box();
   width_ = 0;
   fire_cells_ = border_cells_ = 0;
@@ -15,33 +97,25 @@ void FireStats::Rebuild(const Camera& cam, const FireView& view) {
   if (box_.empty()) return;
   width_ = box_.x1 - box_.x0 + 1;
   const int rows = box_.y1 - box_.y0 + 1;
-  // Every entry is written below (each row's first is its 0), so no fill.
-  phi_prefix_.resize(static_cast<size_t>(rows) * (width_ + 1));
+  const int blocks = (rows + kBlock - 1) / kBlock;
+  // Every entry is written below, so no fill. The lanes past the last row read zeros.
+  phi_prefix_.resize(static_cast<size_t>(blocks) * (width_ + 1) * kBlock);
   fire_prefix_.resize(phi_prefix_.size());
   border_prefix_.resize(phi_prefix_.size());
-  const float* cells = &view.cells()[0];
+  zeros_.assign(width_, 0.0f);
   const GridSpec& g = view.grid();
-  const double scale = view.scale(), i_min = cam.i_min, i_max = cam.i_max, kappa = cam.kappa;
-  for (int j = 0; j < rows; ++j) {
-    const size_t base = static_cast<size_t>(j) * (width_ + 1);
-    const float* src = cells + g.Index(box_.x0, box_.y0 + j);
-    double* phi_p = &phi_prefix_[base];
-    int* fire_p = &fire_prefix_[base];
-    int* border_p = &border_prefix_[base];
-    phi_p[0] = 0.0;
-    fire_p[0] = border_p[0] = 0;
-    // Branch-free: in Q when I >= I_min, on the border when also I < I_max, and
-    // the importance of Camera::Phi.
-    for (int i = 0; i < width_; ++i) {
-      const double I = static_cast<double>(src[i]) * scale;
-      const bool q = I >= i_min;
-      phi_p[i + 1] = phi_p[i] + (q ? kappa * (i_max - std::min(I, i_max)) : 0.0);
-      fire_p[i + 1] = fire_p[i] + q;
-      border_p[i + 1] = border_p[i] + (q & (I < i_max));
+  for (int blk = 0; blk < blocks; ++blk) {
+    const float* src[kBlock];
+    for (int lane = 0; lane < kBlock; ++lane) {
+      const int j = blk * kBlock + lane;
+      src[lane] = j < rows ? &view.cells()[g.Index(box_.x0, box_.y0 + j)] : zeros_.data();
     }
-    fire_cells_ += fire_p[width_];
-    border_cells_ += border_p[width_];
-    phi_sum_ += phi_p[width_];
+    RebuildBlock(src, view.scale(), cam.i_min, cam.i_max, cam.kappa, At(blk * kBlock, 0), vector);
+  }
+  for (int j = 0; j < rows; ++j) {
+    fire_cells_ += fire_prefix_[At(j, width_)];
+    border_cells_ += border_prefix_[At(j, width_)];
+    phi_sum_ += phi_prefix_[At(j, width_)];
   }
 }
 
@@ -52,11 +126,11 @@ void FireStats::RowSums(int iy, int ix0, int ix1, double* phi, int* fire, int* b
   ix0 = std::max(ix0, box_.x0);
   ix1 = std::min(ix1, box_.x1);
   if (ix1 < ix0) return;
-  const size_t base = static_cast<size_t>(iy - box_.y0) * (width_ + 1);
-  const int a = ix0 - box_.x0, b = ix1 - box_.x0 + 1;
-  *phi = phi_prefix_[base + b] - phi_prefix_[base + a];
-  *fire = fire_prefix_[base + b] - fire_prefix_[base + a];
-  *border = border_prefix_[base + b] - border_prefix_[base + a];
+  const int j = iy - box_.y0;
+  const size_t a = At(j, ix0 - box_.x0), b = At(j, ix1 - box_.x0 + 1);
+  *phi = phi_prefix_[b] - phi_prefix_[a];
+  *fire = fire_prefix_[b] - fire_prefix_[a];
+  *border = border_prefix_[b] - border_prefix_[a];
 }
 
 namespace {

@@ -24,7 +24,9 @@ class FireStats {
   FireStats(const Camera& cam, const FireView& view) { Rebuild(cam, view); }
   // The sums of a new view, in the buffers of the last (no allocation once they are large
   // enough: the station rebuilds once per frame, about 1 MB of sums in the paper run).
-  void Rebuild(const Camera& cam, const FireView& view);
+  // `vector`: eight rows at a time where the CPU has AVX; false, the scalar loop (the
+  // same bits: for tests).
+  void Rebuild(const Camera& cam, const FireView& view, bool vector = true);
 
   int fire_cells() const { return fire_cells_; }
   int border_cells() const { return border_cells_; }
@@ -35,9 +37,19 @@ class FireStats {
 
  private:
   CellBox box_;
+  // The prefix sums of row j at column c (c = 0: nothing yet): rows come in blocks of
+  // kBlock, stored column by column, so that a block's rows are summed side by side.
+  static constexpr int kBlock = 8;
+  size_t At(int j, int c) const {
+    return (static_cast<size_t>(j / kBlock) * (width_ + 1) + c) * kBlock + j % kBlock;
+  }
+  void RebuildBlock(const float* const* src, double scale, double i_min, double i_max, double kappa,
+                    size_t base, bool vector);
+
   int width_ = 0;
-  std::vector<double> phi_prefix_;  // (width + 1) per row
+  std::vector<double> phi_prefix_;
   std::vector<int> fire_prefix_, border_prefix_;
+  std::vector<float> zeros_;  // the source of the lanes past the last row
   int fire_cells_ = 0, border_cells_ = 0;
   double phi_sum_ = 0.0;
 };

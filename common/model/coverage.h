@@ -18,7 +18,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "config/scenario.h"
@@ -71,6 +73,38 @@ struct CoverageResult {
 };
 
 namespace coverage_internal {
+
+// The area sums of Evaluate over a field held as float rows (FireView): cell (i, j) of
+// the FOV's cell box is cells[j * stride + i], its intensity float(cell) * scale. Columns
+// come in runs over which the sensing neighbours' masks agree: run r is columns
+// [runs[r], runs[r + 1]), and h[j * nruns + r] is h_N on run r of row j.
+struct AreaRows {
+  const float* cells = nullptr;
+  ptrdiff_t stride = 0;
+  int ncol = 0, nrow = 0;
+  double scale = 1, i_min = 0, i_max = 0, kappa = 0;
+  const double* ox = nullptr;  // per column: the length shared with B_i
+  const double* oy = nullptr;  // per row
+  const int* runs = nullptr;
+  int nruns = 0;
+  const double* h = nullptr;
+};
+struct AreaSums {
+  double cost = 0, gz = 0;  // sum over rows of oy * (sum over the row of h phi ox, h^2 phi ox)
+  bool sees = false;        // some cell has I >= I_min
+};
+// The same bits either way: `vector` uses eight rows at a time where the CPU has AVX.
+AreaSums SumArea(const AreaRows& a, bool vector = true);
+// Whether SumArea(a, true) runs the AVX loop on this CPU.
+bool HaveVectorArea();
+
+// A field whose cells are float rows with one scale (FireView: cells(), scale()).
+template <class Field, class = void>
+struct HasFloatRows : std::false_type {};
+template <class Field>
+struct HasFloatRows<Field, std::void_t<decltype(std::declval<const Field&>().cells().data()),
+                                       decltype(std::declval<const Field&>().scale())>>
+    : std::is_same<std::decay_t<decltype(*std::declval<const Field&>().cells().data())>, float> {};
 
 // A sensing neighbour: its FOV and 1/f at its altitude.
 struct Nb {
@@ -155,30 +189,67 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
   const double dvol = 2.0 / (cam.a * zb * zb * zb);
   double cost = 0.0, gz_vol = 0.0;
   bool sees = false;
-  for (int j = 0; j < nrow; ++j) {
-    const int iy = iy0 + j;
-    double row_cost = 0.0, row_gz = 0.0;
-    bool have_mask = false;
-    Mask last_mask(nb.size());
-    double h = 0.0;
-    for (int i = 0; i < ncol; ++i) {
-      const double I = field.Intensity(ix0 + i, iy);
-      if (I < cam.i_min) continue;
-      sees = true;
-      const double phi = cam.Phi(I);
-      if (phi <= 0.0) continue;
-      const Mask mask = colmask[i] & rowmask[j];
-      if (!have_mask || mask != last_mask) {
-        h = 1.0 / (inv_sum(mask) + inv_fi);
-        last_mask = mask;
-        have_mask = true;
-      }
-      const double wphi = phi * ox[i];
-      row_cost += h * wphi;
-      row_gz += h * h * wphi;
+  if constexpr (HasFloatRows<Field>::value) {
+    // The same sums by SumArea: h_N once per run of columns whose masks agree and row
+    // (from the same mask, so the same value as per cell), then the cells row by row.
+    std::vector<int> runs;
+    for (int i = 0; i < ncol; ++i)
+      if (i == 0 || colmask[i] != colmask[i - 1]) runs.push_back(i);
+    const int nruns = static_cast<int>(runs.size());
+    runs.push_back(ncol);
+    std::vector<double> h(static_cast<size_t>(nruns) * nrow);
+    for (int j = 0; j < nrow; ++j) {
+      double* hj = &h[static_cast<size_t>(j) * nruns];
+      if (j > 0 && !(rowmask[j] != rowmask[j - 1]))
+        std::copy(hj - nruns, hj, hj);
+      else
+        for (int r = 0; r < nruns; ++r)
+          hj[r] = 1.0 / (inv_sum(colmask[runs[r]] & rowmask[j]) + inv_fi);
     }
-    cost += row_cost * oy[j];
-    gz_vol += row_gz * oy[j];
+    AreaRows a;
+    a.cells = field.cells().data() + g.Index(ix0, iy0);
+    a.stride = g.nx;
+    a.ncol = ncol;
+    a.nrow = nrow;
+    a.scale = field.scale();
+    a.i_min = cam.i_min;
+    a.i_max = cam.i_max;
+    a.kappa = cam.kappa;
+    a.ox = ox.data();
+    a.oy = oy.data();
+    a.runs = runs.data();
+    a.nruns = nruns;
+    a.h = h.data();
+    const AreaSums sums = SumArea(a);
+    cost = sums.cost;
+    gz_vol = sums.gz;
+    sees = sums.sees;
+  } else {
+    for (int j = 0; j < nrow; ++j) {
+      const int iy = iy0 + j;
+      double row_cost = 0.0, row_gz = 0.0;
+      bool have_mask = false;
+      Mask last_mask(nb.size());
+      double h = 0.0;
+      for (int i = 0; i < ncol; ++i) {
+        const double I = field.Intensity(ix0 + i, iy);
+        if (I < cam.i_min) continue;
+        sees = true;
+        const double phi = cam.Phi(I);
+        if (phi <= 0.0) continue;
+        const Mask mask = colmask[i] & rowmask[j];
+        if (!have_mask || mask != last_mask) {
+          h = 1.0 / (inv_sum(mask) + inv_fi);
+          last_mask = mask;
+          have_mask = true;
+        }
+        const double wphi = phi * ox[i];
+        row_cost += h * wphi;
+        row_gz += h * h * wphi;
+      }
+      cost += row_cost * oy[j];
+      gz_vol += row_gz * oy[j];
+    }
   }
   out->sees_fire = sees;
   out->local_cost = cost;
@@ -192,12 +263,20 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
     Mask emask(nb.size());
     for (size_t k = 0; k < nb.size(); ++k)
       if (x >= nb[k].fov.x0 && x <= nb[k].fov.x1) emask.Set(k);
-    double sum = 0.0;
+    double sum = 0.0, dh = 0.0;  // dh = h_N - h_{N\i}, once per mask met
+    bool have_mask = false;
+    Mask last_mask(nb.size());
     for (int j = 0; j < nrow; ++j) {
       const double phi = cam.Phi(field.Intensity(ix, iy0 + j));
       if (phi <= 0.0) continue;
-      const double inv_wo = inv_sum(emask & rowmask[j]);
-      sum += (1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo) * phi * oy[j];
+      const Mask mask = emask & rowmask[j];
+      if (!have_mask || mask != last_mask) {
+        const double inv_wo = inv_sum(mask);
+        dh = 1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo;
+        last_mask = mask;
+        have_mask = true;
+      }
+      sum += dh * phi * oy[j];
     }
     gx += sign * sum;
     gz += cam.tan1 * sum;
@@ -208,12 +287,20 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
     Mask emask(nb.size());
     for (size_t k = 0; k < nb.size(); ++k)
       if (y >= nb[k].fov.y0 && y <= nb[k].fov.y1) emask.Set(k);
-    double sum = 0.0;
+    double sum = 0.0, dh = 0.0;
+    bool have_mask = false;
+    Mask last_mask(nb.size());
     for (int i = 0; i < ncol; ++i) {
       const double phi = cam.Phi(field.Intensity(ix0 + i, iy));
       if (phi <= 0.0) continue;
-      const double inv_wo = inv_sum(emask & colmask[i]);
-      sum += (1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo) * phi * ox[i];
+      const Mask mask = emask & colmask[i];
+      if (!have_mask || mask != last_mask) {
+        const double inv_wo = inv_sum(mask);
+        dh = 1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo;
+        last_mask = mask;
+        have_mask = true;
+      }
+      sum += dh * phi * ox[i];
     }
     gy += sign * sum;
     gz += cam.tan2 * sum;

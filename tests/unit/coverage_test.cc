@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "model/fire_view.h"
 #include "util/rng.h"
 
 namespace wildfire {
@@ -268,6 +269,119 @@ TEST_F(GradientCheck, WrongGradientsFailTheSameCheck) {
   EXPECT_GT(flipped_caught, static_cast<int>(Cases().size()) / 2);
   EXPECT_GT(blind_caught, neighbour_cases / 2);
   EXPECT_GT(neighbour_cases, 0);
+}
+
+// A fire view of random patches: zeros, values below, at and above I_min and I_max, and a
+// decay scale, so that every branch of the area and edge sums is met.
+FireView RandomView(Rng* rng, double scale) {
+  FieldConfig fc;
+  fc.size_x_m = 300;
+  fc.size_y_m = 260;
+  fc.cell_m = 1.0;
+  fc.tile_cells = 32;
+  FireView v(GridSpec::FromConfig(fc));
+  const GridSpec& g = v.grid();
+  std::vector<float> tile(g.tile_cells * g.tile_cells);
+  const float levels[] = {0.0f, 3.0f, 5.0f, 5.0001f, 40.0f, 99.9f, 100.0f, 180.0f};
+  for (int t = 0; t < g.tiles(); ++t) {
+    for (float& x : tile) {
+      const double u = rng->Uniform();
+      x = u < 0.3   ? 0.0f
+          : u < 0.6 ? levels[static_cast<int>(8 * rng->Uniform())] / static_cast<float>(scale)
+                    : static_cast<float>(150 * rng->Uniform());
+    }
+    v.SetTile(t, tile.data());
+  }
+  v.SetRevision(0, 0, scale);
+  return v;
+}
+
+// The same view seen only through Intensity(): Evaluate's generic per-cell loop.
+struct CellByCell {
+  const FireView& v;
+  const GridSpec& grid() const { return v.grid(); }
+  double Intensity(int ix, int iy) const { return v.Intensity(ix, iy); }
+};
+
+void ExpectSameBits(const CoverageResult& a, const CoverageResult& b) {
+  EXPECT_EQ(a.grad.x(), b.grad.x());
+  EXPECT_EQ(a.grad.y(), b.grad.y());
+  EXPECT_EQ(a.grad.z(), b.grad.z());
+  EXPECT_EQ(a.grad_z_area, b.grad_z_area);
+  EXPECT_EQ(a.local_cost, b.local_cost);
+  EXPECT_EQ(a.sees_fire, b.sees_fire);
+  EXPECT_EQ(a.sensing_neighbors, b.sensing_neighbors);
+}
+
+// FireView's row sums (eight rows side by side where the CPU has AVX) give the bits of
+// the cell-by-cell loop, with 0 to 70 sensing neighbours and FOVs that leave the grid.
+TEST(CoverageTest, RowSumsOfAFireViewEqualTheCellByCellLoopBitForBit) {
+  Rng rng(7, Stream::kFire);
+  const Camera cam = TestCamera();
+  int cases = 0, seeing = 0;
+  for (const double scale : {1.0, 0.8187307530779818}) {
+    const FireView view = RandomView(&rng, scale);
+    for (int c = 0; c < 60; ++c) {
+      const Vec3 p{-20 + 340 * rng.Uniform(), -20 + 300 * rng.Uniform(), 15 + 80 * rng.Uniform()};
+      std::vector<Vec3> nbrs;
+      const int n = c == 0 ? 70 : c % 13;
+      for (int k = 0; k < n; ++k)
+        nbrs.push_back({p.x() + 120 * (rng.Uniform() - 0.5), p.y() + 120 * (rng.Uniform() - 0.5),
+                        15 + 80 * rng.Uniform()});
+      const CoverageResult rows = EvaluateCoverage(cam, view, p, nbrs);
+      const CoverageResult cells = EvaluateCoverage(cam, CellByCell{view}, p, nbrs);
+      ExpectSameBits(rows, cells);
+      ++cases;
+      seeing += cells.sees_fire && cells.local_cost > 0;
+    }
+  }
+  EXPECT_EQ(cases, 120);
+  EXPECT_GT(seeing, 60);  // the comparison is over real sums, not empty FOVs
+}
+
+// SumArea's AVX loop and its scalar loop agree bit for bit (on a CPU without AVX both
+// are the scalar loop, and the test says so).
+TEST(CoverageTest, SumAreaVectorAndScalarLoopsAgree) {
+  using coverage_internal::AreaRows;
+  using coverage_internal::SumArea;
+  if (!coverage_internal::HaveVectorArea()) GTEST_SKIP() << "this CPU has no AVX";
+  Rng rng(11, Stream::kFire);
+  for (int c = 0; c < 40; ++c) {
+    const int ncol = 1 + static_cast<int>(90 * rng.Uniform());
+    const int nrow = 1 + static_cast<int>(90 * rng.Uniform());
+    const int stride = ncol + 3;
+    std::vector<float> cells(static_cast<size_t>(stride) * nrow);
+    for (float& x : cells) x = rng.Uniform() < 0.3 ? 0.0f : static_cast<float>(150 * rng.Uniform());
+    std::vector<double> ox(ncol), oy(nrow);
+    for (double& x : ox) x = rng.Uniform() < 0.9 ? 1.0 : rng.Uniform();
+    for (double& y : oy) y = rng.Uniform() < 0.9 ? 1.0 : rng.Uniform();
+    std::vector<int> runs{0};
+    for (int i = 1; i < ncol; ++i)
+      if (rng.Uniform() < 0.1) runs.push_back(i);
+    const int nruns = static_cast<int>(runs.size());
+    runs.push_back(ncol);
+    std::vector<double> h(static_cast<size_t>(nruns) * nrow);
+    for (double& x : h) x = 0.01 + rng.Uniform();
+    AreaRows a;
+    a.cells = cells.data();
+    a.stride = stride;
+    a.ncol = ncol;
+    a.nrow = nrow;
+    a.scale = 0.9 + 0.2 * rng.Uniform();
+    a.i_min = 5;
+    a.i_max = 100;
+    a.kappa = 0.001;
+    a.ox = ox.data();
+    a.oy = oy.data();
+    a.runs = runs.data();
+    a.nruns = nruns;
+    a.h = h.data();
+    const auto v = SumArea(a, true), s = SumArea(a, false);
+    EXPECT_EQ(v.cost, s.cost) << "case " << c;
+    EXPECT_EQ(v.gz, s.gz) << "case " << c;
+    EXPECT_EQ(v.sees, s.sees) << "case " << c;
+    EXPECT_GT(s.cost, 0.0);
+  }
 }
 
 }  // namespace
