@@ -183,34 +183,48 @@ TeamMetrics ComputeTeamMetrics(const Scenario& s, const Camera& cam, const GridS
     }
     y_lo = std::max(y_lo, box.y0);
     y_hi = std::min(y_hi, box.y1);
-    std::vector<int> cuts;
-    std::vector<const Span*> row;
+    // A row's segments depend only on which spans cover it, so consecutive rows covered
+    // by the same spans share them (each segment's weight w - h_N computed as before).
+    struct Segment {
+      int a, b;
+      double saved_per_phi;
+    };
+    std::vector<int> cuts, ids, last_ids;
+    std::vector<Segment> segments;
+    bool have_segments = false;
     for (int iy = y_lo; iy <= y_hi; ++iy) {
-      row.clear();
-      cuts.clear();
-      for (const auto& sp : spans)
-        if (iy >= sp.iy0 && iy <= sp.iy1) {
-          row.push_back(&sp);
-          cuts.push_back(sp.ix0);
-          cuts.push_back(sp.ix1 + 1);
+      ids.clear();
+      for (size_t k = 0; k < spans.size(); ++k)
+        if (iy >= spans[k].iy0 && iy <= spans[k].iy1) ids.push_back(static_cast<int>(k));
+      if (ids.empty()) continue;
+      if (!have_segments || ids != last_ids) {
+        cuts.clear();
+        for (int k : ids) {
+          cuts.push_back(spans[k].ix0);
+          cuts.push_back(spans[k].ix1 + 1);
         }
-      if (row.empty()) continue;
-      std::sort(cuts.begin(), cuts.end());
-      cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-      for (size_t c = 0; c + 1 < cuts.size(); ++c) {
-        const int a = cuts[c], b = cuts[c + 1] - 1;
-        double inv = 1.0 / cam.w;
-        bool covered = false;
-        for (const Span* sp : row)
-          if (a >= sp->ix0 && a <= sp->ix1) {
-            inv += sp->inv_f;
-            covered = true;
-          }
-        if (!covered) continue;
+        std::sort(cuts.begin(), cuts.end());
+        cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+        segments.clear();
+        for (size_t c = 0; c + 1 < cuts.size(); ++c) {
+          const int a = cuts[c], b = cuts[c + 1] - 1;
+          double inv = 1.0 / cam.w;
+          bool covered = false;
+          for (int k : ids)
+            if (a >= spans[k].ix0 && a <= spans[k].ix1) {
+              inv += spans[k].inv_f;
+              covered = true;
+            }
+          if (covered) segments.push_back({a, b, cam.w - 1.0 / inv});
+        }
+        last_ids.swap(ids);
+        have_segments = true;
+      }
+      for (const Segment& sg : segments) {
         double phi;
         int fire, border;
-        stats.RowSums(iy, a, b, &phi, &fire, &border);
-        saved += (cam.w - 1.0 / inv) * phi;
+        stats.RowSums(iy, sg.a, sg.b, &phi, &fire, &border);
+        saved += sg.saved_per_phi * phi;
         phi_cov += phi;
         fire_cov += fire;
         border_cov += border;

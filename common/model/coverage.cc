@@ -48,8 +48,8 @@ __attribute__((target("avx"))) AreaSums SumAreaAvx(const AreaRows& a) {
                 i_max = _mm256_set1_pd(a.i_max), kappa = _mm256_set1_pd(a.kappa);
   // The lanes past the last row read zeros (below I_min: they add +0 and see nothing)
   // and are left out when the rows' sums join.
-  std::vector<float> zeros;
-  if (a.nrow % 8) zeros.assign(a.ncol, 0.0f);
+  static thread_local std::vector<float> zeros;
+  if (a.nrow % 8 && static_cast<int>(zeros.size()) < a.ncol) zeros.assign(a.ncol, 0.0f);
   for (int j = 0; j < a.nrow; j += 8) {
     const int lanes = std::min(8, a.nrow - j);
     const float* r[8];

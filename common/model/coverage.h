@@ -75,7 +75,7 @@ struct CoverageResult {
 namespace coverage_internal {
 
 // The area sums of Evaluate over a field held as float rows (FireView): cell (i, j) of
-// the FOV's cell box is cells[j * stride + i], its intensity float(cell) * scale. Columns
+// the rows summed is cells[j * stride + i], its intensity float(cell) * scale. Columns
 // come in runs over which the sensing neighbours' masks agree: run r is columns
 // [runs[r], runs[r + 1]), and h[j * nruns + r] is h_N on run r of row j.
 struct AreaRows {
@@ -98,12 +98,14 @@ AreaSums SumArea(const AreaRows& a, bool vector = true);
 // Whether SumArea(a, true) runs the AVX loop on this CPU.
 bool HaveVectorArea();
 
-// A field whose cells are float rows with one scale (FireView: cells(), scale()).
+// A field whose cells are float rows with one scale, zero outside a box (FireView: cells(),
+// scale(), active_box()).
 template <class Field, class = void>
 struct HasFloatRows : std::false_type {};
 template <class Field>
 struct HasFloatRows<Field, std::void_t<decltype(std::declval<const Field&>().cells().data()),
-                                       decltype(std::declval<const Field&>().scale())>>
+                                       decltype(std::declval<const Field&>().scale()),
+                                       decltype(std::declval<const Field&>().active_box())>>
     : std::is_same<std::decay_t<decltype(*std::declval<const Field&>().cells().data())>, float> {};
 
 // A sensing neighbour: its FOV and 1/f at its altitude.
@@ -162,8 +164,14 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
   // Per column and row: the length shared with B_i, its midpoint, and which
   // neighbours' FOVs contain that midpoint.
   const int ncol = ix1 - ix0 + 1, nrow = iy1 - iy0 + 1;
-  std::vector<double> ox(ncol), oy(nrow);
-  std::vector<Mask> colmask(ncol, Mask(nb.size())), rowmask(nrow, Mask(nb.size()));
+  // Scratch kept per thread (a UAV's step evaluates once; no allocation once large enough).
+  static thread_local std::vector<double> ox, oy, hs;
+  static thread_local std::vector<Mask> colmask, rowmask;
+  static thread_local std::vector<int> runs;
+  ox.resize(ncol);
+  oy.resize(nrow);
+  colmask.assign(ncol, Mask(nb.size()));
+  rowmask.assign(nrow, Mask(nb.size()));
   for (int i = 0; i < ncol; ++i) {
     const double lo = std::max(B.x0, (ix0 + i) * c), hi = std::min(B.x1, (ix0 + i + 1) * c);
     ox[i] = std::max(0.0, hi - lo);
@@ -192,38 +200,46 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
   if constexpr (HasFloatRows<Field>::value) {
     // The same sums by SumArea: h_N once per run of columns whose masks agree and row
     // (from the same mask, so the same value as per cell), then the cells row by row.
-    std::vector<int> runs;
-    for (int i = 0; i < ncol; ++i)
-      if (i == 0 || colmask[i] != colmask[i - 1]) runs.push_back(i);
-    const int nruns = static_cast<int>(runs.size());
-    runs.push_back(ncol);
-    std::vector<double> h(static_cast<size_t>(nruns) * nrow);
-    for (int j = 0; j < nrow; ++j) {
-      double* hj = &h[static_cast<size_t>(j) * nruns];
-      if (j > 0 && !(rowmask[j] != rowmask[j - 1]))
-        std::copy(hj - nruns, hj, hj);
-      else
-        for (int r = 0; r < nruns; ++r)
-          hj[r] = 1.0 / (inv_sum(colmask[runs[r]] & rowmask[j]) + inv_fi);
+    // Only the cells inside the view's active box: every other holds 0 < I_min, which
+    // the loop would skip (a row of them adds an exact +0 to the sums).
+    CellBox act = field.active_box();
+    act = cam.i_min > 0 ? act.Intersect({ix0, iy0, ix1, iy1})
+                        : CellBox{ix0, iy0, ix1, iy1};  // (I_min <= 0: zeros count)
+    if (!act.empty()) {
+      const int c0 = act.x0 - ix0, c1 = act.x1 - ix0, r0 = act.y0 - iy0, rows = act.y1 - act.y0 + 1;
+      runs.clear();
+      for (int i = c0; i <= c1; ++i)
+        if (i == c0 || colmask[i] != colmask[i - 1]) runs.push_back(i);
+      const int nruns = static_cast<int>(runs.size());
+      runs.push_back(c1 + 1);
+      hs.resize(static_cast<size_t>(nruns) * rows);
+      for (int j = 0; j < rows; ++j) {
+        double* hj = &hs[static_cast<size_t>(j) * nruns];
+        if (j > 0 && !(rowmask[r0 + j] != rowmask[r0 + j - 1]))
+          std::copy(hj - nruns, hj, hj);
+        else
+          for (int r = 0; r < nruns; ++r)
+            hj[r] = 1.0 / (inv_sum(colmask[runs[r]] & rowmask[r0 + j]) + inv_fi);
+      }
+      AreaRows a;
+      a.cells = field.cells().data() + g.Index(ix0, act.y0);
+      a.stride = g.nx;
+      a.ncol = ncol;
+      a.nrow = rows;
+      a.scale = field.scale();
+      a.i_min = cam.i_min;
+      a.i_max = cam.i_max;
+      a.kappa = cam.kappa;
+      a.ox = ox.data();
+      a.oy = oy.data() + r0;
+      a.runs = runs.data();
+      a.nruns = nruns;
+      a.h = hs.data();
+      const AreaSums sums = SumArea(a);
+      cost = sums.cost;
+      gz_vol = sums.gz;
+      sees = sums.sees;
     }
-    AreaRows a;
-    a.cells = field.cells().data() + g.Index(ix0, iy0);
-    a.stride = g.nx;
-    a.ncol = ncol;
-    a.nrow = nrow;
-    a.scale = field.scale();
-    a.i_min = cam.i_min;
-    a.i_max = cam.i_max;
-    a.kappa = cam.kappa;
-    a.ox = ox.data();
-    a.oy = oy.data();
-    a.runs = runs.data();
-    a.nruns = nruns;
-    a.h = h.data();
-    const AreaSums sums = SumArea(a);
-    cost = sums.cost;
-    gz_vol = sums.gz;
-    sees = sums.sees;
   } else {
     for (int j = 0; j < nrow; ++j) {
       const int iy = iy0 + j;
@@ -324,7 +340,8 @@ CoverageResult EvaluateCoverage(const Camera& cam, const Field& field, const Vec
   using namespace coverage_internal;
   CoverageResult out;
   const Fov B = FovOf(cam, p);
-  std::vector<Nb> nb;  // sensing neighbours: FOVs that overlap B_i
+  static thread_local std::vector<Nb> nb;  // sensing neighbours: FOVs that overlap B_i
+  nb.clear();
   for (const Vec3& q : neighbors) {
     const Fov F = FovOf(cam, q);
     if (F.Overlaps(B)) nb.push_back({F, 1.0 / cam.F(q.z())});

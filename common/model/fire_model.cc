@@ -22,8 +22,9 @@ FireModel::FireModel(const Scenario& s, std::vector<double> ros_grid)
       undecayed_(grid_.cells(), 0.0),
       burned_(grid_.cells(), 0),
       dirty_(grid_.tiles(), 0) {
-  if (ros_.empty()) ros_.assign(grid_.cells(), cfg_.ros_mps);
-  if (static_cast<int>(ros_.size()) != grid_.cells())
+  // No raster: every cell spreads at fire.ros_mps, and no grid of it is held (8 MB that
+  // were written and faulted in at every start of the paper run).
+  if (!ros_.empty() && static_cast<int>(ros_.size()) != grid_.cells())
     throw std::invalid_argument("fire rate-of-spread grid has " + std::to_string(ros_.size()) +
                                 " cells, the field has " + std::to_string(grid_.cells()));
   Rng ignition(s.seed, Stream::kIgnition);
@@ -121,7 +122,7 @@ void FireModel::Step() {
     const double wind = std::max(0.0, cfg_.wind_speed_mean + cfg_.wind_speed_sd * n0);
     const double theta = cfg_.wind_dir_mean_rad + cfg_.wind_dir_sd_rad * n1;
     const int ix = grid_.CellX(p.x), iy = grid_.CellY(p.y);
-    const double c = SpreadOffsetRate(ros_[grid_.Index(ix, iy)], wind);
+    const double c = SpreadOffsetRate(ros_.empty() ? cfg_.ros_mps : ros_[grid_.Index(ix, iy)], wind);
     p.x += dt_s_ * c * std::sin(theta);
     p.y += dt_s_ * c * std::cos(theta);
     const int jx = grid_.CellX(p.x), jy = grid_.CellY(p.y);

@@ -74,7 +74,7 @@ class FireModel {
   double t_ref_s_ = 0.0;
   int epoch_ = 0;
   Rng rng_;
-  std::vector<double> ros_;  // per cell
+  std::vector<double> ros_;  // per cell, or empty: fire.ros_mps everywhere
   std::vector<double> undecayed_;
   std::vector<uint8_t> burned_;
   std::vector<uint8_t> dirty_;

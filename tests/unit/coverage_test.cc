@@ -272,8 +272,9 @@ TEST_F(GradientCheck, WrongGradientsFailTheSameCheck) {
 }
 
 // A fire view of random patches: zeros, values below, at and above I_min and I_max, and a
-// decay scale, so that every branch of the area and edge sums is met.
-FireView RandomView(Rng* rng, double scale) {
+// decay scale, so that every branch of the area and edge sums is met; over the whole
+// field, or only in the tiles of a box (FOVs then leave, straddle and miss the fire).
+FireView RandomView(Rng* rng, double scale, bool whole) {
   FieldConfig fc;
   fc.size_x_m = 300;
   fc.size_y_m = 260;
@@ -284,6 +285,8 @@ FireView RandomView(Rng* rng, double scale) {
   std::vector<float> tile(g.tile_cells * g.tile_cells);
   const float levels[] = {0.0f, 3.0f, 5.0f, 5.0001f, 40.0f, 99.9f, 100.0f, 180.0f};
   for (int t = 0; t < g.tiles(); ++t) {
+    const int tx = t % g.tiles_x, ty = t / g.tiles_x;
+    if (!whole && (tx < 3 || tx > 6 || ty < 2 || ty > 5)) continue;  // fire in a box only
     for (float& x : tile) {
       const double u = rng->Uniform();
       x = u < 0.3   ? 0.0f
@@ -318,9 +321,11 @@ void ExpectSameBits(const CoverageResult& a, const CoverageResult& b) {
 TEST(CoverageTest, RowSumsOfAFireViewEqualTheCellByCellLoopBitForBit) {
   Rng rng(7, Stream::kFire);
   const Camera cam = TestCamera();
-  int cases = 0, seeing = 0;
-  for (const double scale : {1.0, 0.8187307530779818}) {
-    const FireView view = RandomView(&rng, scale);
+  int cases = 0, seeing = 0, straddling = 0, missing = 0;
+  for (const bool whole : {true, false}) {
+    const double scale = whole ? 1.0 : 0.8187307530779818;
+    const FireView view = RandomView(&rng, scale, whole);
+    ASSERT_EQ(view.active_box().empty(), false);
     for (int c = 0; c < 60; ++c) {
       const Vec3 p{-20 + 340 * rng.Uniform(), -20 + 300 * rng.Uniform(), 15 + 80 * rng.Uniform()};
       std::vector<Vec3> nbrs;
@@ -333,10 +338,18 @@ TEST(CoverageTest, RowSumsOfAFireViewEqualTheCellByCellLoopBitForBit) {
       ExpectSameBits(rows, cells);
       ++cases;
       seeing += cells.sees_fire && cells.local_cost > 0;
+      const Fov B = FovOf(cam, p);
+      const CellBox& box = view.active_box();
+      straddling += !whole &&
+                    (B.x0 < box.x0 || B.x1 > box.x1 + 1 || B.y0 < box.y0 || B.y1 > box.y1 + 1) &&
+                    cells.local_cost > 0;
+      missing += !whole && !cells.sees_fire;
     }
   }
   EXPECT_EQ(cases, 120);
-  EXPECT_GT(seeing, 60);  // the comparison is over real sums, not empty FOVs
+  EXPECT_GT(seeing, 60);     // the comparison is over real sums, not empty FOVs
+  EXPECT_GT(straddling, 5);  // FOVs partly outside the fire's box
+  EXPECT_GT(missing, 3);     // and wholly outside it
 }
 
 // SumArea's AVX loop and its scalar loop agree bit for bit (on a CPU without AVX both
