@@ -126,6 +126,7 @@ struct WordMask {
     m.w = w & o.w;
     return m;
   }
+  void SetAnd(const WordMask& a, const WordMask& b) { w = a.w & b.w; }
   bool operator!=(const WordMask& o) const { return w != o.w; }
   template <class Fn>
   void ForEach(Fn fn) const {
@@ -141,6 +142,10 @@ struct VectorMask {
     m.w.resize(w.size());
     for (size_t i = 0; i < w.size(); ++i) m.w[i] = w[i] & o.w[i];
     return m;
+  }
+  void SetAnd(const VectorMask& a, const VectorMask& b) {  // no allocation once sized
+    w.resize(a.w.size());
+    for (size_t i = 0; i < w.size(); ++i) w[i] = a.w[i] & b.w[i];
   }
   bool operator!=(const VectorMask& o) const { return w != o.w; }
   template <class Fn>
@@ -213,13 +218,25 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
       const int nruns = static_cast<int>(runs.size());
       runs.push_back(c1 + 1);
       hs.resize(static_cast<size_t>(nruns) * rows);
+      // A row whose mask is its predecessor's has its h_N; along a row, h_N is computed
+      // again only where the mask changes (a neighbour's edge that does not cross this
+      // row starts a run but changes nothing here).
+      static thread_local Mask cur(0), last(0);
       for (int j = 0; j < rows; ++j) {
         double* hj = &hs[static_cast<size_t>(j) * nruns];
-        if (j > 0 && !(rowmask[r0 + j] != rowmask[r0 + j - 1]))
+        if (j > 0 && !(rowmask[r0 + j] != rowmask[r0 + j - 1])) {
           std::copy(hj - nruns, hj, hj);
-        else
-          for (int r = 0; r < nruns; ++r)
-            hj[r] = 1.0 / (inv_sum(colmask[runs[r]] & rowmask[r0 + j]) + inv_fi);
+          continue;
+        }
+        for (int r = 0; r < nruns; ++r) {
+          cur.SetAnd(colmask[runs[r]], rowmask[r0 + j]);
+          if (r > 0 && !(cur != last)) {
+            hj[r] = hj[r - 1];
+            continue;
+          }
+          hj[r] = 1.0 / (inv_sum(cur) + inv_fi);
+          std::swap(cur, last);
+        }
       }
       AreaRows a;
       a.cells = field.cells().data() + g.Index(ix0, act.y0);
