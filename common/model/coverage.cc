@@ -99,7 +99,55 @@ __attribute__((target("avx"))) AreaSums SumAreaAvx(const AreaRows& a) {
 }
 #endif
 
+void NeedRow(const AreaRows& a, int j, uint8_t* need) {
+  const float* row = a.cells + static_cast<ptrdiff_t>(j) * a.stride;
+  for (int r = 0; r < a.nruns; ++r) {
+    uint8_t any = 0;
+    for (int i = a.runs[r]; i < a.runs[r + 1]; ++i) {
+      const double I = static_cast<double>(row[i]) * a.scale;
+      any |= !(I < a.i_min) & (I < a.i_max);
+    }
+    need[static_cast<size_t>(j) * a.nruns + r] = any;
+  }
+}
+
+#ifdef WILDFIRE_AREA_AVX
+// NeedRow's test, four cells at a time (the same IEEE product and comparisons).
+__attribute__((target("avx"))) void NeedRowAvx(const AreaRows& a, int j, uint8_t* need) {
+  const float* row = a.cells + static_cast<ptrdiff_t>(j) * a.stride;
+  const __m256d scale = _mm256_set1_pd(a.scale), i_min = _mm256_set1_pd(a.i_min),
+                i_max = _mm256_set1_pd(a.i_max);
+  for (int r = 0; r < a.nruns; ++r) {
+    int i = a.runs[r];
+    const int end = a.runs[r + 1];
+    __m256d any = _mm256_setzero_pd();
+    for (; i + 4 <= end; i += 4) {
+      const __m256d I = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(row + i)), scale);
+      any = _mm256_or_pd(any, _mm256_and_pd(_mm256_cmp_pd(I, i_min, _CMP_NLT_UQ),
+                                            _mm256_cmp_pd(I, i_max, _CMP_LT_OQ)));
+    }
+    uint8_t flag = _mm256_movemask_pd(any) != 0;
+    for (; i < end; ++i) {
+      const double I = static_cast<double>(row[i]) * a.scale;
+      flag |= !(I < a.i_min) & (I < a.i_max);
+    }
+    need[static_cast<size_t>(j) * a.nruns + r] = flag;
+  }
+}
+#endif
+
 }  // namespace
+
+void RunsWithImportance(const AreaRows& a, uint8_t* need, bool vector) {
+#ifdef WILDFIRE_AREA_AVX
+  if (vector && HaveVectorArea()) {
+    for (int j = 0; j < a.nrow; ++j) NeedRowAvx(a, j, need);
+    return;
+  }
+#endif
+  (void)vector;
+  for (int j = 0; j < a.nrow; ++j) NeedRow(a, j, need);
+}
 
 bool HaveVectorArea() {
 #ifdef WILDFIRE_AREA_AVX

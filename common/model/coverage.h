@@ -95,6 +95,9 @@ struct AreaSums {
 };
 // The same bits either way: `vector` uses eight rows at a time where the CPU has AVX.
 AreaSums SumArea(const AreaRows& a, bool vector = true);
+// need[j * nruns + r] = 1 where run r of row j holds a cell with phi > 0
+// (I_min <= I < I_max), else 0: the only places where the sums use h (a.h is not read).
+void RunsWithImportance(const AreaRows& a, uint8_t* need, bool vector = true);
 // Whether SumArea(a, true) runs the AVX loop on this CPU.
 bool HaveVectorArea();
 
@@ -115,8 +118,9 @@ struct Nb {
 };
 
 // Sets of sensing neighbours as bit masks: one 64-bit word when the UAV has at
-// most 64 sensing neighbours (the common case, kept branch-light), else a
-// vector of words. Both give the same sums in the same order (ascending k).
+// most 64 sensing neighbours (the common case, kept branch-light), else words in
+// place (up to 1024) or a vector of words. All give the same sums in the same
+// order (ascending k).
 struct WordMask {
   uint64_t w = 0;
   explicit WordMask(size_t) {}
@@ -131,6 +135,37 @@ struct WordMask {
   template <class Fn>
   void ForEach(Fn fn) const {
     for (uint64_t m = w; m; m &= m - 1) fn(static_cast<size_t>(__builtin_ctzll(m)));
+  }
+};
+// Up to 1024 sensing neighbours (a team of at most 1000) in place, with no allocation
+// per mask: the masks of every column and row of the FOV are built on each step.
+struct FixedMask {
+  static constexpr size_t kWords = 16;
+  uint64_t w[kWords];
+  uint32_t n = 0;  // words in use
+  explicit FixedMask(size_t bits) : n(static_cast<uint32_t>((bits + 63) / 64)) {
+    for (uint32_t i = 0; i < n; ++i) w[i] = 0;
+  }
+  void Set(size_t k) { w[k / 64] |= uint64_t{1} << (k % 64); }
+  FixedMask operator&(const FixedMask& o) const {
+    FixedMask m(0);
+    m.SetAnd(*this, o);
+    return m;
+  }
+  void SetAnd(const FixedMask& a, const FixedMask& b) {
+    n = a.n;
+    for (uint32_t i = 0; i < n; ++i) w[i] = a.w[i] & b.w[i];
+  }
+  bool operator!=(const FixedMask& o) const {
+    if (n != o.n) return true;
+    for (uint32_t i = 0; i < n; ++i)
+      if (w[i] != o.w[i]) return true;
+    return false;
+  }
+  template <class Fn>
+  void ForEach(Fn fn) const {
+    for (uint32_t i = 0; i < n; ++i)
+      for (uint64_t m = w[i]; m; m &= m - 1) fn(64 * i + static_cast<size_t>(__builtin_ctzll(m)));
   }
 };
 struct VectorMask {
@@ -172,7 +207,9 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
   // Scratch kept per thread (a UAV's step evaluates once; no allocation once large enough).
   static thread_local std::vector<double> ox, oy, hs;
   static thread_local std::vector<Mask> colmask, rowmask;
-  static thread_local std::vector<int> runs;
+  static thread_local std::vector<int> runs, run_group;
+  static thread_local std::vector<double> run_h;
+  static thread_local std::vector<uint8_t> need;
   ox.resize(ncol);
   oy.resize(nrow);
   colmask.assign(ncol, Mask(nb.size()));
@@ -218,26 +255,6 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
       const int nruns = static_cast<int>(runs.size());
       runs.push_back(c1 + 1);
       hs.resize(static_cast<size_t>(nruns) * rows);
-      // A row whose mask is its predecessor's has its h_N; along a row, h_N is computed
-      // again only where the mask changes (a neighbour's edge that does not cross this
-      // row starts a run but changes nothing here).
-      static thread_local Mask cur(0), last(0);
-      for (int j = 0; j < rows; ++j) {
-        double* hj = &hs[static_cast<size_t>(j) * nruns];
-        if (j > 0 && !(rowmask[r0 + j] != rowmask[r0 + j - 1])) {
-          std::copy(hj - nruns, hj, hj);
-          continue;
-        }
-        for (int r = 0; r < nruns; ++r) {
-          cur.SetAnd(colmask[runs[r]], rowmask[r0 + j]);
-          if (r > 0 && !(cur != last)) {
-            hj[r] = hj[r - 1];
-            continue;
-          }
-          hj[r] = 1.0 / (inv_sum(cur) + inv_fi);
-          std::swap(cur, last);
-        }
-      }
       AreaRows a;
       a.cells = field.cells().data() + g.Index(ix0, act.y0);
       a.stride = g.nx;
@@ -251,6 +268,45 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
       a.oy = oy.data() + r0;
       a.runs = runs.data();
       a.nruns = nruns;
+      // h_N along a row computed again only where the mask changes, and kept for the
+      // next rows while the row mask stays the same. With many sensing neighbours (a
+      // table of h costing more than a pass over the cells), only where a cell of the
+      // run has phi > 0: elsewhere every term is +0 and h is not used.
+      int groups = 1;
+      for (int j = 1; j < rows; ++j) groups += rowmask[r0 + j] != rowmask[r0 + j - 1];
+      need.resize(hs.size());
+      if (static_cast<double>(groups) * nruns * nb.size() > 2.0 * rows * (c1 - c0 + 1))
+        RunsWithImportance(a, need.data());
+      else
+        std::fill(need.begin(), need.end(), uint8_t{1});
+      run_group.assign(nruns, -1);
+      run_h.resize(nruns);
+      int group = -1;
+      static thread_local Mask cur(0), last(0);  // last: the mask h_last was computed for
+      bool have_last = false;
+      double h_last = 0.0;
+      for (int j = 0; j < rows; ++j) {
+        if (j == 0 || rowmask[r0 + j] != rowmask[r0 + j - 1]) ++group;
+        double* hj = &hs[static_cast<size_t>(j) * nruns];
+        const uint8_t* nj = &need[static_cast<size_t>(j) * nruns];
+        for (int r = 0; r < nruns; ++r) {
+          if (!nj[r]) {
+            hj[r] = 0.0;
+            continue;
+          }
+          if (run_group[r] != group) {
+            cur.SetAnd(colmask[runs[r]], rowmask[r0 + j]);
+            if (!have_last || cur != last) {
+              h_last = 1.0 / (inv_sum(cur) + inv_fi);
+              std::swap(cur, last);
+              have_last = true;
+            }
+            run_h[r] = h_last;
+            run_group[r] = group;
+          }
+          hj[r] = run_h[r];
+        }
+      }
       a.h = hs.data();
       const AreaSums sums = SumArea(a);
       cost = sums.cost;
@@ -366,6 +422,8 @@ CoverageResult EvaluateCoverage(const Camera& cam, const Field& field, const Vec
   out.sensing_neighbors = static_cast<int>(nb.size());
   if (nb.size() <= 64)
     Evaluate<WordMask>(cam, field, p, B, nb, &out);
+  else if (nb.size() <= 64 * FixedMask::kWords)
+    Evaluate<FixedMask>(cam, field, p, B, nb, &out);
   else
     Evaluate<VectorMask>(cam, field, p, B, nb, &out);
   return out;

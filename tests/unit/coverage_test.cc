@@ -352,8 +352,9 @@ TEST(CoverageTest, RowSumsOfAFireViewEqualTheCellByCellLoopBitForBit) {
   EXPECT_GT(missing, 3);     // and wholly outside it
 }
 
-// SumArea's AVX loop and its scalar loop agree bit for bit (on a CPU without AVX both
-// are the scalar loop, and the test says so).
+// SumArea's AVX loop and its scalar loop agree bit for bit, and RunsWithImportance's
+// two loops flag exactly the runs that hold a cell with I_min <= I < I_max (on a CPU
+// without AVX both are the scalar loops, and the test says so).
 TEST(CoverageTest, SumAreaVectorAndScalarLoopsAgree) {
   using coverage_internal::AreaRows;
   using coverage_internal::SumArea;
@@ -389,6 +390,29 @@ TEST(CoverageTest, SumAreaVectorAndScalarLoopsAgree) {
     a.runs = runs.data();
     a.nruns = nruns;
     a.h = h.data();
+    if (c % 4 == 0) {  // cells at I_min and I_max exactly
+      a.scale = 1.0;
+      for (float& x : cells)
+        if (rng.Uniform() < 0.2) x = rng.Uniform() < 0.5 ? 5.0f : 100.0f;
+    }
+    std::vector<uint8_t> need_v(h.size()), need_s(h.size());
+    coverage_internal::RunsWithImportance(a, need_v.data(), true);
+    coverage_internal::RunsWithImportance(a, need_s.data(), false);
+    int needed = 0;
+    for (int j = 0; j < nrow; ++j)
+      for (int r = 0; r < nruns; ++r) {
+        bool any = false;
+        for (int i = runs[r]; i < runs[r + 1]; ++i) {
+          const double I =
+              static_cast<double>(cells[static_cast<size_t>(j) * stride + i]) * a.scale;
+          any |= I >= a.i_min && I < a.i_max;
+        }
+        const size_t at = static_cast<size_t>(j) * nruns + r;
+        EXPECT_EQ(need_v[at], any) << "case " << c << " row " << j << " run " << r;
+        EXPECT_EQ(need_s[at], any) << "case " << c << " row " << j << " run " << r;
+        needed += any;
+      }
+    EXPECT_GT(needed, 0);
     const auto v = SumArea(a, true), s = SumArea(a, false);
     EXPECT_EQ(v.cost, s.cost) << "case " << c;
     EXPECT_EQ(v.gz, s.gz) << "case " << c;
