@@ -346,27 +346,35 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
   // Edge terms: (h_N - h_{N\i}) phi along each edge of B_i.
   out->grad_z_area = dvol * gz_vol;
   double gx = 0.0, gy = 0.0, gz = out->grad_z_area;
-  auto edge_x = [&](double x, double sign) {  // a vertical edge at x, normal (sign, 0)
-    const int ix = g.CellX(x);
-    if (ix < 0 || ix >= g.nx) return;
-    Mask emask(nb.size());
-    for (size_t k = 0; k < nb.size(); ++k)
-      if (x >= nb[k].fov.x0 && x <= nb[k].fov.x1) emask.Set(k);
-    double sum = 0.0, dh = 0.0;  // dh = h_N - h_{N\i}, once per mask met
+  // The sum along one edge of (h_N - h_{N\i}) phi times each cell's length on it, over its
+  // n cells; h_N - h_{N\i} computed again only where the neighbour mask changes.
+  auto edge_sum = [&](const Mask& emask, int n, auto intensity, const std::vector<Mask>& masks,
+                      const std::vector<double>& len) {
+    double sum = 0.0, dh = 0.0;
     bool have_mask = false;
     Mask last_mask(nb.size());
-    for (int j = 0; j < nrow; ++j) {
-      const double phi = cam.Phi(field.Intensity(ix, iy0 + j));
+    for (int t = 0; t < n; ++t) {
+      const double phi = cam.Phi(intensity(t));
       if (phi <= 0.0) continue;
-      const Mask mask = emask & rowmask[j];
+      const Mask mask = emask & masks[t];
       if (!have_mask || mask != last_mask) {
         const double inv_wo = inv_sum(mask);
         dh = 1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo;
         last_mask = mask;
         have_mask = true;
       }
-      sum += dh * phi * oy[j];
+      sum += dh * phi * len[t];
     }
+    return sum;
+  };
+  auto edge_x = [&](double x, double sign) {  // a vertical edge at x, normal (sign, 0)
+    const int ix = g.CellX(x);
+    if (ix < 0 || ix >= g.nx) return;
+    Mask emask(nb.size());
+    for (size_t k = 0; k < nb.size(); ++k)
+      if (x >= nb[k].fov.x0 && x <= nb[k].fov.x1) emask.Set(k);
+    const double sum = edge_sum(
+        emask, nrow, [&](int j) { return field.Intensity(ix, iy0 + j); }, rowmask, oy);
     gx += sign * sum;
     gz += cam.tan1 * sum;
   };
@@ -376,21 +384,8 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
     Mask emask(nb.size());
     for (size_t k = 0; k < nb.size(); ++k)
       if (y >= nb[k].fov.y0 && y <= nb[k].fov.y1) emask.Set(k);
-    double sum = 0.0, dh = 0.0;
-    bool have_mask = false;
-    Mask last_mask(nb.size());
-    for (int i = 0; i < ncol; ++i) {
-      const double phi = cam.Phi(field.Intensity(ix0 + i, iy));
-      if (phi <= 0.0) continue;
-      const Mask mask = emask & colmask[i];
-      if (!have_mask || mask != last_mask) {
-        const double inv_wo = inv_sum(mask);
-        dh = 1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo;
-        last_mask = mask;
-        have_mask = true;
-      }
-      sum += dh * phi * ox[i];
-    }
+    const double sum = edge_sum(
+        emask, ncol, [&](int i) { return field.Intensity(ix0 + i, iy); }, colmask, ox);
     gy += sign * sum;
     gz += cam.tan2 * sum;
   };
