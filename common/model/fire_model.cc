@@ -122,7 +122,8 @@ void FireModel::Step() {
     const double wind = std::max(0.0, cfg_.wind_speed_mean + cfg_.wind_speed_sd * n0);
     const double theta = cfg_.wind_dir_mean_rad + cfg_.wind_dir_sd_rad * n1;
     const int ix = grid_.CellX(p.x), iy = grid_.CellY(p.y);
-    const double c = SpreadOffsetRate(ros_.empty() ? cfg_.ros_mps : ros_[grid_.Index(ix, iy)], wind);
+    const double c =
+        SpreadOffsetRate(ros_.empty() ? cfg_.ros_mps : ros_[grid_.Index(ix, iy)], wind);
     p.x += dt_s_ * c * std::sin(theta);
     p.y += dt_s_ * c * std::cos(theta);
     const int jx = grid_.CellX(p.x), jy = grid_.CellY(p.y);
