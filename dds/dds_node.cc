@@ -382,13 +382,14 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
   // A participant's user ports are 7400 + 250 domain + 10 + 2 id and one more: past
   // 65535 Fast DDS forms no locator and the process is silently deaf (seen: uavs 61-99
   // of 100 on domain 232 were never heard). Every process checks the team's highest id.
+  const auto last_port = [](int domain, int id) { return 7400 + 250 * domain + 11 + 2 * id; };
   const int top = std::max(pid, s.team.uavs + 1);
-  if (const int port = 7400 + 250 * o.domain + 11 + 2 * top; port > 65535)
+  if (const int port = last_port(o.domain, top); port > 65535)
     throw std::runtime_error(
         "domain " + std::to_string(o.domain) + " has no UDP ports for a team of " +
         std::to_string(s.team.uavs) + " (participant " + std::to_string(top) + " would need port " +
         std::to_string(port) +
-        "): use a domain <= " + std::to_string((65535 - 7411 - 2 * (s.team.uavs + 1)) / 250));
+        "): use a domain <= " + std::to_string((65535 - last_port(0, s.team.uavs + 1)) / 250));
   pq.wire_protocol().participant_id = pid;
   if (o.secure) {
     identity_ = IdentityOf(o, role, uav_id);

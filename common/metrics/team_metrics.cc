@@ -5,14 +5,11 @@
 #include <limits>
 #include <numeric>
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
+#include "util/cpu.h"
 
 namespace wildfire {
 
-#if defined(__x86_64__) || defined(__i386__)
-#define WILDFIRE_STATS_AVX 1
+#ifdef WILDFIRE_X86_AVX
 namespace {
 
 // A block's prefix sums, its rows one per lane, each lane doing the scalar loop's
@@ -64,9 +61,8 @@ void FireStats::RebuildBlock(const float* const* src, double scale, double i_min
   double* phi = &phi_prefix_[base];
   int* fire = &fire_prefix_[base];
   int* border = &border_prefix_[base];
-#ifdef WILDFIRE_STATS_AVX
-  static const bool avx = __builtin_cpu_supports("avx");
-  if (vector && avx)
+#ifdef WILDFIRE_X86_AVX
+  if (vector && CpuHasAvx())
     return RebuildBlockAvx(src, width_, scale, i_min, i_max, kappa, phi, fire, border);
 #endif
   (void)vector;
@@ -102,7 +98,8 @@ void FireStats::Rebuild(const Camera& cam, const FireView& view, bool vector) {
   phi_prefix_.resize(static_cast<size_t>(blocks) * (width_ + 1) * kBlock);
   fire_prefix_.resize(phi_prefix_.size());
   border_prefix_.resize(phi_prefix_.size());
-  zeros_.assign(width_, 0.0f);
+  if (rows % kBlock != 0 && zeros_.size() < static_cast<size_t>(width_))
+    zeros_.resize(width_, 0.0f);
   const GridSpec& g = view.grid();
   for (int blk = 0; blk < blocks; ++blk) {
     const float* src[kBlock];

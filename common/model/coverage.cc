@@ -3,10 +3,7 @@
 #include <algorithm>
 #include <vector>
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#define WILDFIRE_AREA_AVX 1
-#endif
+#include "util/cpu.h"
 
 namespace wildfire {
 namespace coverage_internal {
@@ -35,7 +32,7 @@ void SumRow(const AreaRows& a, int j, AreaSums* out, double* cost, double* gz) {
   *gz += g * a.oy[j];
 }
 
-#ifdef WILDFIRE_AREA_AVX
+#ifdef WILDFIRE_X86_AVX
 // Eight rows at a time, one row per lane (two AVX registers), each lane doing SumRow's
 // operations on its row in the same order: IEEE double multiply, add and min, no fused
 // multiply-add, so each row's sums have the same bits. A cell SumRow skips adds an exact
@@ -111,7 +108,7 @@ void NeedRow(const AreaRows& a, int j, uint8_t* need) {
   }
 }
 
-#ifdef WILDFIRE_AREA_AVX
+#ifdef WILDFIRE_X86_AVX
 // NeedRow's test, four cells at a time (the same IEEE product and comparisons).
 __attribute__((target("avx"))) void NeedRowAvx(const AreaRows& a, int j, uint8_t* need) {
   const float* row = a.cells + static_cast<ptrdiff_t>(j) * a.stride;
@@ -139,7 +136,7 @@ __attribute__((target("avx"))) void NeedRowAvx(const AreaRows& a, int j, uint8_t
 }  // namespace
 
 void RunsWithImportance(const AreaRows& a, uint8_t* need, bool vector) {
-#ifdef WILDFIRE_AREA_AVX
+#ifdef WILDFIRE_X86_AVX
   if (vector && HaveVectorArea()) {
     for (int j = 0; j < a.nrow; ++j) NeedRowAvx(a, j, need);
     return;
@@ -149,17 +146,10 @@ void RunsWithImportance(const AreaRows& a, uint8_t* need, bool vector) {
   for (int j = 0; j < a.nrow; ++j) NeedRow(a, j, need);
 }
 
-bool HaveVectorArea() {
-#ifdef WILDFIRE_AREA_AVX
-  static const bool avx = __builtin_cpu_supports("avx");
-  return avx;
-#else
-  return false;
-#endif
-}
+bool HaveVectorArea() { return CpuHasAvx(); }
 
 AreaSums SumArea(const AreaRows& a, bool vector) {
-#ifdef WILDFIRE_AREA_AVX
+#ifdef WILDFIRE_X86_AVX
   if (vector && HaveVectorArea()) return SumAreaAvx(a);
 #endif
   (void)vector;

@@ -81,7 +81,8 @@ namespace coverage_internal {
 struct AreaRows {
   const float* cells = nullptr;
   ptrdiff_t stride = 0;
-  int ncol = 0, nrow = 0;
+  int ncol = 0;  // columns from cells (runs[nruns] <= ncol): sizes the vector loop's padding rows
+  int nrow = 0;
   double scale = 1, i_min = 0, i_max = 0, kappa = 0;
   const double* ox = nullptr;  // per column: the length shared with B_i
   const double* oy = nullptr;  // per row
