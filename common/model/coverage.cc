@@ -109,27 +109,34 @@ void NeedRow(const AreaRows& a, int j, uint8_t* need) {
 }
 
 #ifdef WILDFIRE_X86_AVX
-// NeedRow's test, four cells at a time (the same IEEE product and comparisons).
+// NeedRow's test, four cells at a time (the same IEEE product and comparisons) over the
+// whole row, counted as a prefix: a run needs h where the count grows across it. The runs
+// are short when many neighbours' FOV edges cut the row, so one pass, not one per run.
 __attribute__((target("avx"))) void NeedRowAvx(const AreaRows& a, int j, uint8_t* need) {
   const float* row = a.cells + static_cast<ptrdiff_t>(j) * a.stride;
   const __m256d scale = _mm256_set1_pd(a.scale), i_min = _mm256_set1_pd(a.i_min),
                 i_max = _mm256_set1_pd(a.i_max);
-  for (int r = 0; r < a.nruns; ++r) {
-    int i = a.runs[r];
-    const int end = a.runs[r + 1];
-    __m256d any = _mm256_setzero_pd();
-    for (; i + 4 <= end; i += 4) {
-      const __m256d I = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(row + i)), scale);
-      any = _mm256_or_pd(any, _mm256_and_pd(_mm256_cmp_pd(I, i_min, _CMP_NLT_UQ),
-                                            _mm256_cmp_pd(I, i_max, _CMP_LT_OQ)));
-    }
-    uint8_t flag = _mm256_movemask_pd(any) != 0;
-    for (; i < end; ++i) {
-      const double I = static_cast<double>(row[i]) * a.scale;
-      flag |= !(I < a.i_min) & (I < a.i_max);
-    }
-    need[static_cast<size_t>(j) * a.nruns + r] = flag;
+  const int i0 = a.runs[0], i1 = a.runs[a.nruns];
+  static thread_local std::vector<int> count;  // count[i - i0]: cells of [i0, i) with phi > 0
+  count.resize(static_cast<size_t>(i1 - i0) + 1);
+  int n = 0, i = i0;
+  count[0] = 0;
+  for (; i + 4 <= i1; i += 4) {
+    const __m256d I = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(row + i)), scale);
+    const int bits = _mm256_movemask_pd(
+        _mm256_and_pd(_mm256_cmp_pd(I, i_min, _CMP_NLT_UQ), _mm256_cmp_pd(I, i_max, _CMP_LT_OQ)));
+    int* c = &count[i - i0 + 1];
+    c[0] = n += bits & 1;
+    c[1] = n += (bits >> 1) & 1;
+    c[2] = n += (bits >> 2) & 1;
+    c[3] = n += (bits >> 3) & 1;
   }
+  for (; i < i1; ++i) {
+    const double I = static_cast<double>(row[i]) * a.scale;
+    count[i - i0 + 1] = n += !(I < a.i_min) & (I < a.i_max);
+  }
+  uint8_t* out = need + static_cast<size_t>(j) * a.nruns;
+  for (int r = 0; r < a.nruns; ++r) out[r] = count[a.runs[r + 1] - i0] != count[a.runs[r] - i0];
 }
 #endif
 

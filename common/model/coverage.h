@@ -131,7 +131,9 @@ struct WordMask {
     m.w = w & o.w;
     return m;
   }
+  void Flip(size_t k) { w ^= uint64_t{1} << k; }
   void SetAnd(const WordMask& a, const WordMask& b) { w = a.w & b.w; }
+  void SetXor(const WordMask& a, const WordMask& b) { w = a.w ^ b.w; }
   bool operator!=(const WordMask& o) const { return w != o.w; }
   template <class Fn>
   void ForEach(Fn fn) const {
@@ -148,6 +150,7 @@ struct FixedMask {
     for (uint32_t i = 0; i < n; ++i) w[i] = 0;
   }
   void Set(size_t k) { w[k / 64] |= uint64_t{1} << (k % 64); }
+  void Flip(size_t k) { w[k / 64] ^= uint64_t{1} << (k % 64); }
   FixedMask operator&(const FixedMask& o) const {
     FixedMask m(0);
     m.SetAnd(*this, o);
@@ -156,6 +159,10 @@ struct FixedMask {
   void SetAnd(const FixedMask& a, const FixedMask& b) {
     n = a.n;
     for (uint32_t i = 0; i < n; ++i) w[i] = a.w[i] & b.w[i];
+  }
+  void SetXor(const FixedMask& a, const FixedMask& b) {
+    n = a.n;
+    for (uint32_t i = 0; i < n; ++i) w[i] = a.w[i] ^ b.w[i];
   }
   bool operator!=(const FixedMask& o) const {
     if (n != o.n) return true;
@@ -179,9 +186,14 @@ struct VectorMask {
     for (size_t i = 0; i < w.size(); ++i) m.w[i] = w[i] & o.w[i];
     return m;
   }
+  void Flip(size_t k) { w[k / 64] ^= uint64_t{1} << (k % 64); }
   void SetAnd(const VectorMask& a, const VectorMask& b) {  // no allocation once sized
     w.resize(a.w.size());
     for (size_t i = 0; i < w.size(); ++i) w[i] = a.w[i] & b.w[i];
+  }
+  void SetXor(const VectorMask& a, const VectorMask& b) {
+    w.resize(a.w.size());
+    for (size_t i = 0; i < w.size(); ++i) w[i] = a.w[i] ^ b.w[i];
   }
   bool operator!=(const VectorMask& o) const { return w != o.w; }
   template <class Fn>
@@ -190,6 +202,31 @@ struct VectorMask {
       for (uint64_t m = w[i]; m; m &= m - 1) fn(64 * i + static_cast<size_t>(__builtin_ctzll(m)));
   }
 };
+
+// masks[i] = the neighbours k whose FOV holds mid[i] on one axis (lo(k) <= mid[i] <= hi(k)),
+// for i < n, with mid nondecreasing (the midpoints of a FOV's columns or rows). So each
+// neighbour's indices are one run [a, b), found by bisection, and a mask is the one before
+// it with the bits flipped of the runs that start or end there: n + 2 |nb| mask operations
+// instead of n |nb| tests, and the same sets as the tests (a NaN bound holds no index).
+template <class Mask, class Lo, class Hi>
+void MidpointMasks(const double* mid, int n, size_t nb, Lo lo, Hi hi, std::vector<Mask>* masks) {
+  static thread_local std::vector<Mask> flips;
+  flips.assign(n + 1, Mask(nb));
+  for (size_t k = 0; k < nb; ++k) {
+    const double l = lo(k), h = hi(k);
+    const int a = static_cast<int>(
+        std::partition_point(mid, mid + n, [l](double m) { return !(m >= l); }) - mid);
+    const int b = static_cast<int>(
+        std::partition_point(mid, mid + n, [h](double m) { return m <= h; }) - mid);
+    if (a < b) {
+      flips[a].Flip(k);
+      flips[b].Flip(k);
+    }
+  }
+  if (masks->size() < static_cast<size_t>(n)) masks->resize(n, Mask(nb));
+  Mask none(nb);
+  for (int i = 0; i < n; ++i) (*masks)[i].SetXor(i == 0 ? none : (*masks)[i - 1], flips[i]);
+}
 
 template <class Mask, class Field>
 void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B,
@@ -206,29 +243,30 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
   // neighbours' FOVs contain that midpoint.
   const int ncol = ix1 - ix0 + 1, nrow = iy1 - iy0 + 1;
   // Scratch kept per thread (a UAV's step evaluates once; no allocation once large enough).
-  static thread_local std::vector<double> ox, oy, hs;
+  static thread_local std::vector<double> ox, oy, hs, mid;
   static thread_local std::vector<Mask> colmask, rowmask;
   static thread_local std::vector<int> runs, run_group;
   static thread_local std::vector<double> run_h;
   static thread_local std::vector<uint8_t> need;
   ox.resize(ncol);
   oy.resize(nrow);
-  colmask.assign(ncol, Mask(nb.size()));
-  rowmask.assign(nrow, Mask(nb.size()));
+  mid.resize(std::max(ncol, nrow));
   for (int i = 0; i < ncol; ++i) {
     const double lo = std::max(B.x0, (ix0 + i) * c), hi = std::min(B.x1, (ix0 + i + 1) * c);
     ox[i] = std::max(0.0, hi - lo);
-    const double xm = 0.5 * (lo + hi);
-    for (size_t k = 0; k < nb.size(); ++k)
-      if (xm >= nb[k].fov.x0 && xm <= nb[k].fov.x1) colmask[i].Set(k);
+    mid[i] = 0.5 * (lo + hi);
   }
+  MidpointMasks(
+      mid.data(), ncol, nb.size(), [&](size_t k) { return nb[k].fov.x0; },
+      [&](size_t k) { return nb[k].fov.x1; }, &colmask);
   for (int j = 0; j < nrow; ++j) {
     const double lo = std::max(B.y0, (iy0 + j) * c), hi = std::min(B.y1, (iy0 + j + 1) * c);
     oy[j] = std::max(0.0, hi - lo);
-    const double ym = 0.5 * (lo + hi);
-    for (size_t k = 0; k < nb.size(); ++k)
-      if (ym >= nb[k].fov.y0 && ym <= nb[k].fov.y1) rowmask[j].Set(k);
+    mid[j] = 0.5 * (lo + hi);
   }
+  MidpointMasks(
+      mid.data(), nrow, nb.size(), [&](size_t k) { return nb[k].fov.y0; },
+      [&](size_t k) { return nb[k].fov.y1; }, &rowmask);
   auto inv_sum = [&](const Mask& mask) {
     double s = inv_w;
     mask.ForEach([&](size_t k) { s += nb[k].inv_f; });

@@ -421,5 +421,49 @@ TEST(CoverageTest, SumAreaVectorAndScalarLoopsAgree) {
   }
 }
 
+// The masks of the columns (or rows) a FOV's midpoints fall in, by runs and flips, are
+// the sets the direct test gives (lo <= mid <= hi), for every mask type: bounds on a
+// midpoint exactly, repeated midpoints, empty and inverted ranges, a NaN bound.
+template <class Mask>
+void CheckMidpointMasks(size_t nb, uint64_t seed) {
+  Rng rng(seed, Stream::kFire);
+  for (int c = 0; c < 30; ++c) {
+    const int n = 1 + static_cast<int>(80 * rng.Uniform());
+    std::vector<double> mid(n);
+    double x = 100 * rng.Uniform();
+    for (double& m : mid) m = x += rng.Uniform() < 0.2 ? 0.0 : rng.Uniform();
+    std::vector<double> lo(nb), hi(nb);
+    for (size_t k = 0; k < nb; ++k) {
+      const double u = rng.Uniform();
+      lo[k] = u < 0.2 ? mid[static_cast<size_t>(n * rng.Uniform())] : x * 1.2 * rng.Uniform() - 5;
+      hi[k] =
+          u > 0.8 ? mid[static_cast<size_t>(n * rng.Uniform())] : lo[k] + 40 * rng.Uniform() - 5;
+      if (rng.Uniform() < 0.03) (rng.Uniform() < 0.5 ? lo[k] : hi[k]) = std::nan("");
+    }
+    std::vector<Mask> masks;
+    coverage_internal::MidpointMasks(
+        mid.data(), n, nb, [&](size_t k) { return lo[k]; }, [&](size_t k) { return hi[k]; },
+        &masks);
+    int set = 0;
+    for (int i = 0; i < n; ++i) {
+      std::vector<bool> got(nb, false);
+      masks[i].ForEach([&](size_t k) { got[k] = true; });
+      for (size_t k = 0; k < nb; ++k) {
+        const bool want = mid[i] >= lo[k] && mid[i] <= hi[k];
+        EXPECT_EQ(got[k], want) << "case " << c << " index " << i << " neighbour " << k;
+        set += want;
+      }
+    }
+    EXPECT_GT(set, 0) << "case " << c;
+  }
+}
+
+TEST(CoverageTest, MidpointMasksEqualTheDirectTest) {
+  CheckMidpointMasks<coverage_internal::WordMask>(40, 21);
+  CheckMidpointMasks<coverage_internal::WordMask>(64, 22);
+  CheckMidpointMasks<coverage_internal::FixedMask>(150, 23);
+  CheckMidpointMasks<coverage_internal::VectorMask>(1100, 24);
+}
+
 }  // namespace
 }  // namespace wildfire
