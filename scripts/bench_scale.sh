@@ -23,14 +23,19 @@ for n in "${sizes[@]}"; do
   swarm=$!
   startup="" rss_fs=0 rss_gs=0
   declare -A rss_agent=()
+  # Sampled once a second with bash builtins only: forking a reader per process (awk, cat)
+  # five times a second cost the 100-agent run a fifth of its steps/s on 2 cores.
+  polls=0
   while kill -0 $swarm 2>/dev/null; do
-    if [ -z "$startup" ] && [ "$(cat "$out/metrics.csv" 2>/dev/null | wc -l)" -ge 2 ]; then
+    if [ -z "$startup" ] && { read -r _ && read -r _; } < "$out/metrics.csv" 2>/dev/null; then
       startup=$(echo "$(date +%s.%N) - $t0" | bc)
     fi
-    if [ -f "$out/processes.txt" ]; then
+    if [ -f "$out/processes.txt" ] && [ $((polls % 5)) -eq 0 ]; then
       while read -r role id pid; do
-        kb=$(awk '/^VmHWM/{print $2}' "/proc/$pid/status" 2>/dev/null) || continue
-        [ -n "$kb" ] || continue
+        kb=0
+        { while read -r key value _; do
+            [ "$key" = VmHWM: ] && { kb=$value; break; }
+          done < "/proc/$pid/status"; } 2>/dev/null || continue
         case "$role" in
           fire_server) [ "$kb" -gt "$rss_fs" ] && rss_fs=$kb ;;
           ground_station) [ "$kb" -gt "$rss_gs" ] && rss_gs=$kb ;;
@@ -38,6 +43,7 @@ for n in "${sizes[@]}"; do
         esac
       done < "$out/processes.txt"
     fi
+    polls=$((polls + 1))
     sleep 0.2
   done
   wait $swarm; rc=$?
