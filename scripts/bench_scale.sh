@@ -27,7 +27,7 @@ for n in "${sizes[@]}"; do
   # five times a second cost the 100-agent run a fifth of its steps/s on 2 cores.
   polls=0
   while kill -0 $swarm 2>/dev/null; do
-    if [ -z "$startup" ] && { read -r _ && read -r _; } < "$out/metrics.csv" 2>/dev/null; then
+    if [ -z "$startup" ] && { { read -r _ && read -r _; } < "$out/metrics.csv"; } 2>/dev/null; then
       startup=$(echo "$(date +%s.%N) - $t0" | bc)
     fi
     if [ -f "$out/processes.txt" ] && [ $((polls % 5)) -eq 0 ]; then
