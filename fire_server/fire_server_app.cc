@@ -14,6 +14,9 @@ void FireServerOptions::AddTo(FlagSet* f) {
   dds.AddTo(f);
   mode.AddTo(f);
   timing.AddTo(f);
+  f->Double("pace", &pace, 0, 1e6, "X",
+            "lockstep: at most X simulated seconds a wall second (default 0: as fast as the team "
+            "answers); the results are the same");
   f->Bool("quiet", &quiet, "print only failures");
 }
 
@@ -41,9 +44,12 @@ FireServerApp::FireServerApp(const Scenario& s, const FireServerOptions& o)
         if (o.mode.realtime)
           p.role = std::make_unique<FreeRunningClock>(s, LoadRosGrid(s), o.timing.Resolve(),
                                                       o.mode.speed, p.link.get());
-        else
-          p.role =
+        else {
+          auto clock =
               std::make_unique<LockstepClock>(s, LoadRosGrid(s), o.timing.Resolve(), p.link.get());
+          clock->SetPace(o.pace);
+          p.role = std::move(clock);
+        }
         p.link->Attach(p.role.get());
         return p;
       }) {}

@@ -21,6 +21,7 @@ struct FireServerOptions {
   DdsOptions dds;
   ModeFlags mode;
   TimingFlags timing;
+  double pace = 0;  // lockstep: at most this many simulated seconds a wall second (0: no limit)
   bool quiet = false;
   void AddTo(FlagSet* flags);
 };

@@ -10,5 +10,9 @@ int main(int argc, char** argv) {
       "The world clock and the fire: publishes fire tiles, ticks and each agent's radio over\n"
       "DDS, and runs discovery for the domain.");
   o.AddTo(&flags);
-  return RunProcessMain<FireServerApp>(argc, argv, flags, o);
+  return RunProcessMain<FireServerApp>(argc, argv, flags, o, [&o](const Scenario&) {
+    if (o.pace > 0 && o.mode.realtime)
+      throw ConfigError("--pace takes effect only in lockstep (free running: --speed)", "--pace",
+                        std::to_string(o.pace), "lockstep only");
+  });
 }

@@ -5,13 +5,16 @@
 #   scripts/run_swarm.sh [--uavs N] [--config FILE] [--out DIR] [--steps K] [--seed S]
 #                        [--loss P] [--domain D] [--deadline-ms MS] [--startup-s S]
 #                        [--clock-silence-s S] [--station-timeout-s S]
-#                        [--realtime [--speed X] [--interest range|none]]
+#                        [--realtime [--speed X] [--interest range|none]] [--pace X]
 #                        [--transport shm|udp] [--discovery server|simple] [--netns]
 #                        [--secure [--keystore DIR]]
 #                        [--live PORT [--live-bind ADDR] [--live-hold]]
 #                        [--no-plots] [--quiet]
 #
 # The timing flags (--deadline-ms ... --station-timeout-s) go to every process alike.
+# --pace X (lockstep): at most X simulated seconds a wall second (the fire server holds
+# each tick until it is due), to watch a run or inject faults by hand at a known speed on
+# any machine; the results are the same.
 # --discovery simple: standard SPDP/SEDP discovery in place of the fire server's discovery
 # server, so any DDS implementation or tool on the host (or in the lab) can watch every topic.
 # Writes the run directory (as wildfire_sim does) plus processes.txt ("role id pid")
@@ -47,9 +50,9 @@ bin="$root/build/bin"
 supervisor=(/usr/bin/python3 "$root/scripts/wildfire/supervisor.py")
 
 uavs="" config="" out="" steps="" seed="" loss="" domain="" deadline="" startup="" silence="" station_timeout="" plots=1 quiet=0
-discovery_mode=server secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0
+discovery_mode=server secure=0 keystore="" realtime=0 speed="" interest="" transport="" netns=0 pace=""
 live="" live_bind="" live_hold=0
-usage() { sed -n '2,42p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,45p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "run_swarm: $1 needs a value (see --help)" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -66,6 +69,7 @@ while [ $# -gt 0 ]; do
     --station-timeout-s) need "$@"; station_timeout="$2"; shift 2 ;;
     --realtime) realtime=1; shift ;;
     --speed) need "$@"; speed="$2"; shift 2 ;;
+    --pace) need "$@"; pace="$2"; shift 2 ;;
     --interest) need "$@"; interest="$2"; shift 2 ;;
     --transport) need "$@"; transport="$2"; shift 2 ;;
     --discovery) need "$@"; discovery_mode="$2"; shift 2 ;;
@@ -111,6 +115,8 @@ common=("${scenario[@]}" --domain "$domain")
 [ -n "$keystore" ] && [ $secure -eq 0 ] && { echo "run_swarm: --keystore takes effect only with --secure" >&2; exit 2; }
 [ -n "$speed" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --speed takes effect only with --realtime" >&2; exit 2; }
 [ -n "$interest" ] && [ $realtime -eq 0 ] && { echo "run_swarm: --interest takes effect only with --realtime" >&2; exit 2; }
+[ -n "$pace" ] && [ $realtime -eq 1 ] && { echo "run_swarm: --pace is for lockstep (free running: --speed)" >&2; exit 2; }
+fire_pace=(); [ -n "$pace" ] && fire_pace=(--pace "$pace")
 case "$interest" in ""|range|none) ;; *) echo "run_swarm: --interest $interest: must be range or none" >&2; exit 2 ;; esac
 case "$transport" in ""|shm|udp) ;; *) echo "run_swarm: --transport $transport: must be shm or udp" >&2; exit 2 ;; esac
 # The network: section (the lab's impairments): only with --netns.
@@ -162,7 +168,7 @@ check_live=("${station_live[@]}")
 
 # Every value passed on is checked once, up front, by the programs themselves
 # (--check: the same message and exit 2 as a real start), before anything starts.
-for check in "fire_server ${common[*]@Q}" "ground_station ${common[*]@Q} --out ${out@Q} ${check_live[*]@Q}" \
+for check in "fire_server ${common[*]@Q} ${fire_pace[*]@Q}" "ground_station ${common[*]@Q} --out ${out@Q} ${check_live[*]@Q}" \
              "uav_agent ${common[*]@Q}${interest:+ --interest $interest} --id 0"; do
   eval "set -- $check"
   prog="$1"; shift
@@ -279,7 +285,7 @@ net_args() {  # role id: where the process's Fast DDS listens (the lab only)
 }
 
 # The fire server first: it runs discovery (clients retry until it is up).
-start fire_server 0 "$bin/fire_server" "${common[@]}" $(net_args fire_server 0)
+start fire_server 0 "$bin/fire_server" "${common[@]}" "${fire_pace[@]}" $(net_args fire_server 0)
 server_pid=${pids[0]}
 start ground_station 0 "$bin/ground_station" "${common[@]}" $(net_args ground_station 0) --out "$out" "${station_live[@]}"
 gs_pid=${pids[1]}

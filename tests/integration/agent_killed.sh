@@ -3,7 +3,9 @@
 # summary.json record it, agents_alive falls, the others go on and the run exits 0.
 source "$(dirname "$0")/lib.sh"
 out="$WORK/run"
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 400 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
+# Paced (20 simulated s a wall s, 2 s or more): unpaced, a fast machine can run the 300
+# steps after step 100 before the kill lands.
+"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 400 --pace 20 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
 PIDS+=($!)
 swarm=$!
 wait_rows "$out" 100 60 || fail "the run did not reach step 100"

@@ -6,7 +6,9 @@
 # the recovery figure of the loss.
 source "$(dirname "$0")/lib.sh"
 out="$WORK/run"
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 10000 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
+# Paced (100 simulated s a wall s, 10 s or more), so that the restarted process has
+# the seconds it needs to discover and join on any machine.
+"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 10000 --pace 100 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
 PIDS+=($!); swarm=$!
 wait_rows "$out" 300 60 || fail "the run did not reach step 300"
 # A second process for uav 1, which is live: refused, and it says so.

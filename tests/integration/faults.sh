@@ -14,16 +14,19 @@ mode="${1:?lockstep, realtime or secure}"
 TEST_NAME="faults_$mode"
 out="$WORK/run"
 flags=(${FAULTS_EXTRA:-})
+swarm_flags=()
 case "$mode" in
-  lockstep) n=5 steps=20000 ;;
+  # Paced (at most 100 simulated s a wall s: 30 s or more): unpaced, a fast machine ran
+  # the 20 000 steps this had in 6.7 s and ended before uav 3 could rejoin.
+  lockstep) n=5 steps=30000 swarm_flags=(--pace 100) ;;
   realtime) n=4 steps=1500 flags=(--realtime --speed 10) ;;
   secure)
-    n=10 steps=6000
+    n=10 steps=6000 swarm_flags=(--pace 50)  # 12 s or more: a secured restart takes seconds
     bash "$ROOT/scripts/make_keystore.sh" "$WORK/ks" --uavs $n > "$WORK/ks.log" 2>&1 || { cat "$WORK/ks.log"; fail "make_keystore.sh"; }
     flags=(--secure --keystore "$WORK/ks") ;;
   *) fail "unknown mode '$mode'" ;;
 esac
-"$ROOT/scripts/run_swarm.sh" --uavs $n --steps $steps "${flags[@]}" --domain $DOMAIN --out "$out" --no-plots --quiet \
+"$ROOT/scripts/run_swarm.sh" --uavs $n --steps $steps "${flags[@]}" "${swarm_flags[@]}" --domain $DOMAIN --out "$out" --no-plots --quiet \
   > "$WORK/swarm.log" 2>&1 &
 PIDS+=($!); swarm=$!
 

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # A late agent, started after the run began, joins at the next frame step, gets the
-# current fire map (transient-local tiles) and flies. The run is long (8000 steps of
-# 2 agents, ~10 s) because discovering and matching a new process can take seconds.
+# current fire map (transient-local tiles) and flies. The run is long (8000 steps,
+# paced to 8 s or more) because discovering and matching a new process can take seconds.
 source "$(dirname "$0")/lib.sh"
 out="$WORK/run"
 common=(--uavs 3 --steps 8000 --domain $DOMAIN)
 "$BIN/ground_station" "${common[@]}" --out "$out" --quiet > "$WORK/gs.log" 2>&1 & PIDS+=($!); gs=$!
-"$BIN/fire_server" "${common[@]}" --startup-s 2 --quiet > "$WORK/fs.log" 2>&1 & PIDS+=($!)
+"$BIN/fire_server" "${common[@]}" --startup-s 2 --pace 100 --quiet > "$WORK/fs.log" 2>&1 & PIDS+=($!)
 for i in 0 1; do "$BIN/uav_agent" "${common[@]}" --id $i --quiet > "$WORK/a$i.log" 2>&1 & PIDS+=($!); done
 wait_rows "$out" 200 60 || fail "the run did not reach step 200"
 "$BIN/uav_agent" "${common[@]}" --id 2 > "$WORK/a2.log" 2>&1 & PIDS+=($!)

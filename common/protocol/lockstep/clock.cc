@@ -172,7 +172,7 @@ void LockstepClock::TryStart(double now_s) {
   std::set<int> admitted;
   for (const auto& [id, m] : roster_) admitted.insert(id);
   SendRadios(admitted, now_s);
-  tick_sent_s_ = now_s;
+  tick_sent_s_ = started_s_ = now_s;
   if (s_.steps == 0) phase_ = Phase::kFinished;
 }
 
@@ -378,6 +378,10 @@ double LockstepClock::Poll(double now_s) {
       continue;
     }
     if (!StationsAllow(false, now_s, &wake)) return wake;
+    if (pace_ > 0) {  // not ahead of the pace: tick k + 1 at dt (k + 1) / pace after the start
+      const double due = started_s_ + s_.dt_s * (k_ + 1) / pace_;
+      if (now_s < due) return due;
+    }
     Advance(now_s);
   }
   return kNever;

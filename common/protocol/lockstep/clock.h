@@ -26,6 +26,10 @@
 //   computer rebooted is still in the air) or from its start. A claim for a
 //   live id from another writer is refused and held: it is admitted if the
 //   owner is lost.
+// Pace (SetPace, the fire server's --pace). At most X simulated seconds a wall
+//   second: tick k + 1 goes out no earlier than dt k+1 / X after the start, so a
+//   fast machine does not outrun a person watching it or a fault injected by
+//   hand. It moves no result: the steps and their messages are the same.
 #pragma once
 
 #include <cstdint>
@@ -71,6 +75,8 @@ class LockstepClock : public ClockRole {
   // The caller runs StepFire itself, beside the members' steps (wildfire_sim): Poll then
   // steps the fire only when every member has answered and it has not been stepped.
   void SetCallerStepsFire(bool yes) { caller_steps_fire_ = yes; }
+  // At most `sim_s_per_wall_s` simulated seconds a wall second (0: as fast as the team answers).
+  void SetPace(double sim_s_per_wall_s) { pace_ = sim_s_per_wall_s; }
 
   Phase phase() const { return phase_; }
   RunState run_state() const override;
@@ -154,6 +160,8 @@ class LockstepClock : public ClockRole {
   bool batch_due_ = false, batch_sent_ = false;
   FramePublisher frames_;
   double tick_sent_s_ = 0;
+  double started_s_ = 0;  // when tick 0 went out
+  double pace_ = 0;
   bool stall_logged_ = false;
 
   uint64_t dropped_ = 0;

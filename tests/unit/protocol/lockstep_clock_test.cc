@@ -41,16 +41,16 @@ class LockstepClockTest : public ::testing::Test {
     m.recorded_step = recorded;
     clock_->OnStation(m, StationSender(), now);
   }
-  // Everyone joins and is ready; the clock starts at t = 0.
-  void StartAll() {
+  // Everyone joins and is ready; the clock starts at t = t0.
+  void StartAll(double t0 = 0) {
     std::vector<int> ids;
     for (int i = 0; i < s_.team.uavs; ++i) {
       MatchAgent(i);
-      clock_->OnState(Join(i), AgentSender(i), 0);
+      clock_->OnState(Join(i), AgentSender(i), t0);
       ids.push_back(i);
     }
-    ReadyStation(ids);
-    clock_->Poll(0);
+    ReadyStation(ids, -1, -1, t0);
+    clock_->Poll(t0);
     ASSERT_EQ(clock_->phase(), LockstepClock::Phase::kRunning);
   }
   // Every member in `ids` answers step k + 1; the station keeps up.
@@ -446,6 +446,30 @@ TEST_F(LockstepClockTest, TheClockNeverRunsFurtherAheadThanTheStationWindow) {
     clock_->Poll(0.01 * k);
   }
   EXPECT_EQ(clock_->step(), 3) << "at most 4 steps ahead of recorded step -1";
+}
+
+TEST_F(LockstepClockTest, APacedClockHoldsEachTickUntilItIsDue) {
+  Scenario s = SmallScenario(2, 10);
+  s.fire.publish_every = 1000;
+  Make(s);
+  clock_->SetPace(2.0);  // 2 simulated s a wall s: tick k at k dt / 2 = 0.05 k s after the start
+  const double t0 = 100.0;
+  StartAll(t0);  // tick 0
+  double now = t0;
+  for (int k = 1; k <= 5; ++k) {
+    Answer({0, 1}, now);
+    StationKeepsUp(now);
+    const double due = t0 + s_.dt_s * k / 2.0;
+    EXPECT_DOUBLE_EQ(clock_->Poll(now), due) << "tick " << k << " is due then, not before";
+    EXPECT_EQ(clock_->step(), k - 1);
+    now = due - 1e-6;
+    clock_->Poll(now);
+    EXPECT_EQ(clock_->step(), k - 1) << "a microsecond early";
+    now = due;
+    clock_->Poll(now);
+    ASSERT_EQ(clock_->step(), k) << "on time";
+    EXPECT_EQ(out_.ticks.back().step, k);
+  }
 }
 
 TEST_F(LockstepClockTest, TheLastTickSaysDoneAndNothingFollows) {
