@@ -9,18 +9,22 @@
 #                  WaitSet, as ours, and answering from the listener)
 #   free-running   30 agents at speed 10 (100 loops a wall second each): CPU per
 #                  peer delivery and late loops against the bare all-to-all
-#                  exchange of 30 processes at 100 Hz
+#                  exchange of 30 processes at 100 Hz, and that exchange raised
+#                  (doubling, to 1600 Hz) until 1% of its loops start late:
+#                  deliveries/s, CPU per delivery, late loops
 #
-#   scripts/bench_floor.sh [--steps K] [--rt-steps K]   (defaults: the paper's 6000; 1500)
+#   scripts/bench_floor.sh [--steps K] [--rt-steps K] [--no-sweep]
+#                                        (defaults: the paper's 6000; 1500; the sweep on)
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$root/build/bin"
-steps="" rt_steps=1500
+steps="" rt_steps=1500 sweep=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps="$2"; shift 2 ;;
     --rt-steps) rt_steps="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --no-sweep) sweep=0; shift ;;
+    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench_floor: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -92,3 +96,22 @@ us="$(echo "scale=1; 1000000 * $cpu / $received" | bc)"
 late="$(printf %.2f "$(echo "scale=4; 100 * $overruns / $loops" | bc)")"
 echo "free-running, 30 agents at 100 Hz: floor $floor_us us of CPU per delivery, $floor_late late loops ($(field deliveries_per_s "$e") deliveries/s, $(field cpu_cores "$e") cores)"
 echo "  the mode ($rt_steps steps, whole processes, start-up included): $us us per delivery ($(printf %.2f "$(echo "scale=3; $us / $floor_us" | bc)")x the floor), ${late}% overruns, $received deliveries in $(printf %.1f "$wall") s wall"
+
+# The bare exchange raised until the machine saturates: doubling the rate (at most
+# 1600 Hz) until 1% of the loops start late or fewer than 99% of those due run.
+[ "$sweep" -eq 1 ] || exit 0
+echo "the bare exchange of 30 processes, raised until 1% of the loops start late:"
+for hz in 100 200 400 800 1600; do
+  if [ "$hz" -eq 100 ]; then x="$e"; else
+    x="$("$bin/dds_floor" --mode exchange --agents 30 --rate "$hz" --seconds 6 --domain "$(domain)")" ||
+      { echo "bench_floor: the exchange at $hz Hz failed" >&2; exit 1; }
+  fi
+  l="$(field late_loops "$x")" run="$(field loops_run "$x")"
+  printf '  %5d Hz: %8.0f deliveries/s, %5s cores, %5s us per delivery, %6s late, %6s of the loops due run\n' \
+    "$hz" "$(field deliveries_per_s "$x")" "$(field cpu_cores "$x")" "$(field cpu_us_per_delivery "$x")" "$l" "$run"
+  if [ "$(echo "${l%\%} >= 1 || ${run%\%} < 99" | bc)" -eq 1 ]; then
+    echo "  so 30 processes keep up to below $hz Hz here ($(field deliveries_per_s "$x") deliveries/s at $hz Hz)"
+    exit 0
+  fi
+done
+echo "  30 processes kept up at every rate tried (1600 Hz)"
