@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # A hostile participant on the run's domain changes nothing: its samples are
 # dropped and counted, and the results equal wildfire_sim's for the same scenario.
-# The run is long (10000 steps, ~15 s): discovering a new participant can take seconds.
+# The run is long (10000 steps, paced to 10 s or more): discovering a new participant can
+# take seconds, and a fast machine runs the steps unpaced in about 3 s.
 source "$(dirname "$0")/lib.sh"
 out="$WORK/run"
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 10000 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
+"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 10000 --pace 100 --domain $DOMAIN --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
 PIDS+=($!); swarm=$!
 wait_rows "$out" 50 60 || { tail -n 3 "$out"/logs/*.log; fail "the run did not start"; }
 "$BIN/hostile_participant" --uavs 4 --domain $DOMAIN --seconds 60 > "$WORK/hostile.log" 2>&1 & PIDS+=($!); hostile=$!

@@ -78,7 +78,8 @@ ok "run_swarm.sh, port in use: exit 2, nothing started"
 # results; the page stays up after the run until SIGTERM, and the exit is 0.
 port=$(free_port)
 ls="$WORK/ls"
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 1500 --domain $DOMAIN --out "$ls" --live "$port" --live-hold \
+# Paced (3 s or more): unpaced, a fast machine runs it in about 0.6 s, two frames of the stream.
+"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 1500 --pace 50 --domain $DOMAIN --out "$ls" --live "$port" --live-hold \
   --no-plots --quiet > "$WORK/ls.log" 2>&1 & PIDS+=($!); swarm=$!
 wait_rows "$ls" 5 60 || { cat "$WORK/ls.log"; fail "the lockstep run did not start"; }
 timeout 60 curl -sN "http://127.0.0.1:$port/events" > "$WORK/ls.events" 2> /dev/null &

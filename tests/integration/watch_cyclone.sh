@@ -26,9 +26,11 @@ watch "$rt" 3
 wait $swarm || { cat "$WORK/rt.log"; fail "the free-running run failed"; }
 ok "free-running with --discovery simple: Cyclone DDS read every UAV's state ($(head -1 "$rt.watch"))"
 
-# Lockstep, standard discovery: watched, and still wildfire_sim's results.
+# Lockstep, standard discovery: watched, and still wildfire_sim's results. Paced (6 s or
+# more): unpaced, a fast machine ran the 3000 steps in 1.2 s, before Cyclone had
+# discovered every agent's writer (it saw 3 of 4).
 ls="$WORK/ls"
-"$ROOT/scripts/run_swarm.sh" --discovery simple --uavs 4 --steps 3000 --domain $DOMAIN --out "$ls" \
+"$ROOT/scripts/run_swarm.sh" --discovery simple --uavs 4 --steps 3000 --pace 500 --domain $DOMAIN --out "$ls" \
   --no-plots --quiet > "$WORK/ls.log" 2>&1 & PIDS+=($!); swarm=$!
 watch "$ls" 2
 [ "$(seen "$ls")" = 4 ] || fail "lockstep, --discovery simple: Cyclone saw $(seen "$ls") of 4 UAVs"
@@ -56,9 +58,10 @@ else
   echo "skipped the lab case: needs root"
 fi
 
-# The default, the fire server's discovery server: a standard participant discovers nothing.
+# The default, the fire server's discovery server: a standard participant discovers nothing
+# (paced as above, so that it is watched while the run is live).
 ds="$WORK/ds"
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 3000 --domain $DOMAIN --out "$ds" --no-plots --quiet \
+"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 3000 --pace 500 --domain $DOMAIN --out "$ds" --no-plots --quiet \
   > "$WORK/ds.log" 2>&1 & PIDS+=($!); swarm=$!
 watch "$ds" 2
 grep -q "samples=0 " "$ds.watch" || fail "with the discovery server, Cyclone read samples: $(head -1 "$ds.watch")"
