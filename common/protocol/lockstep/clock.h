@@ -27,7 +27,8 @@
 //   live id from another writer is refused and held: it is admitted if the
 //   owner is lost.
 // Pace (SetPace, the fire server's --pace). At most X simulated seconds a wall
-//   second: tick k + 1 goes out no earlier than dt k+1 / X after the start, so a
+//   second: tick k + 1 goes out no earlier than dt (k + 1) / X after tick 0 (a
+//   schedule, so after a stall the clock catches up to it at full speed), so a
 //   fast machine does not outrun a person watching it or a fault injected by
 //   hand. It moves no result: the steps and their messages are the same.
 #pragma once
