@@ -3,7 +3,8 @@
 # of the paper scenario (K simulated steps) with the range filter and, with
 # --compare, one without (--interest none), and:
 #   overruns   agent loops that missed their period, % of agent steps run
-#   steps      agent steps run, % of the steps due (a loop that overran skips ahead)
+#   steps      agent steps run, % of the loops their schedules called for (an overrun
+#              runs one late loop and skips the others it spans: they are counted as due)
 #   recv/step  peer states an agent received per step it ran (after the writers' range filter)
 #   heard      % of received states the radio rule accepted (in range, not lost)
 #   cpu        user + system CPU seconds of all processes per wall second
@@ -48,16 +49,20 @@ for c in "${cases[@]}"; do
     /usr/bin/python3 - "$out" "$n" "$x" "$interest" "$steps" "$wall" "$cpu" "${prev_cpu:-0}" <<'PY'
 import glob, re, sys
 out, n, x, interest, steps, wall, cpu, prev = sys.argv[1:]
-ran = over = recv = heard = 0
+ran = over = recv = heard = skipped = reported = 0
 for f in glob.glob(out + "/logs/uav_agent_*.log"):
     for line in open(f):
-        m = re.search(r"(\d+) steps, (\d+) overruns; heard (\d+) of (\d+) peer states", line)
+        m = re.search(r"(\d+) steps, (\d+) overruns; heard (\d+) of (\d+) peer states.*; (\d+) loops due not run", line)
         if m:
-            ran += int(m[1]); over += int(m[2]); heard += int(m[3]); recv += int(m[4])
-due = int(n) * int(steps)
+            ran += int(m[1]); over += int(m[2]); heard += int(m[3]); recv += int(m[4]); skipped += int(m[5])
+            reported += 1
+# Due: what each agent's own schedule called for from its first step to its last (an agent
+# flies from its first tick until it hears the clock's last, so this is not agents x steps);
+# an agent that reported nothing ran none of the run's steps.
+due = ran + skipped + max(0, int(n) - reported) * int(steps)
 cpu_s = float(cpu) - float(prev)
 print("%6s %6s %8s %9.2f%% %7.1f%% %10.1f %6.1f%% %6.2f %7.1f" % (
-    n, x, interest, 100.0 * over / max(1, ran), 100.0 * ran / due, recv / max(1, ran),
+    n, x, interest, 100.0 * over / max(1, ran), 100.0 * ran / max(1, due), recv / max(1, ran),
     100.0 * heard / max(1, recv), cpu_s / float(wall), float(wall)))
 PY
     prev_cpu="$cpu"

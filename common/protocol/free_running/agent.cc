@@ -101,6 +101,7 @@ double FreeRunningAgent::Poll(double now_s) {
     // and the schedule starts again from now rather than catching up in a burst.
     if (now_s - next_step_s_ > period_s_) {
       ++overruns_;
+      skipped_ += static_cast<long>((now_s - next_step_s_) / period_s_);
       next_step_s_ = now_s;
     }
     Step(now_s);
@@ -127,7 +128,8 @@ std::string FreeRunningAgent::Report() const {
   return std::to_string(steps_) + " steps, " + std::to_string(overruns_) + " overruns; heard " +
          std::to_string(heard_total_) + " of " + std::to_string(received_) +
          " peer states received (" +
-         std::to_string(steps_ ? static_cast<double>(received_) / steps_ : 0.0) + " a step)";
+         std::to_string(steps_ ? static_cast<double>(received_) / steps_ : 0.0) + " a step); " +
+         std::to_string(skipped_) + " loops due not run";
 }
 
 }  // namespace wildfire

@@ -43,6 +43,9 @@ class FreeRunningAgent : public AgentRole {
   const UavState& state() const override { return self_; }
   long overruns() const { return overruns_; }
   long steps() const { return steps_; }
+  // Loops its schedule called for that it did not run: an overrun runs one late
+  // loop for every period it spans. steps() + skipped() is the loops due.
+  long skipped() const { return skipped_; }
   // Peer states received, and those that passed the range filter and the loss.
   long received() const { return received_; }
   long heard() const { return heard_total_; }
@@ -70,7 +73,7 @@ class FreeRunningAgent : public AgentRole {
   double next_join_s_ = 0, next_step_s_ = 0, last_tick_s_ = -1, first_poll_s_ = -1;
   std::map<int, Heard> latest_;
   std::map<int, LinkStat> links_;
-  long overruns_ = 0, steps_ = 0, received_ = 0, heard_total_ = 0;
+  long overruns_ = 0, skipped_ = 0, steps_ = 0, received_ = 0, heard_total_ = 0;
 };
 
 }  // namespace wildfire

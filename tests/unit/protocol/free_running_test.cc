@@ -205,6 +205,7 @@ TEST_F(FreeRunningAgentTest, JoinsUntilItsFirstTickThenFliesFromItsStartOncePerP
   EXPECT_EQ(out_.sent.size(), 2u);
   EXPECT_EQ(agent_->steps(), 2);
   EXPECT_EQ(agent_->overruns(), 0);
+  EXPECT_EQ(agent_->skipped(), 0);
 }
 
 TEST_F(FreeRunningAgentTest, ALoopMoreThanAPeriodLateIsCountedAndNotCaughtUp) {
@@ -214,6 +215,8 @@ TEST_F(FreeRunningAgentTest, ALoopMoreThanAPeriodLateIsCountedAndNotCaughtUp) {
   agent_->Poll(4.5 * period);  // due at 2 periods: 2.5 late
   EXPECT_EQ(agent_->overruns(), 1);
   EXPECT_EQ(agent_->steps(), 3) << "one step for the late loop, not a burst of the missed ones";
+  EXPECT_EQ(agent_->skipped(), 2) << "due at 2, 3 and 4 periods, one of them run";
+  EXPECT_NE(agent_->Report().find("; 2 loops due not run"), std::string::npos) << agent_->Report();
   EXPECT_EQ(LastSent().overruns, 1) << "reported in its state";
   const double wake = agent_->Poll(4.6 * period);
   EXPECT_NEAR(wake, 5.5 * period, 1e-9) << "the schedule starts again from the late loop";
