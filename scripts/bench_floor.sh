@@ -12,19 +12,24 @@
 #                  exchange of 30 processes at 100 Hz, and that exchange raised
 #                  (doubling, to 1600 Hz) until 1% of its loops start late:
 #                  deliveries/s, CPU per delivery, late loops
+#   100 in real time  100 agents at speed 1 (10 loops a wall second each) against
+#                  the bare exchange of 100 processes at 10 Hz, all to all (the
+#                  paper's every-step beacon with no range filter: the most the
+#                  mode can be sent)
 #
-#   scripts/bench_floor.sh [--steps K] [--rt-steps K] [--no-sweep]
-#                                        (defaults: the paper's 6000; 1500; the sweep on)
+#   scripts/bench_floor.sh [--steps K] [--rt-steps K] [--no-100] [--no-sweep]
+#                                        (defaults: the paper's 6000; 1500; both on)
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$root/build/bin"
-steps="" rt_steps=1500 sweep=1
+steps="" rt_steps=1500 sweep=1 hundred=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps="$2"; shift 2 ;;
     --rt-steps) rt_steps="$2"; shift 2 ;;
     --no-sweep) sweep=0; shift ;;
-    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --no-100) hundred=0; shift ;;
+    -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench_floor: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -76,26 +81,43 @@ echo "  so on $(nproc) cores the paper run cannot step faster than $(echo "scale
 # Free running.
 e="$("$bin/dds_floor" --mode exchange --agents 30 --rate 100 --seconds 6 --domain "$(domain)")" || { echo "bench_floor: the exchange failed" >&2; exit 1; }
 floor_us="$(field cpu_us_per_delivery "$e")" floor_late="$(field late_loops "$e")"
-realtime() {
-  bash "$root/scripts/run_swarm.sh" --realtime --uavs 30 --speed 10 --steps "$rt_steps" --no-plots --quiet --out "$work/rt" > "$work/rt.log" 2>&1 ||
-    { cat "$work/rt.log" >&2; echo "bench_floor: the free-running run failed" >&2; return 1; }
-}
-t0=$(date +%s.%N)
-cpu_of realtime || exit 1
-wall=$(echo "$(date +%s.%N) - $t0" | bc)
-read -r received loops overruns < <(cat "$work"/rt/logs/uav_agent_*.log | /usr/bin/python3 -c '
+# free_running N X K: a free-running run of N agents at speed X for K steps, its
+# whole processes' CPU in $cpu and wall time in $wall; then its agents' closing
+# lines summed: peer states received, loops run, overruns, loops an overrun skipped.
+free_running() {
+  realtime() {
+    bash "$root/scripts/run_swarm.sh" --realtime --uavs "$1" --speed "$2" --steps "$3" --no-plots --quiet --out "$work/rt$1" > "$work/rt$1.log" 2>&1 ||
+      { cat "$work/rt$1.log" >&2; echo "bench_floor: the free-running run of $1 agents failed" >&2; return 1; }
+  }
+  local t0
+  t0=$(date +%s.%N)
+  cpu_of realtime "$@" || exit 1
+  wall=$(echo "$(date +%s.%N) - $t0" | bc)
+  read -r received loops overruns skipped < <(cat "$work"/rt"$1"/logs/uav_agent_*.log | /usr/bin/python3 -c '
 import re, sys
-r = l = o = 0
+r = l = o = k = 0
 for line in sys.stdin:
     m = re.search(r"(\d+) steps, (\d+) overruns; heard \d+ of (\d+) peer states received", line)
     if m:
         l += int(m.group(1)); o += int(m.group(2)); r += int(m.group(3))
-print(r, l, o)')
-[ "${received:-0}" -gt 0 ] || { echo "bench_floor: no agent reported its deliveries" >&2; exit 1; }
-us="$(echo "scale=1; 1000000 * $cpu / $received" | bc)"
-late="$(printf %.2f "$(echo "scale=4; 100 * $overruns / $loops" | bc)")"
+        s = re.search(r"; (\d+) loops due not run", line)
+        k += int(s.group(1)) if s else 0
+print(r, l, o, k)')
+  [ "${received:-0}" -gt 0 ] || { echo "bench_floor: no agent reported its deliveries" >&2; exit 1; }
+  us="$(echo "scale=1; 1000000 * $cpu / $received" | bc)"
+  late="$(printf %.2f "$(echo "scale=4; 100 * $overruns / $loops" | bc)")"
+}
+free_running 30 10 "$rt_steps"
 echo "free-running, 30 agents at 100 Hz: floor $floor_us us of CPU per delivery, $floor_late late loops ($(field deliveries_per_s "$e") deliveries/s, $(field cpu_cores "$e") cores)"
 echo "  the mode ($rt_steps steps, whole processes, start-up included): $us us per delivery ($(printf %.2f "$(echo "scale=3; $us / $floor_us" | bc)")x the floor), ${late}% overruns, $received deliveries in $(printf %.1f "$wall") s wall"
+
+# 100 agents in real time.
+if [ "$hundred" -eq 1 ]; then
+  h="$("$bin/dds_floor" --mode exchange --agents 100 --rate 10 --seconds 10 --domain "$(domain)")" || { echo "bench_floor: the exchange of 100 failed" >&2; exit 1; }
+  echo "100 agents in real time: the bare all-to-all exchange of 100 processes at 10 Hz: $(field cpu_us_per_delivery "$h") us per delivery, $(field late_loops "$h") late loops, $(field loops_run "$h") of the loops due run ($(field deliveries_per_s "$h") deliveries/s, $(field cpu_cores "$h") cores)"
+  free_running 100 1 300
+  echo "  the mode (300 steps, the paper's every-step beacon, the range filter; whole processes, start-up included): ${late}% overruns, $(printf %.1f "$(echo "scale=3; 100 * $loops / ($loops + $skipped)" | bc)")% of its loops due run, $(printf %.1f "$(echo "scale=2; $received / $loops" | bc)") peer states a loop, $(printf %.2f "$(echo "scale=3; $cpu / $wall" | bc)") cores, $us us per delivery"
+fi
 
 # The bare exchange raised until the machine saturates: doubling the rate (at most
 # 1600 Hz) until 1% of the loops start late or fewer than 99% of those due run.
