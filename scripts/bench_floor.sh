@@ -83,26 +83,18 @@ e="$("$bin/dds_floor" --mode exchange --agents 30 --rate 100 --seconds 6 --domai
 floor_us="$(field cpu_us_per_delivery "$e")" floor_late="$(field late_loops "$e")"
 # free_running N X K: a free-running run of N agents at speed X for K steps, its
 # whole processes' CPU in $cpu and wall time in $wall; then its agents' closing
-# lines summed: peer states received, loops run, overruns, loops an overrun skipped.
+# reports summed (scripts/wildfire/agent_reports.py): peer states received, loops
+# run, overruns and the loops due.
+realtime() {
+  bash "$root/scripts/run_swarm.sh" --realtime --uavs "$1" --speed "$2" --steps "$3" --no-plots --quiet --out "$work/rt$1" > "$work/rt$1.log" 2>&1 ||
+    { cat "$work/rt$1.log" >&2; echo "bench_floor: the free-running run of $1 agents failed" >&2; return 1; }
+}
 free_running() {
-  realtime() {
-    bash "$root/scripts/run_swarm.sh" --realtime --uavs "$1" --speed "$2" --steps "$3" --no-plots --quiet --out "$work/rt$1" > "$work/rt$1.log" 2>&1 ||
-      { cat "$work/rt$1.log" >&2; echo "bench_floor: the free-running run of $1 agents failed" >&2; return 1; }
-  }
   local t0
   t0=$(date +%s.%N)
   cpu_of realtime "$@" || exit 1
   wall=$(echo "$(date +%s.%N) - $t0" | bc)
-  read -r received loops overruns skipped < <(cat "$work"/rt"$1"/logs/uav_agent_*.log | /usr/bin/python3 -c '
-import re, sys
-r = l = o = k = 0
-for line in sys.stdin:
-    m = re.search(r"(\d+) steps, (\d+) overruns; heard \d+ of (\d+) peer states received", line)
-    if m:
-        l += int(m.group(1)); o += int(m.group(2)); r += int(m.group(3))
-        s = re.search(r"; (\d+) loops due not run", line)
-        k += int(s.group(1)) if s else 0
-print(r, l, o, k)')
+  read -r loops overruns _ received _ due _ < <(cd "$root/scripts" && /usr/bin/python3 -B -m wildfire.agent_reports "$work/rt$1" "$1" "$3")
   [ "${received:-0}" -gt 0 ] || { echo "bench_floor: no agent reported its deliveries" >&2; exit 1; }
   us="$(echo "scale=1; 1000000 * $cpu / $received" | bc)"
   late="$(printf %.2f "$(echo "scale=4; 100 * $overruns / $loops" | bc)")"
@@ -116,7 +108,7 @@ if [ "$hundred" -eq 1 ]; then
   h="$("$bin/dds_floor" --mode exchange --agents 100 --rate 10 --seconds 10 --domain "$(domain)")" || { echo "bench_floor: the exchange of 100 failed" >&2; exit 1; }
   echo "100 agents in real time: the bare all-to-all exchange of 100 processes at 10 Hz: $(field cpu_us_per_delivery "$h") us per delivery, $(field late_loops "$h") late loops, $(field loops_run "$h") of the loops due run ($(field deliveries_per_s "$h") deliveries/s, $(field cpu_cores "$h") cores)"
   free_running 100 1 300
-  echo "  the mode (300 steps, the paper's every-step beacon, the range filter; whole processes, start-up included): ${late}% overruns, $(printf %.1f "$(echo "scale=3; 100 * $loops / ($loops + $skipped)" | bc)")% of its loops due run, $(printf %.1f "$(echo "scale=2; $received / $loops" | bc)") peer states a loop, $(printf %.2f "$(echo "scale=3; $cpu / $wall" | bc)") cores, $us us per delivery"
+  echo "  the mode (300 steps, the paper's every-step beacon, the range filter; whole processes, start-up included): ${late}% overruns, $(printf %.1f "$(echo "scale=3; 100 * $loops / $due" | bc)")% of its loops due run, $(printf %.1f "$(echo "scale=2; $received / $loops" | bc)") peer states a loop, $(printf %.2f "$(echo "scale=3; $cpu / $wall" | bc)") cores, $us us per delivery"
 fi
 
 # The bare exchange raised until the machine saturates: doubling the rate (at most

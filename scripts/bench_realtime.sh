@@ -46,20 +46,14 @@ for c in "${cases[@]}"; do
     # Children's CPU (the run's processes were waited for by run_swarm, a child of ours).
     cpu=$(awk -v t="$(getconf CLK_TCK)" '{print ($16 + $17) / t}' /proc/$$/stat)
     [ $rc -eq 0 ] || { printf '%6s %6s %8s  FAILED: %s\n' "$n" "$x" "$interest" "$(tail -1 "$out.log")"; continue; }
-    /usr/bin/python3 - "$out" "$n" "$x" "$interest" "$steps" "$wall" "$cpu" "${prev_cpu:-0}" <<'PY'
-import glob, re, sys
+    WILDFIRE_SCRIPTS="$root/scripts" /usr/bin/python3 - "$out" "$n" "$x" "$interest" "$steps" "$wall" "$cpu" "${prev_cpu:-0}" <<'PY'
+import os, sys
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.environ["WILDFIRE_SCRIPTS"])
+from wildfire import agent_reports
 out, n, x, interest, steps, wall, cpu, prev = sys.argv[1:]
-ran = over = recv = heard = skipped = reported = 0
-for f in glob.glob(out + "/logs/uav_agent_*.log"):
-    for line in open(f):
-        m = re.search(r"(\d+) steps, (\d+) overruns; heard (\d+) of (\d+) peer states.*; (\d+) loops due not run", line)
-        if m:
-            ran += int(m[1]); over += int(m[2]); heard += int(m[3]); recv += int(m[4]); skipped += int(m[5])
-            reported += 1
-# Due: what each agent's own schedule called for from its first step to its last (an agent
-# flies from its first tick until it hears the clock's last, so this is not agents x steps);
-# an agent that reported nothing ran none of the run's steps.
-due = ran + skipped + max(0, int(n) - reported) * int(steps)
+t = agent_reports.totals(out, int(n), int(steps))
+ran, over, recv, heard, due = t["ran"], t["overruns"], t["received"], t["heard"], t["due"]
 cpu_s = float(cpu) - float(prev)
 print("%6s %6s %8s %9.2f%% %7.1f%% %10.1f %6.1f%% %6.2f %7.1f" % (
     n, x, interest, 100.0 * over / max(1, ran), 100.0 * ran / max(1, due), recv / max(1, ran),

@@ -75,10 +75,10 @@ foreach(t lockstep_clock_test view_assembler_test lockstep_agent_test lockstep_s
   gtest_discover_tests(${t} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endforeach()
 
-# The Python side (pytest, Debian's python3-pytest): the sweep end to end, the capacity fit,
-# and the supervisor module every script uses (domains, process groups, shm clean-up, exit
-# codes). No cache and no bytecode is written into the tree.
-foreach(t sweep supervisor capacity)
+# The Python side (pytest, Debian's python3-pytest): the sweep end to end, the capacity fit, the
+# sums of the agents' closing reports, and the supervisor module every script uses (domains,
+# process groups, shm clean-up, exit codes). No cache and no bytecode is written into the tree.
+foreach(t sweep supervisor capacity agent_reports)
   add_test(NAME ${t} COMMAND /usr/bin/python3 -m pytest -p no:cacheprovider -q
     ${CMAKE_CURRENT_SOURCE_DIR}/unit/${t}_test.py)
   set_tests_properties(${t} PROPERTIES LABELS unit TIMEOUT 180
