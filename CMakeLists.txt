@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(WILDFIRE_WERROR "Treat warnings as errors in project code" ON)
 option(WILDFIRE_WITH_DDS "Build the DDS processes (needs Fast DDS 2.9)" ON)
+include(cmake/sanitizers.cmake)
 
 # Warnings for project targets only (generated IDL code is kept out).
 function(wildfire_warnings target)

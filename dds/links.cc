@@ -277,8 +277,7 @@ void AgentLink::Drain(double now_s) {
 }
 
 StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
-    : node_(node),
-      in_(node, s, &drops_),
+    : in_(node, s, &drops_),
       status_writer_(node.CreateStationWriter()),
       tick_reader_(node.CreateTickReader()),
       tile_reader_(node.CreateTileReader()),

@@ -179,7 +179,6 @@ class StationLink : public Link, public StationOutbox {
   bool Discovered(std::string* missing) const override;
 
  private:
-  DdsNode& node_;
   Inbound in_;
   StationRole* station_ = nullptr;
   ViewAssembler* view_ = nullptr;

@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(
   cmake gcc g++ make clang-format
+  clang-14 libclang-rt-14-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libyaml-cpp-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

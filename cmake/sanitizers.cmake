@@ -1,0 +1,35 @@
+# Sanitized builds (scripts/build.sh --sanitize LIST, into a folder of their own):
+#   WILDFIRE_SANITIZE   a comma list of address, undefined, thread (empty: none)
+#   WILDFIRE_FUZZ       also build the libFuzzer harnesses of tests/fuzz (clang only)
+# A sanitizer is a property of the whole build (every object, the generated IDL
+# code included, must be instrumented alike), so these are the only flags this
+# project sets for every target. Every report halts the process
+# (-fno-sanitize-recover); tests/sanitizers/ has the runtime options and the
+# suppressions of reports inside Fast DDS 2.9.1.
+set(WILDFIRE_SANITIZE "" CACHE STRING "Sanitizers: a comma list of address, undefined, thread")
+option(WILDFIRE_FUZZ "Build the libFuzzer harnesses (tests/fuzz; needs clang)" OFF)
+
+if(WILDFIRE_SANITIZE)
+  string(REPLACE "," ";" wildfire_sanitizers "${WILDFIRE_SANITIZE}")
+  foreach(s IN LISTS wildfire_sanitizers)
+    if(NOT s MATCHES "^(address|undefined|thread)$")
+      message(FATAL_ERROR "WILDFIRE_SANITIZE = ${WILDFIRE_SANITIZE}: '${s}' is not one of address, undefined, thread")
+    endif()
+  endforeach()
+  if("thread" IN_LIST wildfire_sanitizers AND "address" IN_LIST wildfire_sanitizers)
+    message(FATAL_ERROR "WILDFIRE_SANITIZE = ${WILDFIRE_SANITIZE}: thread and address cannot be combined")
+  endif()
+  string(REPLACE ";" "," wildfire_sanitize_flag "${wildfire_sanitizers}")
+  # -O1 with frame pointers: stacks a reader can follow, at about 2x the Release time.
+  add_compile_options(-fsanitize=${wildfire_sanitize_flag} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g -O1)
+  add_link_options(-fsanitize=${wildfire_sanitize_flag})
+endif()
+
+if(WILDFIRE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WILDFIRE_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+  endif()
+  # Coverage for libFuzzer's guidance in every object; the harnesses link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
