@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "config/load_scenario.h"
+#include "dds/checked_type.h"
 #include "dds/security.h"
 #include "model/grid.h"
 
@@ -414,12 +415,13 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
 void DdsNode::CreateEntities(int uav_id) {
   dds::DomainParticipant* p = e_->participant.p;
 
-  dds::TypeSupport(new msg::TickPubSubType()).register_type(p);
-  dds::TypeSupport(new msg::FireTilePubSubType()).register_type(p);
-  dds::TypeSupport(new msg::RadioPubSubType()).register_type(p);
-  dds::TypeSupport(new msg::StateSamplePubSubType()).register_type(p);
-  dds::TypeSupport(new msg::StationStatusPubSubType()).register_type(p);
-  dds::TypeSupport(new msg::PeerStatePubSubType()).register_type(p);
+  // Checked: a sample fastcdr cannot read is refused and counted, never thrown (checked_type.h).
+  dds::TypeSupport(new CheckedType<msg::TickPubSubType>(&undecodable_)).register_type(p);
+  dds::TypeSupport(new CheckedType<msg::FireTilePubSubType>(&undecodable_)).register_type(p);
+  dds::TypeSupport(new CheckedType<msg::RadioPubSubType>(&undecodable_)).register_type(p);
+  dds::TypeSupport(new CheckedType<msg::StateSamplePubSubType>(&undecodable_)).register_type(p);
+  dds::TypeSupport(new CheckedType<msg::StationStatusPubSubType>(&undecodable_)).register_type(p);
+  dds::TypeSupport(new CheckedType<msg::PeerStatePubSubType>(&undecodable_)).register_type(p);
   // On every participant, so every writer can filter for its readers.
   for (const char* filter_class :
        {RangeFilterFactory::kClassName, RangeFilterFactory::kJoinsClassName})

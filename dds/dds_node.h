@@ -161,6 +161,8 @@ class DdsNode {
   // sample cannot be checked, and is ignored rather than counted as bad.
   bool WriterKnown(const dds::SampleInfo& info) const;
   uint64_t unverified() const { return unverified_; }
+  // Samples that did not deserialize (CheckedType) since the last call: Fast DDS removed them.
+  uint64_t TakeUndecodable() const { return undecodable_.exchange(0); }
   dds::GuardCondition& wake() { return wake_; }
 
  private:
@@ -183,7 +185,8 @@ class DdsNode {
   std::string identity_, permissions_;
   GuidPrefix_t clock_prefix_;
   mutable std::atomic<uint64_t> unverified_{0};
-  RangeFilterFactory range_filter_;  // outlives the participant (declared before e_)
+  mutable std::atomic<uint64_t> undecodable_{0};  // outlives the participant's types
+  RangeFilterFactory range_filter_;               // outlives the participant (declared before e_)
   dds::GuardCondition wake_;
   std::unique_ptr<Entities> e_;  // last: released first
 };

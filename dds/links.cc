@@ -130,6 +130,9 @@ void Inbound::Take(dds::DataReader* reader, Origin origin, const char* what, Del
       deliver(std::move(core), info);
     }
   }
+  // Samples the type refused on the way (CheckedType): dropped by Fast DDS, counted here.
+  for (uint64_t n = node_.TakeUndecodable(); n > 0; --n)
+    drops_->Add("a sample that does not deserialize");
 }
 
 ClockLink::ClockLink(DdsNode& node, const Scenario& s, bool free_running)

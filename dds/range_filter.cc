@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <limits>
 
 #include "dds/convert.h"
@@ -28,6 +29,8 @@ bool Parse(const dds::IContentFilter::SerializedPayload& payload, Msg* m) {
     cdr.read_encapsulation();
     m->deserialize(cdr);
   } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  } catch (const std::exception&) {  // never into Fast DDS's thread
     return false;
   }
   return true;

@@ -4,7 +4,10 @@
 // id outside the team, a second process claiming uav 1 (a join, and states at
 // the right step), tiles of the wrong size and from a foreign participant, a
 // tick from a second clock and a radio sample for uav 0 that is not the
-// clock's. Prints what it sent. With --listen it sends nothing and counts what
+// clock's; and, from a second participant of its own that writes CDR by hand,
+// a state and a tick whose boolean bytes are 2 (no type's deserializer reads
+// them: a process that let fastcdr's exception out of take() died of it). Prints
+// what it sent. With --listen it sends nothing and counts what
 // it receives on every topic for --seconds (a participant outside a secured
 // team must receive nothing). --simple-discovery: discover peers as a stranger
 // would, without the fire server's discovery server.
@@ -12,6 +15,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -21,6 +30,93 @@
 #include "dds/convert.h"
 #include "dds/dds_node.h"
 #include "dds/discovery_watchdog.h"
+
+namespace {
+
+using eprosima::fastrtps::rtps::InstanceHandle_t;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+namespace dds = eprosima::fastdds::dds;
+
+// Bytes sent under a real type's name: what a participant that writes CDR by hand can send.
+class RawType final : public dds::TopicDataType {
+ public:
+  struct Sample {
+    std::vector<uint8_t> bytes;  // the payload, encapsulation header first
+    InstanceHandle_t key;
+  };
+  RawType(const std::string& name, uint32_t max_bytes) {
+    setName(name.c_str());
+    m_typeSize = max_bytes + 4;
+    m_isGetKeyDefined = true;
+  }
+  bool serialize(void* data, SerializedPayload_t* p) override {
+    const Sample& s = *static_cast<Sample*>(data);
+    if (s.bytes.size() > p->max_size) return false;
+    std::memcpy(p->data, s.bytes.data(), s.bytes.size());
+    p->length = static_cast<uint32_t>(s.bytes.size());
+    p->encapsulation = CDR_LE;
+    return true;
+  }
+  bool deserialize(SerializedPayload_t*, void*) override { return false; }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [data] { return static_cast<uint32_t>(static_cast<Sample*>(data)->bytes.size()); };
+  }
+  void* createData() override { return new Sample; }
+  void deleteData(void* data) override { delete static_cast<Sample*>(data); }
+  bool getKey(void* data, InstanceHandle_t* handle, bool) override {
+    *handle = static_cast<Sample*>(data)->key;
+    return true;
+  }
+};
+
+// `m` serialized by its own type, with the byte where `flip` differs from `m` set to 2: a
+// boolean that is neither false nor true. The key is `m`'s.
+template <class Type>
+RawType::Sample WithBadBoolean(typename Type::type m, typename Type::type flip) {
+  Type type;
+  auto bytes = [&type](typename Type::type& x) {
+    SerializedPayload_t p(type.getSerializedSizeProvider(&x)());
+    type.serialize(&x, &p);
+    return std::vector<uint8_t>(p.data, p.data + p.length);
+  };
+  RawType::Sample s;
+  s.bytes = bytes(m);
+  const std::vector<uint8_t> other = bytes(flip);
+  for (size_t i = 0; i < s.bytes.size() && i < other.size(); ++i)
+    if (s.bytes[i] != other[i]) {
+      s.bytes[i] = 2;
+      break;
+    }
+  type.getKey(&m, &s.key);
+  return s;
+}
+
+// A second participant, with the first one's QoS (discovery, transports), that writes raw
+// bytes on `topic` under `type_name`, from a publisher in `partition` (empty: none).
+struct RawWriter {
+  dds::DomainParticipant* participant = nullptr;
+  dds::DataWriter* writer = nullptr;
+  RawWriter(dds::DataWriter* like, const std::string& topic, const std::string& type_name,
+            const std::string& partition) {
+    const dds::DomainParticipant* first = like->get_publisher()->get_participant();
+    dds::DomainParticipantQos pq = first->get_qos();
+    pq.name("hostile_raw");
+    participant = dds::DomainParticipantFactory::get_instance()->create_participant(
+        first->get_domain_id(), pq);
+    if (!participant) throw std::runtime_error("cannot create the raw participant");
+    dds::TypeSupport(new RawType(type_name, 1 << 16)).register_type(participant);
+    dds::Topic* t = participant->create_topic(topic, type_name, dds::TOPIC_QOS_DEFAULT);
+    dds::PublisherQos pub_q = dds::PUBLISHER_QOS_DEFAULT;
+    if (!partition.empty()) pub_q.partition().push_back(partition.c_str());
+    dds::Publisher* pub = participant->create_publisher(pub_q);
+    dds::DataWriterQos wq;
+    like->get_qos(wq);
+    writer = t && pub ? pub->create_datawriter(t, wq) : nullptr;
+    if (!writer) throw std::runtime_error("cannot create the raw writer on " + topic);
+  }
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace wildfire;
@@ -83,6 +179,7 @@ int main(int argc, char** argv) {
       radio = make([&] { return node.CreateRadioWriter(0); });
       ticks = node.CreateTickReader();
     };
+    std::unique_ptr<RawWriter> raw_state, raw_tick;
     open();
     DdsNode* node = node_ptr.get();
     if (o.listen) {
@@ -158,6 +255,13 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       std::_Exit(2);
     }
+    // Unsecured only: a secured team admits no participant without an identity.
+    if (!o.dds.secure && state && tick) {
+      raw_state =
+          std::make_unique<RawWriter>(state, "wildfire/uav_state", "wildfire::msg::StateSample",
+                                      "uav_" + std::to_string(o.pose_as));
+      raw_tick = std::make_unique<RawWriter>(tick, "wildfire/tick", "wildfire::msg::Tick", "");
+    }
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
     while (std::chrono::steady_clock::now() < end && !done) {
       take_ticks();
@@ -208,6 +312,17 @@ int main(int argc, char** argv) {
       msg::Radio lie_msg = ToMsg(lie);
       if (radio) radio->write(&lie_msg);
       sent += 9;
+      if (raw_state) {  // a join whose `join` byte is 2; a tick whose `done` byte is 2
+        msg::StateSample yes = ToMsg(claim, cam), no = yes;
+        no.join(false);
+        RawType::Sample bad_state = WithBadBoolean<msg::StateSamplePubSubType>(yes, no);
+        msg::Tick t = ToMsg(fake), t2 = t;
+        t2.done(true);
+        RawType::Sample bad_tick = WithBadBoolean<msg::TickPubSubType>(t, t2);
+        raw_state->writer->write(&bad_state);
+        raw_tick->writer->write(&bad_tick);
+        sent += 2;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     std::printf("hostile: sent %ld bad samples up to step %d\n", sent.load(), step.load());

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # A hostile participant on the run's domain changes nothing: its samples are
 # dropped and counted, and the results equal wildfire_sim's for the same scenario.
+# Among them, samples written by hand whose boolean bytes are 2: before the type
+# support refused what fastcdr cannot read (dds/checked_type.h), the first such
+# state killed the fire server ("terminate called after throwing an instance of
+# 'eprosima::fastcdr::exception::BadParamException'").
 # The run is long (10000 steps, paced to 10 s or more): discovering a new participant can
 # take seconds, and a fast machine runs the steps unpaced in about 3 s.
 source "$(dirname "$0")/lib.sh"
