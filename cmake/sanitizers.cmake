@@ -24,6 +24,24 @@ if(WILDFIRE_SANITIZE)
   add_compile_options(-fsanitize=${wildfire_sanitize_flag} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -g -O1)
   add_link_options(-fsanitize=${wildfire_sanitize_flag})
+  # Every test runs under tests/sanitizers/run.sh: the options, and a failure for any report
+  # of any process the test started. Executables (the unit tests) through CMake's emulator
+  # hook, the scripts through WILDFIRE_TEST_LAUNCHER (tests/CMakeLists.txt).
+  set(WILDFIRE_TEST_LAUNCHER ${PROJECT_SOURCE_DIR}/tests/sanitizers/run.sh)
+  # The programs are about 2x slower under ASan, 5-10x under TSan: every test's timeout scales.
+  if("thread" IN_LIST wildfire_sanitizers)
+    set(WILDFIRE_TIMEOUT_SCALE 5)
+  else()
+    set(WILDFIRE_TIMEOUT_SCALE 3)
+  endif()
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${WILDFIRE_TEST_LAUNCHER})
+  # What the scripts read to know the programs are sanitized (run_swarm.sh sets no
+  # address-space cap: the sanitizers reserve terabytes of it).
+  file(WRITE ${CMAKE_BINARY_DIR}/bin/sanitizers "${wildfire_sanitize_flag}\n")
+else()
+  set(WILDFIRE_TEST_LAUNCHER "")
+  set(WILDFIRE_TIMEOUT_SCALE 1)
+  file(REMOVE ${CMAKE_BINARY_DIR}/bin/sanitizers)
 endif()
 
 if(WILDFIRE_FUZZ)
@@ -33,3 +51,8 @@ if(WILDFIRE_FUZZ)
   # Coverage for libFuzzer's guidance in every object; the harnesses link the fuzzer's main.
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+
+# The tests' timeouts, t60 ... t240 (seconds, scaled in a sanitized build).
+foreach(base 60 120 180 240)
+  math(EXPR t${base} "${base} * ${WILDFIRE_TIMEOUT_SCALE}")
+endforeach()

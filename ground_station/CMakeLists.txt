@@ -13,7 +13,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/live_page.cc.in ${CMAKE_CURRENT_BINAR
 
 # cpp-httplib (Debian's libcpp-httplib-dev): the live view's HTTP server.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 # wildfire_live: the live view (its sink, state and server), apart for its unit test.
 add_library(wildfire_live STATIC live_view.cc ${CMAKE_CURRENT_BINARY_DIR}/live_page.cc)

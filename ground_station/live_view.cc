@@ -7,9 +7,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
@@ -347,32 +349,25 @@ void LiveSink::Frame(int step, const FireView& view, const std::vector<UavState>
 
 // ---- LiveServer ----
 
-LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
-    : f_(f), live_(live), server_(std::make_unique<httplib::Server>()) {
-  httplib::Server& svr = *server_;
-  // SO_REUSEADDR, not httplib's default SO_REUSEPORT: a second server on the
-  // port is refused (not load-balanced with this one), and a port whose last
-  // run's connections are in TIME_WAIT can be taken at once.
-  svr.set_socket_options([](int sock) {
-    const int one = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  });
-  svr.set_keep_alive_timeout(2);
+void AddLiveRoutes(httplib::Server* server, LiveState* live) {
+  httplib::Server& svr = *server;
   svr.Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(kLivePage, "text/html; charset=utf-8");
   });
-  svr.Get("/state", [this](const httplib::Request&, httplib::Response& res) {
+  svr.Get("/state", [live](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
-    res.set_content(live_->Snapshot(), "application/json");
+    res.set_content(live->Snapshot(), "application/json");
   });
-  svr.Get("/events", [this](const httplib::Request& req, httplib::Response& res) {
+  svr.Get("/events", [live](const httplib::Request& req, httplib::Response& res) {
     double for_s = 0;
     if (req.has_param("for_s")) {
-      try {
-        for_s = std::stod(req.get_param_value("for_s"));
-      } catch (const std::exception&) {
-        for_s = -1;
-      }
+      // The whole value a number ("5abc" and " 5" are not), of seconds in (0, 3600].
+      const std::string v = req.get_param_value("for_s");
+      char* end = nullptr;
+      for_s = v.empty() || std::isspace(static_cast<unsigned char>(v[0]))
+                  ? -1
+                  : std::strtod(v.c_str(), &end);
+      if (end && *end != '\0') for_s = -1;
       if (!(for_s > 0 && for_s <= 3600)) {
         res.status = 400;
         res.set_content("for_s: a number of seconds in (0, 3600]\n", "text/plain");
@@ -381,12 +376,12 @@ LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
     }
     res.set_header("Cache-Control", "no-store");
     auto cursor = std::make_shared<LiveState::Cursor>();
-    live_->CountStream();
+    live->CountStream();
     const double until = for_s > 0 ? WallNow() + for_s : -1;
     res.set_chunked_content_provider("text/event-stream",
-                                     [this, cursor, until](size_t, httplib::DataSink& sink) {
+                                     [live, cursor, until](size_t, httplib::DataSink& sink) {
                                        std::string ev;
-                                       const bool more = live_->Next(cursor.get(), 0.5, &ev);
+                                       const bool more = live->Next(cursor.get(), 0.5, &ev);
                                        if (!ev.empty() && !sink.write(ev.data(), ev.size()))
                                          return false;
                                        if (!more || (until > 0 && WallNow() >= until)) {
@@ -403,6 +398,20 @@ LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
                                        return true;
                                      });
   });
+}
+
+LiveServer::LiveServer(const LiveFlags& f, LiveState* live)
+    : f_(f), live_(live), server_(std::make_unique<httplib::Server>()) {
+  httplib::Server& svr = *server_;
+  // SO_REUSEADDR, not httplib's default SO_REUSEPORT: a second server on the
+  // port is refused (not load-balanced with this one), and a port whose last
+  // run's connections are in TIME_WAIT can be taken at once.
+  svr.set_socket_options([](int sock) {
+    const int one = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  });
+  svr.set_keep_alive_timeout(2);
+  AddLiveRoutes(&svr, live_);
   if (!svr.bind_to_port(f_.bind, f_.port))
     throw ConfigError("--live " + std::to_string(f_.port) + ": cannot listen on " + f_.bind + ":" +
                           std::to_string(f_.port) + " (in use, or not this host's address)",

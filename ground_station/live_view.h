@@ -141,6 +141,10 @@ class LiveSink : public RowSink {
   int lost_ = 0, rejoined_ = 0;
 };
 
+// The page's routes (above) on `server`, serving `live`; the server is the caller's
+// (LiveServer's, or a test's that feeds it requests).
+void AddLiveRoutes(httplib::Server* server, LiveState* live);
+
 class LiveServer {
  public:
   // Binds now (throws ConfigError naming --live when it cannot) and serves on a

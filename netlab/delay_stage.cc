@@ -28,16 +28,19 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <queue>
-#include <random>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#include "netlab/delay_hold.h"
 
 namespace {
 
@@ -50,22 +53,14 @@ double Now() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-struct Held {
-  uint32_t id, dst;
-  double arrived, release;
-  bool operator>(const Held& o) const { return release > o.release; }
-};
-
+// The stage: the hold (netlab/delay_hold.h) on the kernel's queue, and its books.
 struct Stage {
   nfq_q_handle* q = nullptr;
-  double delay_s = 0, jitter_s = 0;
-  size_t max_held = 10000;
-  std::mt19937_64 rng;
-  // Earliest release first.
-  std::priority_queue<Held, std::vector<Held>, std::greater<Held>> held;
-  std::unordered_map<uint32_t, double> last_release;  // by destination address
-  uint64_t packets = 0, overflow = 0;
+  wildfire::netlab::DelayHold::Options options;
+  std::unique_ptr<wildfire::netlab::DelayHold> hold;
+  uint64_t packets = 0;
   double delay_sum = 0, delay_max = 0;
+  double scheduled_sum = 0, scheduled_sq = 0;  // what the draws asked for
   // --books: this second's packets and delay sum by destination.
   FILE* books = nullptr;
   double next_books = 0;
@@ -88,38 +83,26 @@ int OnPacket(nfq_q_handle* q, nfgenmsg*, nfq_data* nfa, void* data) {
   const nfqnl_msg_packet_hdr* ph = nfq_get_msg_packet_hdr(nfa);
   if (!ph) return 0;
   const uint32_t id = ntohl(ph->packet_id);
-  const double now = Now();
-  if (st.held.size() >= st.max_held) {  // bounded: beyond it a packet is dropped, and counted
-    ++st.overflow;
-    return nfq_set_verdict(q, id, NF_DROP, 0, nullptr);
-  }
-  std::uniform_real_distribution<double> u(-st.jitter_s, st.jitter_s);
-  double release = now + st.delay_s + (st.jitter_s > 0 ? u(st.rng) : 0.0);
   unsigned char* pkt = nullptr;
-  uint32_t dst = 0;  // the IPv4 destination (bytes 16-19 of the header)
-  if (nfq_get_payload(nfa, &pkt) >= 20) std::memcpy(&dst, pkt + 16, 4);
-  double& last = st.last_release[dst];
-  if (release < last) release = last;  // no reordering on a link
-  last = release;
-  st.held.push({id, dst, now, release});
+  const int len = nfq_get_payload(nfa, &pkt);
+  if (!st.hold->Arrive(id, pkt, len, Now())) return nfq_set_verdict(q, id, NF_DROP, 0, nullptr);
   return 0;
 }
 
 void ReleaseDue(Stage& st, double now, bool all) {
-  while (!st.held.empty() && (all || st.held.top().release <= now)) {
-    const Held h = st.held.top();
-    st.held.pop();
-    nfq_set_verdict(st.q, h.id, NF_ACCEPT, 0, nullptr);
-    const double d = now - h.arrived;
+  st.hold->Release(now, all, [&st](uint32_t id, uint32_t dst, double d, double scheduled) {
+    nfq_set_verdict(st.q, id, NF_ACCEPT, 0, nullptr);
     ++st.packets;
     st.delay_sum += d;
+    st.scheduled_sum += scheduled;
+    st.scheduled_sq += scheduled * scheduled;
     if (d > st.delay_max) st.delay_max = d;
     if (st.books) {
-      auto& c = st.second[h.dst];
+      auto& c = st.second[dst];
       ++c.first;
       c.second += d;
     }
-  }
+  });
   if (st.books && (all || now >= st.next_books)) {
     WriteBooks(st, now);
     st.next_books = now + 1.0;
@@ -150,7 +133,6 @@ double Number(const char* flag, const char* v, double lo, double hi) {
 int main(int argc, char** argv) {
   Stage st;
   int queue = -1;
-  uint64_t seed = 1;
   for (int i = 1; i < argc; i += 2) {
     const std::string f = argv[i];
     if (i + 1 >= argc) Usage((f + " needs a value").c_str());
@@ -158,13 +140,13 @@ int main(int argc, char** argv) {
     if (f == "--queue")
       queue = static_cast<int>(Number("--queue", v, 0, 65535));
     else if (f == "--delay-ms")
-      st.delay_s = Number("--delay-ms", v, 0, 10000) / 1000;
+      st.options.delay_s = Number("--delay-ms", v, 0, 10000) / 1000;
     else if (f == "--jitter-ms")
-      st.jitter_s = Number("--jitter-ms", v, 0, 10000) / 1000;
+      st.options.jitter_s = Number("--jitter-ms", v, 0, 10000) / 1000;
     else if (f == "--seed")
-      seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
+      st.options.seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
     else if (f == "--max-held")
-      st.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
+      st.options.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
     else if (f == "--books") {
       st.books = std::fopen(v, "w");
       if (!st.books) Usage((std::string("--books ") + v + ": " + std::strerror(errno)).c_str());
@@ -173,8 +155,9 @@ int main(int argc, char** argv) {
       Usage(("unknown flag " + f).c_str());
   }
   if (queue < 0) Usage("--queue is required");
-  if (st.jitter_s > st.delay_s) Usage("--jitter-ms must not exceed --delay-ms (no negative delay)");
-  st.rng.seed(seed);
+  if (st.options.jitter_s > st.options.delay_s)
+    Usage("--jitter-ms must not exceed --delay-ms (no negative delay)");
+  st.hold = std::make_unique<wildfire::netlab::DelayHold>(st.options);
 
   nfq_handle* h = nfq_open();
   if (!h) {
@@ -190,7 +173,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   nfq_set_mode(st.q, NFQNL_COPY_PACKET, 20);  // the IP header only
-  nfq_set_queue_maxlen(st.q, static_cast<uint32_t>(st.max_held + 1024));
+  nfq_set_queue_maxlen(st.q, static_cast<uint32_t>(st.options.max_held + 1024));
   nfnl_rcvbufsiz(nfq_nfnlh(h), 8 << 20);
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
@@ -200,22 +183,23 @@ int main(int argc, char** argv) {
   std::printf(
       "delay_stage: queue %d, delay %.1f ms, jitter +-%.1f ms (uniform), in order per "
       "destination\n",
-      queue, st.delay_s * 1e3, st.jitter_s * 1e3);
+      queue, st.options.delay_s * 1e3, st.options.jitter_s * 1e3);
   std::fflush(stdout);
   alignas(8) char buf[65536];
   while (!g_stop) {
     double now = Now();
     ReleaseDue(st, now, false);
     int wait_ms = 200;
-    if (!st.held.empty()) {
-      const double dt = st.held.top().release - now;
+    const bool holding = st.hold->held() > 0;
+    if (holding) {
+      const double dt = st.hold->NextRelease() - now;
       wait_ms = dt <= 0 ? 0 : static_cast<int>(dt * 1000);
       if (wait_ms > 200) wait_ms = 200;
     }
     pollfd p{fd, POLLIN, 0};
     // Sub-millisecond waits: poll takes whole ms, so the last part is a short sleep.
-    if (!st.held.empty() && wait_ms == 0) {
-      const double dt = st.held.top().release - Now();
+    if (holding && wait_ms == 0) {
+      const double dt = st.hold->NextRelease() - Now();
       if (dt > 0) {
         timespec ts{0, static_cast<long>(dt * 1e9)};
         nanosleep(&ts, nullptr);
@@ -237,12 +221,17 @@ int main(int argc, char** argv) {
   getrusage(RUSAGE_SELF, &ru);
   const double cpu =
       ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  const double n = st.packets ? static_cast<double>(st.packets) : 1.0;
+  const double sched_mean = st.scheduled_sum / n;
+  const double sched_sd = std::sqrt(std::max(0.0, st.scheduled_sq / n - sched_mean * sched_mean));
+  // Applied (as held, late releases included) and scheduled (as drawn): the second is the
+  // stage's intent, whatever the machine's load; the difference is its lateness.
   std::printf(
-      "delay_stage: %llu packets, delay mean %.2f ms max %.2f ms, %llu dropped for a full hold, "
-      "%.1f us of CPU a packet\n",
-      static_cast<unsigned long long>(st.packets),
-      st.packets ? 1e3 * st.delay_sum / st.packets : 0.0, 1e3 * st.delay_max,
-      static_cast<unsigned long long>(st.overflow), st.packets ? 1e6 * cpu / st.packets : 0.0);
+      "delay_stage: %llu packets, delay mean %.2f ms max %.2f ms, scheduled mean %.2f ms sd "
+      "%.2f ms, %llu dropped for a full hold, %.1f us of CPU a packet\n",
+      static_cast<unsigned long long>(st.packets), 1e3 * st.delay_sum / n, 1e3 * st.delay_max,
+      1e3 * sched_mean, 1e3 * sched_sd, static_cast<unsigned long long>(st.hold->overflow()),
+      st.packets ? 1e6 * cpu / st.packets : 0.0);
   nfq_destroy_queue(st.q);
   nfq_close(h);
   return 0;

@@ -126,7 +126,7 @@ delay_method() {
   ip netns del "$probe"
   echo "$m"
 }
-stage_bin="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin/delay_stage"
+stage_bin="${WILDFIRE_BIN:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin}/delay_stage"
 
 # Delays a node's egress to `dst` by the NFQUEUE stage: the stage first (it
 # must hold the queue before a packet is sent to it), then the rule.
@@ -171,7 +171,7 @@ impair() {  # ns dst loss_dst loss rate_kbit [delay_ms jitter_ms method books se
 # The network: section of a scenario, resolved by the strict loader.
 network_of() {  # config -> "loss rate delay jitter scope"
   local bin dump
-  bin="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin/wildfire_sim"
+  bin="${WILDFIRE_BIN:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin}/wildfire_sim"
   [ -x "$bin" ] || die "build/bin/wildfire_sim is missing (scripts/build.sh)"
   dump="$("$bin" ${1:+--config "$1"} --dump-config --json)" || exit 2
   /usr/bin/python3 -c '

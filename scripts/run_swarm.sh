@@ -45,7 +45,8 @@
 # a reliable reader without bound): a process that hits it fails, never the machine.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bin="$root/build/bin"
+# The programs: build/bin, or WILDFIRE_BIN (a sanitized build's bin/, as its tests set it).
+bin="${WILDFIRE_BIN:-$root/build/bin}"
 # Domains, process groups, shared-memory clean-up and exit codes: one module for every script.
 supervisor=(/usr/bin/python3 "$root/scripts/wildfire/supervisor.py")
 
@@ -89,7 +90,7 @@ for v in uavs steps seed domain; do
   val="${!v}"
   if [ -n "$val" ] && ! [[ "$val" =~ ^[0-9]+$ ]]; then echo "run_swarm: --$v = $val: must be a non-negative integer" >&2; exit 2; fi
 done
-if [ ! -x "$bin/fire_server" ] || [ ! -x "$bin/uav_agent" ] || [ ! -x "$bin/ground_station" ] || [ ! -x "$bin/wildfire_sim" ]; then
+if [ -z "${WILDFIRE_BIN:-}" ] && { [ ! -x "$bin/fire_server" ] || [ ! -x "$bin/uav_agent" ] || [ ! -x "$bin/ground_station" ] || [ ! -x "$bin/wildfire_sim" ]; }; then
   bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1
 fi
 
@@ -193,6 +194,10 @@ fi
 # to two, without which a participant reserves about 600 MB it never uses.
 cap_mib=$(( 768 + 4 * n ))
 export MALLOC_ARENA_MAX=2
+# A sanitized build (its bin/sanitizers) reserves terabytes of address space for its shadow
+# memory: no cap there (the sanitizers bound nothing, and report every overrun).
+cap=(prlimit --as=$(( cap_mib << 20 )) --)
+[ -f "$bin/sanitizers" ] && cap=()
 rm -f "$out/summary.json"  # a reused directory: only this run's summary counts
 : > "$out/processes.txt"
 shm_before="$("${supervisor[@]}" shm-list)"
@@ -215,7 +220,7 @@ own_group=(/usr/bin/perl -e 'setpgrp(0, 0) or die "setpgrp: $!\n"; exec { $ARGV[
 start() {  # role id command...
   local role="$1" id="$2"; shift 2
   local wrap; read -r -a wrap <<< "$(wrap_for "$role" "$id")"
-  "${own_group[@]}" "${wrap[@]}" prlimit --as=$(( cap_mib << 20 )) -- "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
+  "${own_group[@]}" "${wrap[@]}" "${cap[@]}" "$@" > "$out/logs/${role}_${id}.log" 2>&1 &
   local pid=$!
   pids+=("$pid"); role_of[$pid]="$role $id"
   echo "$role $id $pid" >> "$out/processes.txt"

@@ -1,9 +1,29 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs the whole test suite (unit,
-# slow and integration). The exit status is the verdict.
+# Installs what is missing, builds, and runs the whole test suite. The exit status
+# is the verdict.
+#
+#   scripts/test.sh [CTEST_ARG ...]
+#       the Release build's suite (unit, slow and integration), then, unless ctest
+#       arguments were given, the unit tests and the fuzz corpora again under
+#       AddressSanitizer + UBSan and every fuzzer for a few seconds (what CI runs)
+#   scripts/test.sh --sanitize address,undefined|thread [CTEST_ARG ...]
+#       the suite (or what the ctest arguments select) on that sanitized build
+#       (scripts/build.sh --sanitize), every process's sanitizer report a failure
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+sanitize=""
+if [ "${1:-}" = --sanitize ]; then
+  [ $# -ge 2 ] || { echo "test: --sanitize needs address,undefined or thread" >&2; exit 2; }
+  sanitize="$2"; shift 2
+fi
 bash "$root/scripts/setup.sh"
+if [ -n "$sanitize" ]; then
+  dir="$(bash "$root/scripts/build.sh" --sanitize "$sanitize" | tail -n 1)"
+  dir="${dir#build: }"
+  cd "$dir"
+  # (The sanitized programs are 2-10x slower: the build scales every test's timeout.)
+  exec ctest --output-on-failure --timeout 900 -j 2 "$@"
+fi
 bash "$root/scripts/build.sh"
 # common/ is the middleware-free core: no DDS header may appear in it.
 if grep -rlE '#include *[<"](fastdds|fastrtps|fastcdr)/' "$root/common"; then
@@ -25,5 +45,12 @@ if ! (cd "$root" && git ls-files '*.cc' '*.h' 2>/dev/null || find common dds fir
   echo "test: unformatted C++ (clang-format -i the files above)" >&2
   exit 1
 fi
-cd "$root/build"
-ctest --output-on-failure --timeout 300 -j 2 "$@"
+(cd "$root/build" && ctest --output-on-failure --timeout 300 -j 2 "$@")
+[ $# -eq 0 ] || exit 0
+# Under AddressSanitizer + UBSan: the unit tests (with the fuzz corpora and every kept
+# crash input), then each fuzzer for a few seconds on its corpus.
+echo "test: the unit tests under AddressSanitizer + UBSan"
+bash "$root/scripts/build.sh" --sanitize address,undefined
+(cd "$root/build-address-undefined" && ctest --output-on-failure --timeout 600 -j 2 -L unit)
+echo "test: every fuzzer, 5 s each"
+bash "$root/scripts/fuzz.sh" --seconds 5

@@ -217,12 +217,16 @@ int ReportError(const std::string& program, int argc, char** argv, const std::ex
 }
 
 Scenario ScenarioFlags::Resolve() const {
-  Scenario s = config.empty() ? DefaultScenario() : LoadScenarioFile(config);
+  return Override(config.empty() ? DefaultScenario() : LoadScenarioFile(config),
+                  config.empty() ? "command line" : config + " + command line");
+}
+
+Scenario ScenarioFlags::Override(Scenario s, const std::string& source) const {
   if (uavs) s.team.uavs = *uavs;
   if (steps) s.steps = *steps;
   if (seed) s.seed = *seed;
   if (loss) s.comm.loss = *loss;
-  ValidateScenario(s, config.empty() ? "command line" : config + " + command line");
+  ValidateScenario(s, source);
   return s;
 }
 

@@ -74,6 +74,8 @@ struct ScenarioFlags {
   void AddTo(FlagSet* flags);
   // Loads, overrides and validates (throws ConfigError naming the source).
   Scenario Resolve() const;
+  // The single-key flags over `s`, validated (`source` names it in messages).
+  Scenario Override(Scenario s, const std::string& source) const;
   // Throws ConfigError for --json without --dump-config or --check (`check`: --check given).
   void CheckJsonUse(bool check) const;
   // What --dump-config prints: YAML, or JSON with --json.

@@ -12,13 +12,17 @@ namespace wildfire {
 
 std::vector<double> LoadRosGrid(const Scenario& s) {
   if (s.fire.ros_raster.empty()) return {};
-  const std::string key = "fire.ros_raster = " + s.fire.ros_raster + ": ";
   NpyArray a;
   try {
     a = ReadNpy2D(s.fire.ros_raster);
   } catch (const std::exception& e) {
-    throw ConfigError(key + e.what());
+    throw ConfigError("fire.ros_raster = " + s.fire.ros_raster + ": " + e.what());
   }
+  return RosGridFromArray(std::move(a), s);
+}
+
+std::vector<double> RosGridFromArray(NpyArray a, const Scenario& s) {
+  const std::string key = "fire.ros_raster = " + s.fire.ros_raster + ": ";
   const GridSpec g = GridSpec::FromConfig(s.field);
   if (a.rows != g.ny || a.cols != g.nx)
     throw ConfigError(key + "shape (" + std::to_string(a.rows) + ", " + std::to_string(a.cols) +
@@ -26,7 +30,7 @@ std::vector<double> LoadRosGrid(const Scenario& s) {
                       std::to_string(g.nx) + ")");
   for (double v : a.data)
     if (!std::isfinite(v) || v < 0) throw ConfigError(key + "every R must be finite and >= 0");
-  return a.data;
+  return std::move(a.data);
 }
 
 }  // namespace wildfire

@@ -15,5 +15,8 @@ struct NpyArray {
 };
 // Reads a 2-D little-endian float32 or float64 C-order array; throws with the path and reason.
 NpyArray ReadNpy2D(const std::string& path);
+// The same from the file's bytes (`name` in messages): format versions 1 to 3, and a shape
+// whose data the bytes hold (nothing is allocated for a header that claims more).
+NpyArray ParseNpy2D(const std::string& bytes, const std::string& name);
 
 }  // namespace wildfire

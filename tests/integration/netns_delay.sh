@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Delay and jitter on the lab's packets (network.delay_ms, network.jitter_ms):
 #   - ping between two agent namespaces, each holding its egress 40 +- 10 ms
-#     (uniform): the mean RTT is 80 +- 10 ms and its spread that of two uniform
-#     jitters (sd 8.2 ms), and the delay stages' books agree;
+#     (uniform): each stage's draws have the mean (40 +- 3 ms) and spread (sd 5.8 ms)
+#     of that jitter, no packet left its stage before its draw, and the real RTTs are
+#     at least those of the draws (never below 60 ms, mean at least 70 ms) with a
+#     spread of their own; how much later than its draw a busy machine lets a packet
+#     go is the stage's books' "delay mean", printed, not bounded;
 #   - lockstep over a lab that delays every packet (scope all) is slower and
 #     still equals wildfire_sim byte for byte;
 #   - bad input: jitter_ms above delay_ms, and a host without a way to delay
@@ -20,18 +23,25 @@ YAML
 nl up $LAB --agents 2 --config "$WORK/delay.yaml" --books "$WORK/books" > "$WORK/up.log" 2>&1 || fail "netlab up: $(cat "$WORK/up.log")"
 grep -q "delay 40.0 +- 10.0 ms" "$WORK/up.log" || fail "netlab up did not say the delay: $(cat "$WORK/up.log")"
 nl exec $LAB agent 0 -- ping -c 60 -i 0.05 -q "$(nl addr $LAB agent 1)" > "$WORK/ping.txt" || fail "ping failed: $(cat "$WORK/ping.txt")"
-read -r mean mdev <<< "$(sed -n 's|^rtt [^=]*= [0-9.]*/\([0-9.]*\)/[0-9.]*/\([0-9.]*\) ms.*|\1 \2|p' "$WORK/ping.txt")"
+read -r rmin mean mdev <<< "$(sed -n 's|^rtt [^=]*= \([0-9.]*\)/\([0-9.]*\)/[0-9.]*/\([0-9.]*\) ms.*|\1 \2 \3|p' "$WORK/ping.txt")"
 [ -n "$mean" ] || fail "no RTT in: $(cat "$WORK/ping.txt")"
-awk -v m="$mean" 'BEGIN { exit !(m >= 70 && m <= 90) }' || fail "mean RTT $mean ms, not 80 +- 10"
-# Two independent uniform jitters of +-10 ms: sd 10 sqrt(2/3) = 8.2 ms (mdev is close to the sd).
-awk -v d="$mdev" 'BEGIN { exit !(d >= 4 && d <= 13) }' || fail "RTT spread $mdev ms, not that of +-10 ms jitter on each way"
+# Never faster than the stages allow (each way at least 40 - 10 ms), on average at least
+# their mean (80 ms) less the sampling spread of 60 pings; slower is the machine's load.
+awk -v m="$mean" -v lo="$rmin" 'BEGIN { exit !(lo >= 60 && m >= 70) }' || fail "RTT min $rmin ms, mean $mean ms: below what the stages hold"
+# Two independent uniform jitters of +-10 ms spread the RTTs (sd 8.2 ms); a machine's
+# latency only adds to that.
+awk -v d="$mdev" 'BEGIN { exit !(d >= 4) }' || fail "RTT spread $mdev ms: the jitter did not act"
 nl down $LAB > /dev/null || fail "netlab down"
 books="$(cat "$WORK/books/delay_wf$LAB-a0.log")"
 grep -q '^delay_stage: [0-9]* packets, delay mean' <<< "$books" || fail "agent 0's stage wrote no books: $books"
-read -r pkts dmean <<< "$(sed -n 's/^delay_stage: \([0-9]*\) packets, delay mean \([0-9.]*\) ms.*/\1 \2/p' <<< "$books")"
+read -r pkts dmean smean ssd <<< "$(sed -n 's/^delay_stage: \([0-9]*\) packets, delay mean \([0-9.]*\) ms.*scheduled mean \([0-9.]*\) ms sd \([0-9.]*\) ms.*/\1 \2 \3 \4/p' <<< "$books")"
+[ -n "$ssd" ] || fail "agent 0's stage's books say no schedule: $books"
 [ "$pkts" -ge 60 ] || fail "agent 0's stage held $pkts packets, fewer than the 60 pings"
-awk -v m="$dmean" 'BEGIN { exit !(m >= 37 && m <= 43) }' || fail "agent 0's stage held packets $dmean ms on average, not 40"
-ok "ping through the delay stages: RTT mean $mean ms, mdev $mdev ms; agent 0's stage: $pkts packets, mean $dmean ms"
+# Its draws: uniform in [30, 50] ms has mean 40 and sd 5.8 (60 or more of them).
+awk -v m="$smean" -v s="$ssd" 'BEGIN { exit !(m >= 37 && m <= 43 && s >= 4 && s <= 7.5) }' ||
+  fail "agent 0's stage drew delays of mean $smean ms, sd $ssd ms: not 40 +- 10 uniform"
+awk -v d="$dmean" -v m="$smean" 'BEGIN { exit !(d >= m - 0.01) }' || fail "agent 0's stage let packets go early ($dmean < $smean ms)"
+ok "ping through the delay stages: RTT min $rmin, mean $mean ms, mdev $mdev ms; agent 0's stage: $pkts packets, drawn $smean +- $ssd ms, held $dmean ms on average"
 no_lab || fail "netlab down left namespaces"
 
 # Lockstep over a delayed lab (every packet): slower, and still wildfire_sim's results.

@@ -146,9 +146,12 @@ def swarm_tree(work, name, server_body, station_body):
 def test_run_swarm_passes_the_exit_code_through(work, who, server, station, code):
     t, marker = swarm_tree(work, "swarm_%s_%d" % (who, code), server, station)
     out = os.path.join(t, "run")
+    # The fake tree's own build/bin (WILDFIRE_BIN, which names the real programs, would win).
+    env = {k: v for k, v in os.environ.items() if k != "WILDFIRE_BIN"}
     p = subprocess.run(["bash", os.path.join(t, "scripts", "run_swarm.sh"), "--uavs", "2",
                         "--steps", "10", "--out", out, "--no-plots", "--quiet"],
-                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
+                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60,
+                       env=env)
     assert p.returncode == code, (p.returncode, p.stderr)
     assert re.search(r"run_swarm: FAILED: %s \(pid \d+\) exited with status %d \(%s\)"
                      % (who, code, re.escape(supervisor.exit_name(code))), p.stderr), p.stderr

@@ -1,0 +1,2 @@
+camera:
+  theta1_deg: -3

@@ -1,0 +1,2 @@
+fire:
+  ros_raster: "a \"file\".npy"
