@@ -7,12 +7,16 @@
 # scratch directory with the run directories it made (<test>.<pid>/). It ends
 # with a census: test, failure signature (the first line that says why), count.
 #
-#   scripts/stress.sh [--runs K] [--suites M] [--test NAME --repeat R] [--out DIR]
-#   (defaults: --runs 20 --suites 3; --test runs `ctest -R '^NAME$'` R times, default 10)
+#   scripts/stress.sh [--runs K] [--suites M] [--all] [--test NAME --repeat R] [--hog]
+#                     [--out DIR]
+#   (defaults: --runs 20 --suites 3; --test runs `ctest -R '^NAME$'` R times, default 10;
+#   --all: each suite is the whole ctest suite, not only the integration tests)
+# --hog: a CPU hog (a busy loop) on the second core the whole time, as on a busy machine:
+# the suite must hold there too (no test may decide on a time or a rate).
 # Exit 0 only if everything passed.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-runs=20 suites=3 out="" test="" repeat=10
+runs=20 suites=3 out="" test="" repeat=10 hog=0 labels=(-L integration)
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs="${2:-}"; shift 2 ;;
@@ -20,7 +24,9 @@ while [ $# -gt 0 ]; do
     --test) test="${2:-}"; shift 2 ;;
     --repeat) repeat="${2:-}"; shift 2 ;;
     --out) out="${2:-}"; shift 2 ;;
-    -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --hog) hog=1; shift ;;
+    --all) labels=(); shift ;;
+    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "stress: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -39,7 +45,13 @@ fi
 mkdir -p "$out/failures"
 census="$out/failures/census.tsv"
 : > "$census"
-echo "stress: $runs paper runs, $suites integration suites${test:+, $test $repeat times}; logs in $out"
+hog_pid=""
+if [ $hog -eq 1 ]; then
+  taskset -c "$(( $(nproc) - 1 ))" sh -c 'while :; do :; done' &
+  hog_pid=$!
+  trap '[ -n "$hog_pid" ] && kill "$hog_pid" 2>/dev/null' EXIT
+fi
+echo "stress: $runs paper runs, $suites ${labels[*]:+integration }suites${test:+, $test $repeat times}${hog_pid:+, a CPU hog on core $(( $(nproc) - 1 ))}; logs in $out"
 
 # What a failure says first: the first FAIL: line, else a FAILED/error line, else the last line.
 signature() {  # log
@@ -78,7 +90,7 @@ ctest_once() {  # name args...
   local name="$1"; shift
   local keep="$out/failures/$name" log="$out/$name.log" rc t0 t
   t0=$(date +%s.%N)
-  (cd "$root/build" && WILDFIRE_KEEP_FAILED="$keep" ctest --output-on-failure --timeout 300 "$@") > "$log" 2>&1
+  (cd "$root/build" && WILDFIRE_KEEP_FAILED="$keep" ctest --output-on-failure --timeout 300 -j 2 "$@") > "$log" 2>&1
   rc=$?
   t=$(echo "$(date +%s.%N) - $t0" | bc)
   if [ $rc -eq 0 ]; then
@@ -105,7 +117,7 @@ ctest_once() {  # name args...
 
 sok=0 stimes=()
 for i in $(seq 1 "$suites"); do
-  if ctest_once "suite_$i" -L integration; then sok=$((sok + 1)); stimes+=("$LAST_T"); fi
+  if ctest_once "suite_$i" "${labels[@]}"; then sok=$((sok + 1)); stimes+=("$LAST_T"); fi
 done
 [ "$suites" -eq 0 ] || echo "stress: integration suites: $sok of $suites passed ($(spread "${stimes[@]}"))"
 

@@ -19,7 +19,9 @@ case "$mode" in
   # Paced (at most 100 simulated s a wall s: 30 s or more): unpaced, a fast machine ran
   # the 20 000 steps this had in 6.7 s and ended before uav 3 could rejoin.
   lockstep) n=5 steps=30000 swarm_flags=(--pace 100) ;;
-  realtime) n=4 steps=1500 flags=(--realtime --speed 10) ;;
+  # 30 s of wall time (at speed 10): the freeze, a kill and the restarted process's
+  # discovery and rejoin all inside it, with room for a slow, busy machine.
+  realtime) n=4 steps=3000 flags=(--realtime --speed 10) ;;
   secure)
     n=10 steps=6000 swarm_flags=(--pace 50)  # 12 s or more: a secured restart takes seconds
     bash "$ROOT/scripts/make_keystore.sh" "$WORK/ks" --uavs $n > "$WORK/ks.log" 2>&1 || { cat "$WORK/ks.log"; fail "make_keystore.sh"; }

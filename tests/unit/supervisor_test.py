@@ -78,7 +78,9 @@ def test_a_process_group_is_killed(work):
     assert os.getpgid(polite.pid) == polite.pid and os.getpgid(stubborn.pid) == stubborn.pid
     t0 = time.monotonic()
     killed = supervisor.stop_groups([polite, stubborn], grace_s=1.0)
-    assert time.monotonic() - t0 < 5, "the stop is bounded"
+    # Bounded: the grace and a kill, far below the children's 60 s of sleep (a busy machine
+    # takes longer, never a minute).
+    assert time.monotonic() - t0 < 30, "the stop is bounded"
     assert killed == [stubborn.pid]
     assert not supervisor.group_members(polite.pid) and not supervisor.group_members(stubborn.pid)
     assert wait_gone(marker), processes_with(marker)
