@@ -31,6 +31,12 @@ if(WILDFIRE_SANITIZE)
   # The programs are about 2x slower under ASan, 5-10x under TSan: every test's timeout scales.
   if("thread" IN_LIST wildfire_sanitizers)
     set(WILDFIRE_TIMEOUT_SCALE 5)
+    # The clock call TSan cannot see, over one it can (tests/sanitizers/tsan_clock_shim.cc),
+    # in every program: linked into each target made after this, and pulled from the archive
+    # ahead of the C library's.
+    add_library(wildfire_tsan_shim STATIC ${PROJECT_SOURCE_DIR}/tests/sanitizers/tsan_clock_shim.cc)
+    link_libraries(wildfire_tsan_shim)
+    add_link_options(-Wl,--undefined=pthread_mutex_clocklock)
   else()
     set(WILDFIRE_TIMEOUT_SCALE 3)
   endif()

@@ -4,11 +4,13 @@
 #include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <mutex>
 
 #include "dds/convert.h"
 #include "wildfire.h"
@@ -36,9 +38,20 @@ bool Parse(const dds::IContentFilter::SerializedPayload& payload, Msg* m) {
   return true;
 }
 
+// Both filters are updated in place, under their own lock: Fast DDS 2.9.1 calls the factory
+// with the old instance for an update (a local reader's set_expression_parameters, a remote
+// reader's new parameters through discovery) without excluding the threads that evaluate it
+// (the writer's, filtering what it sends; a reader's receive thread). Deleting the old one and
+// making a new one, as this did, was a use after free in waiting (ThreadSanitizer: a data race
+// between create_content_filter and evaluate, in every free-running agent).
 class RangeFilter final : public dds::IContentFilter {
  public:
-  RangeFilter(const Vec3& centre, double radius) : centre_(centre), radius2_(radius * radius) {}
+  RangeFilter(const Vec3& centre, double radius) { Set(centre, radius); }
+  void Set(const Vec3& centre, double radius) {
+    std::lock_guard<std::mutex> lock(mu_);
+    centre_ = centre;
+    radius2_ = radius * radius;
+  }
 
   // A sample that does not parse, or holds a non-finite position, passes no
   // filter: the reader would drop it anyway (FromMsg), and no reader sees it.
@@ -48,18 +61,21 @@ class RangeFilter final : public dds::IContentFilter {
     if (!Parse(payload, &m)) return false;
     const Vec3 p(m.p().x_m(), m.p().y_m(), m.p().z_m());
     if (!p.allFinite()) return false;
+    std::lock_guard<std::mutex> lock(mu_);
     return (p - centre_).squaredNorm() <= radius2_;
   }
 
  private:
+  mutable std::mutex mu_;
   Vec3 centre_;
-  double radius2_;
+  double radius2_ = 0;
 };
 
 // The joins, and the samples the reader must count as bad (range_filter.h).
 class JoinFilter final : public dds::IContentFilter {
  public:
   explicit JoinFilter(int team_size) : team_size_(team_size) {}
+  void Set(int team_size) { team_size_ = team_size; }
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&,
                 const GUID_t&) const override {
     msg::StateSample m;
@@ -70,7 +86,7 @@ class JoinFilter final : public dds::IContentFilter {
   }
 
  private:
-  int team_size_;
+  std::atomic<int> team_size_;
 };
 
 // A whole, finite number, or false.
@@ -99,8 +115,10 @@ ReturnCode_t RangeFilterFactory::create_content_filter(const char* filter_class_
         filter_parameters.length() != 1 || !Number(filter_parameters[0], &team) || team < 1 ||
         team > kMaxTeam || team != std::floor(team))
       return ReturnCode_t::RETCODE_BAD_PARAMETER;
-    delete static_cast<JoinFilter*>(filter_instance);
-    filter_instance = new JoinFilter(static_cast<int>(team));
+    if (filter_instance)
+      static_cast<JoinFilter*>(filter_instance)->Set(static_cast<int>(team));
+    else
+      filter_instance = new JoinFilter(static_cast<int>(team));
     return ReturnCode_t::RETCODE_OK;
   }
   if (std::strcmp(filter_class_name, kClassName) != 0 ||
@@ -110,9 +128,11 @@ ReturnCode_t RangeFilterFactory::create_content_filter(const char* filter_class_
   for (int i = 0; i < 4; ++i)
     if (!Number(filter_parameters[i], &v[i])) return ReturnCode_t::RETCODE_BAD_PARAMETER;
   if (v[3] < 0) return ReturnCode_t::RETCODE_BAD_PARAMETER;
-  // An update replaces the filter in place (Fast DDS passes the old instance).
-  delete static_cast<RangeFilter*>(filter_instance);
-  filter_instance = new RangeFilter(Vec3(v[0], v[1], v[2]), v[3]);
+  // An update (Fast DDS passes the old instance) changes it in place: see RangeFilter.
+  if (filter_instance)
+    static_cast<RangeFilter*>(filter_instance)->Set(Vec3(v[0], v[1], v[2]), v[3]);
+  else
+    filter_instance = new RangeFilter(Vec3(v[0], v[1], v[2]), v[3]);
   return ReturnCode_t::RETCODE_OK;
 }
 

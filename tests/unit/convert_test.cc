@@ -387,6 +387,41 @@ TEST(RangeFilterTest, PassesWithinTheRadiusOnly) {
             ReturnCode_t::RETCODE_OK);
 }
 
+// An update of the parameters changes the filter in place: Fast DDS evaluates the instance it
+// holds on other threads while it asks the factory for the update (range_filter.cc).
+TEST(RangeFilterTest, AnUpdateChangesTheSameInstance) {
+  RangeFilterFactory f;
+  dds::IContentFilter* filter = nullptr;
+  auto create = [&](const Vec3& c, double r) {
+    const std::vector<std::string> p = RangeFilterFactory::Parameters(c, r);
+    Params seq;
+    seq.length(p.size());
+    for (size_t i = 0; i < p.size(); ++i) seq[i] = p[i].c_str();
+    return f.create_content_filter(RangeFilterFactory::kClassName, "wildfire::msg::PeerState",
+                                   nullptr, RangeFilterFactory::kExpression, seq, filter);
+  };
+  ASSERT_EQ(create(Vec3(0, 0, 0), 10), ReturnCode_t::RETCODE_OK);
+  // The instance a thread of Fast DDS may be evaluating while the update comes.
+  dds::IContentFilter* const held = filter;
+  auto passes = [&](const Vec3& p) {
+    StateMsg s;
+    s.state = SomeState(1, 10);
+    s.state.p = p;
+    return held->evaluate(Serialize<msg::PeerStatePubSubType>(ToPeerMsg(s)),
+                          dds::IContentFilter::FilterSampleInfo(), {});
+  };
+  EXPECT_TRUE(passes(Vec3(5, 0, 0)));
+  EXPECT_FALSE(passes(Vec3(105, 0, 0)));
+  ASSERT_EQ(create(Vec3(100, 0, 0), 10), ReturnCode_t::RETCODE_OK);
+  // (A delete and a new can return the same address; under AddressSanitizer, whose quarantine
+  // keeps freed memory apart, they do not, and `held` would be freed memory.)
+  EXPECT_EQ(filter, held) << "the update made a new instance (the old one may be in use)";
+  EXPECT_FALSE(passes(Vec3(5, 0, 0)));
+  EXPECT_TRUE(passes(Vec3(105, 0, 0)));
+  EXPECT_EQ(f.delete_content_filter(RangeFilterFactory::kClassName, filter),
+            ReturnCode_t::RETCODE_OK);
+}
+
 TEST(RangeFilterTest, RefusesHostileParameters) {
   RangeFilterFactory f;
   auto create = [&](std::vector<const char*> p, const char* type = "wildfire::msg::PeerState") {
