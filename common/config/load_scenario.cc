@@ -143,11 +143,24 @@ void VisitScenario(Scenario& s, V& v) {
   v.Bool("output.plots", s.output.plots);
 }
 
+// A YAML double-quoted scalar that loads back to exactly `s`: quotes and backslashes escaped,
+// and every control character as \xHH (written raw, a newline folded into a space on loading:
+// the dump of a fire.ros_raster holding one did not load back to itself; tests/fuzz/scenario_fuzz).
 std::string Quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      static const char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    } else {
+      out += c;
+    }
   }
   return out + "\"";
 }
