@@ -95,7 +95,10 @@ def yaml_value(key, v):
     if isinstance(v, str):
         if key in CHOICE_KEYS:
             return v
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        esc = v.replace("\\", "\\\\").replace('"', '\\"')
+        # Control characters as \xHH, as the C++ dump writes them (load_scenario.cc, Quote).
+        esc = "".join("\\x%02x" % ord(c) if ord(c) < 0x20 or ord(c) == 0x7f else c for c in esc)
+        return '"' + esc + '"'
     if isinstance(v, list):  # network.partitions
         return "[" + ", ".join(
             "{from_s: %s, until_s: %s, groups: [%s]}" % (
