@@ -28,6 +28,7 @@
 #include "dds/checked_type.h"
 #include "dds/convert.h"
 #include "dds/range_filter.h"
+#include "invariant.h"
 #include "wildfirePubSubTypes.h"
 
 namespace {
@@ -36,10 +37,7 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 namespace dds = eprosima::fastdds::dds;
 using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
-[[noreturn]] void Bug(const std::string& what) {
-  std::fprintf(stderr, "dds_samples_fuzz: %s\n", what.c_str());
-  std::abort();
-}
+[[noreturn]] void Bug(const std::string& what) { wildfire::fuzz::Broken("dds_samples_fuzz", what); }
 
 SerializedPayload_t Payload(const uint8_t* data, size_t size) {
   SerializedPayload_t p(static_cast<uint32_t>(size));

@@ -14,13 +14,13 @@
 #include <map>
 #include <string>
 
+#include "invariant.h"
 #include "netlab/delay_hold.h"
 
 namespace {
 
 [[noreturn]] void Bug(const std::string& what) {
-  std::fprintf(stderr, "delay_packet_fuzz: %s\n", what.c_str());
-  std::abort();
+  wildfire::fuzz::Broken("delay_packet_fuzz", what);
 }
 
 }  // namespace

@@ -22,12 +22,11 @@
 #include <cstring>
 #include <string>
 
+#include "invariant.h"
+
 namespace {
 
-[[noreturn]] void Bug(const std::string& what) {
-  std::fprintf(stderr, "live_query_fuzz: %s\n", what.c_str());
-  std::abort();
-}
+[[noreturn]] void Bug(const std::string& what) { wildfire::fuzz::Broken("live_query_fuzz", what); }
 
 // One request in, the answer out: a stream over the input's bytes.
 class Bytes final : public httplib::Stream {

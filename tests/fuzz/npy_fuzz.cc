@@ -19,15 +19,13 @@
 #include <vector>
 
 #include "config/load_scenario.h"
+#include "invariant.h"
 #include "io/fire_inputs.h"
 #include "io/npy.h"
 
 namespace {
 
-[[noreturn]] void Bug(const std::string& what) {
-  std::fprintf(stderr, "npy_fuzz: %s\n", what.c_str());
-  std::abort();
-}
+[[noreturn]] void Bug(const std::string& what) { wildfire::fuzz::Broken("npy_fuzz", what); }
 
 }  // namespace
 

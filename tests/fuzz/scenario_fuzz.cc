@@ -20,13 +20,11 @@
 #include "config/load_scenario.h"
 #include "config/mode_flags.h"
 #include "config/timing_flags.h"
+#include "invariant.h"
 
 namespace {
 
-[[noreturn]] void Bug(const std::string& what) {
-  std::fprintf(stderr, "scenario_fuzz: %s\n", what.c_str());
-  std::abort();
-}
+[[noreturn]] void Bug(const std::string& what) { wildfire::fuzz::Broken("scenario_fuzz", what); }
 
 void CheckVerdict(const std::exception* e) {
   const nlohmann::json j = nlohmann::json::parse(wildfire::CheckResultJson(e), nullptr, false);

@@ -21,13 +21,13 @@
 #include <vector>
 
 #include "dds/convert.h"
+#include "invariant.h"
 #include "protocol/view_assembler.h"
 
 namespace {
 
 [[noreturn]] void Bug(const std::string& what) {
-  std::fprintf(stderr, "view_assembler_fuzz: %s\n", what.c_str());
-  std::abort();
+  wildfire::fuzz::Broken("view_assembler_fuzz", what);
 }
 
 // A version's samples: one value that names the tile and the version.
