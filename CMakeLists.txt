@@ -60,3 +60,6 @@ target_link_libraries(delay_stage PRIVATE wildfire_netlab PkgConfig::NFQ)
 wildfire_warnings(delay_stage)
 add_subdirectory(tests)
 add_subdirectory(tests/fuzz)
+# The C++ unit tests and the fuzz harnesses only (ctest -L cpp), without the programs.
+get_property(wildfire_cpp_tests GLOBAL PROPERTY WILDFIRE_CPP_TESTS)
+add_custom_target(cpp_unit_tests DEPENDS ${wildfire_cpp_tests})

@@ -4,8 +4,8 @@
 #
 #   scripts/test.sh [CTEST_ARG ...]
 #       the Release build's suite (unit, slow and integration), then, unless ctest
-#       arguments were given, the unit tests and the fuzz corpora again under
-#       AddressSanitizer + UBSan and every fuzzer for a few seconds (what CI runs)
+#       arguments were given, the C++ unit tests and the fuzz corpora again under
+#       AddressSanitizer + UBSan (ctest -L cpp) and every fuzzer for 5 s (what CI runs)
 #   scripts/test.sh --sanitize address,undefined|thread [CTEST_ARG ...]
 #       the suite (or what the ctest arguments select) on that sanitized build
 #       (scripts/build.sh --sanitize), every process's sanitizer report a failure
@@ -47,10 +47,10 @@ if ! (cd "$root" && git ls-files '*.cc' '*.h' 2>/dev/null || find common dds fir
 fi
 (cd "$root/build" && ctest --output-on-failure --timeout 300 -j 2 "$@")
 [ $# -eq 0 ] || exit 0
-# Under AddressSanitizer + UBSan: the unit tests (with the fuzz corpora and every kept
-# crash input), then each fuzzer for a few seconds on its corpus.
-echo "test: the unit tests under AddressSanitizer + UBSan"
-bash "$root/scripts/build.sh" --sanitize address,undefined
-(cd "$root/build-address-undefined" && ctest --output-on-failure --timeout 600 -j 2 -L unit)
+# Under AddressSanitizer + UBSan: the C++ unit tests (with the fuzz corpora and every kept
+# crash input; only their targets are built), then each fuzzer for a few seconds on its corpus.
+echo "test: the C++ unit tests under AddressSanitizer + UBSan"
+bash "$root/scripts/build.sh" --sanitize address,undefined --target cpp_unit_tests
+(cd "$root/build-address-undefined" && ctest --output-on-failure --timeout 600 -j 2 -L cpp)
 echo "test: every fuzzer, 5 s each"
 bash "$root/scripts/fuzz.sh" --seconds 5

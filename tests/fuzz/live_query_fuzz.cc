@@ -90,14 +90,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (answer.rfind("HTTP/1.1 ", 0) != 0 || answer.size() < 12)
     Bug("not a status line: " + answer.substr(0, 40));
   const int status = std::atoi(answer.substr(9, 3).c_str());
-  // The method as the server reads it: the first word of the request line.
+  // The method and the target as the server reads them: the first two words of the request
+  // line (httplib splits it on spaces and tabs).
+  const char* blank = " \t";
   const size_t from = request.find_first_not_of(" \t\r\n");
-  const size_t sp = request.find(' ', from == std::string::npos ? 0 : from);
+  const size_t sp = from == std::string::npos ? from : request.find_first_of(blank, from);
   const std::string method = from == std::string::npos ? "" : request.substr(from, sp - from);
   if (status / 100 == 2 && method != "GET" && method != "HEAD") Bug(method + " succeeded");
-  // The target as the server saw it: up to the next space; /events?...for_s=...
-  const size_t end = sp == std::string::npos ? sp : request.find(' ', sp + 1);
-  const std::string target = sp == std::string::npos ? "" : request.substr(sp + 1, end - sp - 1);
+  const size_t t0 = sp == std::string::npos ? sp : request.find_first_not_of(blank, sp);
+  const size_t t1 = t0 == std::string::npos ? t0 : request.find_first_of(blank, t0);
+  // (A fragment, from '#', is not part of the query: the server does not read it.)
+  const std::string target =
+      t0 == std::string::npos ? ""
+                              : request.substr(t0, t1 - t0).substr(0, request.find('#', t0) - t0);
   if (status == 200 && target.rfind("/events?", 0) == 0 &&
       target.find("for_s=") != std::string::npos) {
     httplib::Params params;
