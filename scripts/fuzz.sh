@@ -37,9 +37,6 @@ bash "$root/scripts/build.sh" --sanitize address,undefined "${targets[@]}" > "$b
   { tail -n 30 "$build/fuzz-build.log" >&2; echo "fuzz: the sanitized build failed ($build/fuzz-build.log)" >&2; exit 1; }
 [ -n "$out" ] || out="$build/fuzz"
 source "$root/tests/sanitizers/options.sh"  # the suite's own options (halt on the first report)
-# But the fast unwinder on allocations: the slow one made the .npy harness 15x slower (its
-# leak reports still have their stacks; a leak libFuzzer finds is rerun and reported in full).
-export ASAN_OPTIONS="${ASAN_OPTIONS/fast_unwind_on_malloc=0/fast_unwind_on_malloc=1}"
 failed=0
 printf '%-20s %10s %8s %7s %7s %7s  %s\n' harness execs exec/s cov ft corpus verdict
 for h in "${harnesses[@]}"; do

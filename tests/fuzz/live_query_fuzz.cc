@@ -6,7 +6,8 @@
 // What must hold:
 //   - no fault, no hang; the answer is an HTTP status line;
 //   - nothing but GET of /, /state and /events succeeds (the page takes no input);
-//   - /events with a for_s that is not a number of seconds in (0, 3600] is a 400.
+//   - /events with a for_s that is not a number of seconds in (0, 3600] is a 400 (the for_s
+//     as httplib parsed it: recorded before routing).
 
 // The station's header (Eigen) before httplib.h, which brings glibc's <resolv.h>: its macro
 // _res would rename a parameter of Eigen's (ground_station/live_view.cc has the same order).
@@ -60,6 +61,12 @@ class Bytes final : public httplib::Stream {
   size_t at_ = 0;
 };
 
+// What the server parsed of the last request, before routing it.
+struct Seen {
+  std::string path, for_s;
+  bool has_for_s = false;
+} seen;
+
 class Server final : public httplib::Server {
  public:
   std::string Answer(const std::string& request) {
@@ -81,41 +88,37 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }();
   static Server* server = [] {
     auto* s = new Server;
+    s->set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+      seen.path = req.path;
+      seen.has_for_s = req.has_param("for_s");
+      seen.for_s = seen.has_for_s ? req.get_param_value("for_s") : "";
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
     wildfire::AddLiveRoutes(s, live);
     return s;
   }();
+  seen = Seen();
   const std::string request(reinterpret_cast<const char*>(data), size);
   const std::string answer = server->Answer(request);
   if (answer.empty()) return 0;  // httplib answers nothing to what is not a request line
   if (answer.rfind("HTTP/1.1 ", 0) != 0 || answer.size() < 12)
     Bug("not a status line: " + answer.substr(0, 40));
   const int status = std::atoi(answer.substr(9, 3).c_str());
-  // The method and the target as the server reads them: the first two words of the request
-  // line (httplib splits it on spaces and tabs).
-  const char* blank = " \t";
+  // The method as the server reads it: the first word of the request line (httplib splits it
+  // on spaces and tabs).
   const size_t from = request.find_first_not_of(" \t\r\n");
-  const size_t sp = from == std::string::npos ? from : request.find_first_of(blank, from);
+  const size_t sp = from == std::string::npos ? from : request.find_first_of(" \t", from);
   const std::string method = from == std::string::npos ? "" : request.substr(from, sp - from);
   if (status / 100 == 2 && method != "GET" && method != "HEAD") Bug(method + " succeeded");
-  const size_t t0 = sp == std::string::npos ? sp : request.find_first_not_of(blank, sp);
-  const size_t t1 = t0 == std::string::npos ? t0 : request.find_first_of(blank, t0);
-  // (A fragment, from '#', is not part of the query: the server does not read it.)
-  const std::string target =
-      t0 == std::string::npos ? ""
-                              : request.substr(t0, t1 - t0).substr(0, request.find('#', t0) - t0);
-  if (status == 200 && target.rfind("/events?", 0) == 0 &&
-      target.find("for_s=") != std::string::npos) {
-    httplib::Params params;
-    httplib::detail::parse_query_text(target.substr(8), params);
-    auto it = params.find("for_s");
-    if (it != params.end()) {
-      const std::string& v = it->second;
-      char* e = nullptr;
-      const double x = std::strtod(v.c_str(), &e);
-      if (v.empty() || std::isspace(static_cast<unsigned char>(v[0])) || *e != '\0' ||
-          !(x > 0 && x <= 3600))
-        Bug("/events took for_s = " + v);
-    }
+  // The for_s the route was given, as httplib parsed the query (seen before routing): an
+  // answered stream had a for_s that is a number of seconds in (0, 3600], or none at all.
+  if (status == 200 && seen.path == "/events" && seen.has_for_s) {
+    const std::string& v = seen.for_s;
+    char* e = nullptr;
+    const double x = std::strtod(v.c_str(), &e);
+    if (v.empty() || std::isspace(static_cast<unsigned char>(v[0])) || *e != '\0' ||
+        !(x > 0 && x <= 3600))
+      Bug("/events took for_s = " + v);
   }
   return 0;
 }

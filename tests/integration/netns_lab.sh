@@ -6,9 +6,10 @@
 #   - a rate limit is an htb class on each agent's egress;
 #   - free-running, 8 agents, network.loss 0.3 and delay_ms 50 between agents and a scheduled
 #     partition {0..3 | 4..7} from 20 s to 40 s: every process in a namespace of
-#     its own; pairs never cut hear 0.70 +- 0.05 of the states sent in range;
+#     its own; the bridge delivers 0.70 +- 0.05 of the states between pairs never cut (its
+#     own books, network.csv) and the agents heard what it delivered;
 #     heard_components is 2 during the cut and 1 after the heal (each counted from when
-#     the network confirmed it), and links.csv shows the cut pairs hearing less;
+#     the network confirmed it), and the cut pairs got less through;
 #     partitions.csv has the cut and the heal, never early, in order (how late is the
 #     machine's: it is printed); the neighbours' states are at least 50 ms (0.5 s
 #     simulated at speed 10) old;
@@ -97,29 +98,38 @@ assert cut + 40 < heal_fired, ("the cut took effect too late to be seen", cut, h
 assert all(hc(k) == 2 for k in range(cut + 40, heal_fired)), [(k, hc(k)) for k in range(cut, heal, 5)]
 assert all(hc(k) == 1 for k in range(heal + 40, 700)), [(k, hc(k)) for k in range(heal, 700, 5)]
 group = lambda i: int(i) // 4
-same = [r for r in csv.DictReader(open(run + "/links.csv")) if group(r["receiver"]) == group(r["sender"])]
-cross = [r for r in csv.DictReader(open(run + "/links.csv")) if group(r["receiver"]) != group(r["sender"])]
-ratio = lambda rs: sum(int(r["heard"]) for r in rs) / max(1, sum(int(r["sent_in_range"]) for r in rs))
-assert sum(int(r["sent_in_range"]) for r in same) > 3000, "too few states"
+# Delivery as the network's own books count it (network.csv, the bridge's counters of peer
+# states per pair): the lab's loss, whatever the machine's load does to the station's sample of
+# what was sent (links.csv's sent_in_range).
+net = list(csv.DictReader(open(run + "/network.csv")))
+same = [r for r in net if group(r["src"]) == group(r["dst"])]
+cross = [r for r in net if group(r["src"]) != group(r["dst"])]
+ratio = lambda rs: 1 - sum(int(r["dropped"]) for r in rs) / max(1, sum(int(r["packets"]) for r in rs))
+assert sum(int(r["packets"]) for r in same) > 3000, "too few states"
 assert abs(ratio(same) - 0.70) <= 0.05, ("delivery at loss 0.3", ratio(same))
 assert ratio(cross) < ratio(same) - 0.1, ("the cut pairs heard as much", ratio(cross), ratio(same))
+# What the agents heard is what the network delivered (within 3%: states in flight at the end).
+delivered = sum(int(r["packets"]) - int(r["dropped"]) for r in net)
+heard_all = sum(int(r["heard"]) for r in csv.DictReader(open(run + "/links.csv")))
+assert abs(heard_all - delivered) <= 0.03 * delivered, ("heard against delivered", heard_all, delivered)
 # One meaning for the message counts in every mode: of the states due within range, heard or
 # not; the network's loss and the cut are in msgs_dropped (as the seeded model's are in lockstep).
 import json
 s = json.load(open(run + "/summary.json"))
 links = list(csv.DictReader(open(run + "/links.csv")))
 dropped_frac = s["msgs_dropped"] / max(1, s["msgs_delivered"] + s["msgs_dropped"])
-assert abs(dropped_frac - (1 - ratio(links))) <= 0.03, ("msgs_dropped against links.csv", dropped_frac, ratio(links))
+linked = sum(int(r["heard"]) for r in links) / max(1, sum(int(r["sent_in_range"]) for r in links))
+assert abs(dropped_frac - (1 - linked)) <= 0.03, ("msgs_dropped against links.csv", dropped_frac, linked)
 assert dropped_frac >= 0.3 - 0.05, ("the network's losses are not in msgs_dropped", dropped_frac)
-print("ok: msgs_dropped %.3f of the states due within range (links.csv: %.3f)" % (dropped_frac, 1 - ratio(links)))
+print("ok: msgs_dropped %.3f of the states due within range (links.csv: %.3f)" % (dropped_frac, 1 - linked))
 ages = [float(rows[k]["neighbor_age_mean_s"]) for k in list(range(60, 190)) + list(range(heal + 40, 700))]
 mean_age = sum(ages) / len(ages)
 # At least the delay (the network holds each packet 50 ms: 0.5 s simulated); how much more
 # is the machine's latency, and states older than max_age_s are not neighbours at all.
 assert 0.5 <= mean_age <= 1.0, ("the 50 ms delay is 0.5 s simulated", mean_age)
 print("ok: mean neighbour age %.3f s (simulated)" % mean_age)
-print("ok: delivery %.3f within groups, %.3f across; cut at %s s, healed at %s s" %
-      (ratio(same), ratio(cross), p[0]["t_s"], p[1]["t_s"]))
+print("ok: delivery %.3f within groups, %.3f across (the bridge's books); agents heard %d of %d delivered; cut at %s s, healed at %s s" %
+      (ratio(same), ratio(cross), heard_all, delivered, p[0]["t_s"], p[1]["t_s"]))
 PY
 ok "free-running over the lab: own namespaces, loss 0.3 -> 0.70 delivered, the partition cut and healed on time"
 

@@ -14,9 +14,7 @@ _san_log="${1:+:log_path=$1/report}"
 # suppression by function for this report, and nothing is lost by turning it off here: the
 # check needs sized operator delete, which clang 14 does not emit (no -fsized-deallocation), so
 # it can only ever fire in the g++-built Fast DDS library, never in this project's code.
-# fast_unwind_on_malloc=0: an allocation's whole stack, through libraries built without frame
-# pointers (libcrypto), so that a leak report names who allocated (about 15% slower).
-export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:allocator_may_return_null=0:new_delete_type_mismatch=0:fast_unwind_on_malloc=0${_san_log}"
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:allocator_may_return_null=0:new_delete_type_mismatch=0${_san_log}"
 export LSAN_OPTIONS="suppressions=$_san_dir/lsan.supp:print_suppressions=0${1:+:log_path=$1/report}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$_san_dir/ubsan.supp${1:+:log_path=$1/report}"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:history_size=4:suppressions=$_san_dir/tsan.supp${1:+:log_path=$1/report}"
