@@ -103,6 +103,8 @@ ok "lockstep watched live (--live-hold): held until SIGTERM, exit 0; the run equ
 
 # In the network lab: the station is in its namespace; the page is on this host's loopback.
 if [ "$(id -u)" -eq 0 ]; then
+  # A failure kills run_swarm.sh before it can take its lab down: the trap does (lib.sh).
+  trap lab_cleanup EXIT
   port=$(free_port)
   lab="$WORK/lab"
   "$ROOT/scripts/run_swarm.sh" --netns --realtime --uavs 4 --steps 600 --domain $DOMAIN --out "$lab" \

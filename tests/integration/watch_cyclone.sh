@@ -44,6 +44,8 @@ ok "lockstep with --discovery simple: Cyclone DDS read every UAV's state; the ru
 
 # In the network lab: the watcher joins it on its own node (198.18.D.3, unimpaired).
 if [ "$(id -u)" -eq 0 ]; then
+  # A failure kills run_swarm.sh before it can take its lab down: the trap does (lib.sh).
+  trap lab_cleanup EXIT
   lab="$WORK/lab"
   "$ROOT/scripts/run_swarm.sh" --netns --discovery simple --realtime --uavs 4 --steps 1500 --domain $DOMAIN \
     --out "$lab" --no-plots --quiet > "$WORK/lab.log" 2>&1 & PIDS+=($!); swarm=$!
