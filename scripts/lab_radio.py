@@ -15,7 +15,8 @@ step 0 of INITIAL_UAVS_CSV; "lab_radio: ready" on stdout once they are in place)
 
     p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent   for d <= range_m, 1 beyond.
 
-Each update is one nftables transaction (one line to a long-lived `nft -i`) holding only the
+Each update is one nftables transaction (one line to a long-lived `nft -i`, renewed every
+thousand commands: scripts/wildfire/nft_session.py) holding only the
 pairs whose interval changed, so the network always has one consistent picture. Every update
 is a row of RUN_DIR/radio.csv: wall_s, step (of the positions), lag_steps (how many steps the
 station had recorded past them once the update was in place), pairs_changed, apply_ms.
@@ -35,9 +36,10 @@ import os
 import re
 import select
 import signal
-import subprocess
 import sys
 import time
+
+from wildfire.nft_session import NftSession, NftSessionError
 
 POLL_S = 0.02
 LEVELS = 200  # the bridge's loss levels: level k drops k / LEVELS of the packets
@@ -125,26 +127,12 @@ def main():
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     addr = lambda i: "198.18.%d.%d" % (lab, 128 + i)
-    nft_cmd = ["ip", "netns", "exec", "wf%d-br" % lab, "nft", "-i"]
-    updater = subprocess.Popen(nft_cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, text=True, bufsize=1)
-    lister = subprocess.Popen(nft_cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                              stderr=subprocess.STDOUT, text=True, bufsize=1)
-
-    def listing(what):
-        """The nft listing of one statement: it ends with the table's closing brace."""
-        lister.stdin.write(what + "\n")
-        lister.stdin.flush()
-        out = []
-        for line in lister.stdout:
-            out.append(line)
-            if line.rstrip() == "}":
-                break
-        return "".join(out)
+    # Two sessions: an update never waits behind a listing of the books.
+    updater, lister = NftSession("wf%d-br" % lab), NftSession("wf%d-br" % lab)
 
     def counters(name):
         return {(int(a) - 128, int(b) - 128): int(n)
-                for a, b, n in COUNTER.findall(listing("list set bridge wildfire " + name))}
+                for a, b, n in COUNTER.findall(lister.run("list set bridge wildfire " + name))}
 
     positions = Positions(os.path.join(run, "uavs.csv"), uavs)
     level0 = level(0, loss, None)
@@ -221,13 +209,9 @@ def main():
         if new:
             stmts.append("add element bridge wildfire radio { %s }" % ", ".join(new))
         # One line, one transaction; the echo after it says the transaction is done.
-        updater.stdin.write("; ".join(stmts) + "\nlist set bridge wildfire cut\n")
-        updater.stdin.flush()
-        for line in updater.stdout:
+        for line in updater.run("; ".join(stmts) + "\nlist set bridge wildfire cut").splitlines():
             if line.startswith("Error"):
                 print("lab_radio: nft refused an update: %s" % line.strip(), file=sys.stderr)
-            if line.rstrip() == "}":
-                break
         apply_ms = 1000 * (time.monotonic() - started)
         positions.poll()  # how far the station got meanwhile (a step it completed stays fresh)
         radio_f.write("%.3f,%d,%d,%d,%.2f\n" % (started - t0, applied,
@@ -278,10 +262,12 @@ def main():
         select.select([], [], [], POLL_S)
     positions.close()
     take_books()
-    for p in (updater, lister):
-        p.stdin.close()
-        p.wait(timeout=10)
+    updater.close()
+    lister.close()
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except NftSessionError as e:
+        sys.exit("lab_radio: %s" % e)

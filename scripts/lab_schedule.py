@@ -17,6 +17,8 @@ import subprocess
 import sys
 import time
 
+from wildfire.nft_session import NftSession, NftSessionError
+
 
 def main():
     run, lab, dt, plan = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
@@ -32,8 +34,7 @@ def main():
                               capture_output=True, text=True).stdout.strip()
         steps.append((float(start), "cut", spec, cut))
         steps.append((float(until), "heal", spec, heal))
-    nft = subprocess.Popen(["ip", "netns", "exec", "wf%s-br" % lab, "nft", "-i"], stdin=subprocess.PIPE,
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+    nft = NftSession("wf%s-br" % lab)
     metrics = os.path.join(run, "metrics.csv")
     out = open(os.path.join(run, "partitions.csv"), "w", buffering=1)
     out.write("step,t_s,action,groups,in_effect_step\n")
@@ -59,16 +60,14 @@ def main():
                 return
             time.sleep(0.005)
         fired = rows
-        nft.stdin.write(stmt + "\nlist set bridge wildfire cut\n")
-        nft.stdin.flush()
         # The listing ends with the table's closing brace: the statement before it is in place.
-        for line in nft.stdout:
-            if line.rstrip() == "}":
-                break
+        nft.run(stmt + "\nlist set bridge wildfire cut")
         out.write("%d,%g,%s,%s,%d\n" % (fired, fired * dt, action, spec.replace(",", " "), poll()))
-    nft.stdin.close()
-    nft.wait(timeout=10)
+    nft.close()
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except NftSessionError as e:
+        sys.exit("lab_schedule: %s" % e)
