@@ -20,8 +20,13 @@ case "$mode" in
   # the 20 000 steps this had in 6.7 s and ended before uav 3 could rejoin.
   lockstep) n=5 steps=30000 swarm_flags=(--pace 100) ;;
   # 30 s of wall time (at speed 10): the freeze, a kill and the restarted process's
-  # discovery and rejoin all inside it, with room for a slow, busy machine.
-  realtime) n=4 steps=3000 flags=(--realtime --speed 10) ;;
+  # discovery and rejoin all inside it, with room for a slow, busy machine. An agent is
+  # lost after comm.max_age_s without a state: the default 1 s is 0.1 s of wall time at
+  # speed 10, which a busy machine's scheduler alone can exceed (it did: two untouched
+  # agents lost for 11 steps with a CPU hog on one core), so here 15 s (1.5 s of wall
+  # time), still half the freeze.
+  realtime) n=4 steps=3000 flags=(--realtime --speed 10)
+    printf 'comm: {max_age_s: 15}\n' > "$WORK/realtime.yaml"; swarm_flags=(--config "$WORK/realtime.yaml") ;;
   secure)
     n=10 steps=6000 swarm_flags=(--pace 50)  # 12 s or more: a secured restart takes seconds
     bash "$ROOT/scripts/make_keystore.sh" "$WORK/ks" --uavs $n > "$WORK/ks.log" 2>&1 || { cat "$WORK/ks.log"; fail "make_keystore.sh"; }
