@@ -8,11 +8,16 @@ before): about 190 bytes a command, measured, so a session that lists the bridge
 every second grew by 1.2 MB in an hour (scripts/soak.sh) and would grow without end. A
 session is therefore replaced, between two commands, once it has run `recycle_every` of
 them: its memory stays bounded, at the cost of one nft start-up (a few ms) per that many
-commands.
+commands. And at its start an interactive nft reads, at its exit it writes, the whole
+history in $HOME/.nft.history: every lab run on a machine added its lines to root's file
+(54 551 lines, 3.5 MB, read into every new session), so a session runs with HOME at
+/nonexistent (Debian's home of no one: nothing read, nothing written).
 """
+import os
 import subprocess
 
 RECYCLE_EVERY = 1000
+NO_HOME = "/nonexistent"
 
 
 class NftSessionError(RuntimeError):
@@ -39,7 +44,8 @@ class NftSession:
             self._stop()
         if self.proc is None:
             self.proc = subprocess.Popen(self.cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                         stderr=subprocess.STDOUT, text=True, bufsize=1)
+                                         stderr=subprocess.STDOUT, text=True, bufsize=1,
+                                         env=dict(os.environ, HOME=NO_HOME))
             self.started += 1
             self.commands = 0
         self.proc.stdin.write(text.rstrip("\n") + "\n")

@@ -77,6 +77,12 @@ def test_a_real_nft_session_in_a_namespace_of_its_own():
         subprocess.run(["ip", "netns", "exec", ns, "nft", "-f", "-"], check=True, text=True,
                        input="table bridge wildfire {\n  set cut { type ipv4_addr . ipv4_addr; }\n}\n")
         s = nft_session.NftSession(ns, recycle_every=4)
+        s.run("list set bridge wildfire cut")
+        # nft's history goes nowhere: its HOME is no directory.
+        environ = open("/proc/%d/environ" % s.pid(), "rb").read().split(b"\0")
+        assert b"HOME=/nonexistent" in environ and not os.path.exists("/nonexistent")
+        s.close()
+        s = nft_session.NftSession(ns, recycle_every=4)
         for i in range(10):
             out = s.run("add element bridge wildfire cut { 198.18.0.%d . 198.18.0.1 }\n"
                         "list set bridge wildfire cut" % (i + 2))
