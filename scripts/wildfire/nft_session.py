@@ -35,6 +35,7 @@ class NftSession:
         self.started = 0  # sessions started so far
         self.proc = None
         self.commands = 0  # commands run by the current session
+        self._start()  # beforehand: the first command waits for no start-up
 
     def run(self, text):
         """Writes `text` (one or more lines) and returns the session's output up to and with
@@ -43,11 +44,7 @@ class NftSession:
         if self.proc is not None and self.commands >= self.recycle_every:
             self._stop()
         if self.proc is None:
-            self.proc = subprocess.Popen(self.cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                         stderr=subprocess.STDOUT, text=True, bufsize=1,
-                                         env=dict(os.environ, HOME=NO_HOME))
-            self.started += 1
-            self.commands = 0
+            self._start()
         self.proc.stdin.write(text.rstrip("\n") + "\n")
         self.proc.stdin.flush()
         self.commands += text.rstrip("\n").count("\n") + 1
@@ -66,6 +63,13 @@ class NftSession:
     def close(self):
         if self.proc is not None:
             self._stop()
+
+    def _start(self):
+        self.proc = subprocess.Popen(self.cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     stderr=subprocess.STDOUT, text=True, bufsize=1,
+                                     env=dict(os.environ, HOME=NO_HOME))
+        self.started += 1
+        self.commands = 0
 
     def _stop(self):
         self.proc.stdin.close()
