@@ -121,8 +121,8 @@ class Answerer : public dds::DataReaderListener {
 int BarrierAgent(const Options& o, int id) {
   const Scenario s = TeamOf(o.agents);
   DdsNode node(o.dds, Role::kAgent, "floor_agent_" + std::to_string(id), s, id);
-  dds::DataWriter* state = node.CreateStateWriter(false);
-  dds::DataReader* radio = node.CreateRadioReader(id);
+  dds::DataWriter* state = node.Writer(Endpoint::kStateWriter);
+  dds::DataReader* radio = node.Reader(Endpoint::kRadioReader, id);
   Answerer answer(state, id, Camera::FromConfig(s.camera));
   const double limit = NowSeconds() + 60 + o.steps * 0.1;  // bounded, whatever happens
   if (o.answer == "listener") {
@@ -142,8 +142,8 @@ int BarrierCoordinator(const Options& o) {
   const Scenario s = TeamOf(o.agents);
   DdsNode node(o.dds, Role::kClock, "floor_coordinator", s);
   std::vector<dds::DataWriter*> radios;
-  for (int i = 0; i < o.agents; ++i) radios.push_back(node.CreateRadioWriter(i));
-  dds::DataReader* states = node.CreateStateReader(false);
+  for (int i = 0; i < o.agents; ++i) radios.push_back(node.Writer(Endpoint::kRadioWriter, i));
+  dds::DataReader* states = node.Reader(Endpoint::kStateReaderClock);
   ReaderWait wait;
   wait.Add(states);
   const bool matched = WaitMatched(
@@ -237,8 +237,8 @@ int ExchangeWorker(const Options& o, int id, int out_fd) {
   ExchangeFigures f;
   {
     DdsNode node(o.dds, Role::kAgent, "floor_peer_" + std::to_string(id), s, id);
-    dds::DataWriter* w = node.CreatePeerWriter();
-    dds::DataReader* r = node.CreatePeerReader(nullptr, 0);
+    dds::DataWriter* w = node.Writer(Endpoint::kPeerWriter);
+    dds::DataReader* r = node.Reader(Endpoint::kPeerReader);
     WaitMatched(
         [&] {
           dds::PublicationMatchedStatus st;

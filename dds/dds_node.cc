@@ -18,10 +18,13 @@
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <map>
 #include <stdexcept>
+#include <tuple>
+#include <type_traits>
 
 #include "config/load_scenario.h"
 #include "dds/checked_type.h"
 #include "dds/security.h"
+#include "dds/topic_types.h"
 #include "model/grid.h"
 
 #ifndef WILDFIRE_QOS_XML
@@ -258,6 +261,19 @@ void SetTransport(const DdsOptions& o, Role role, dds::DomainParticipantQos* pq)
   }
 }
 
+// Registers a topic's checked type support, after checking that the table
+// names the type the IDL generated.
+template <class PubSub>
+void RegisterType(dds::DomainParticipant* p, const char* table_name,
+                  std::atomic<uint64_t>* undecodable) {
+  dds::TypeSupport type(new CheckedType<PubSub>(undecodable));
+  if (type.get_type_name() != table_name)
+    throw std::logic_error(std::string("dds/topics.cc names the type ") + table_name +
+                           ", the IDL's is " + type.get_type_name());
+  if (type.register_type(p) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(std::string("cannot register the DDS type ") + table_name);
+}
+
 // The identity a secured participant authenticates as.
 std::string IdentityOf(const DdsOptions& o, Role role, int uav_id) {
   return !o.identity.empty()      ? o.identity
@@ -341,8 +357,8 @@ std::vector<MatchTracker::Change> MatchTracker::Take() {
 // listeners its writers call.
 struct DdsNode::Entities {
   explicit Entities(dds::GuardCondition* wake)
-      : tick_matches(wake), tile_matches(wake), radio_matches(wake) {}
-  MatchTracker tick_matches, tile_matches, radio_matches;
+      : matches{MatchTracker(wake), MatchTracker(wake), MatchTracker(wake)} {}
+  std::array<MatchTracker, 3> matches;  // by ClockEndpoint
   WriterPartitions partitions;
   struct Participant {
     dds::DomainParticipant* p = nullptr;
@@ -352,18 +368,12 @@ struct DdsNode::Entities {
       dds::DomainParticipantFactory::get_instance()->delete_participant(p);
     }
   } participant;
-  dds::Publisher* publisher = nullptr;
-  dds::Publisher* state_publisher = nullptr;  // partition uav_<id> (an agent)
-  dds::Subscriber* subscriber = nullptr;
-  dds::Subscriber* state_subscriber = nullptr;  // partition uav_*
-  dds::Topic* tick = nullptr;
-  dds::Topic* tile = nullptr;
-  std::map<int, dds::Topic*> radio;  // by receiver
-  dds::Topic* state = nullptr;
-  dds::Topic* peer = nullptr;
-  dds::ContentFilteredTopic* peer_filtered = nullptr;  // an agent's range-filtered view of peer
-  dds::ContentFilteredTopic* state_joins = nullptr;    // uav_state, joins only (CreateJoinReader)
-  dds::Topic* station = nullptr;
+  // By Partition: the default one, and uav_<id> (an agent's writers) or uav_* (readers).
+  std::array<dds::Publisher*, 2> publishers{};
+  std::array<dds::Subscriber*, 2> subscribers{};
+  std::map<std::string, dds::Topic*> topics;  // by name
+  dds::ContentFilteredTopic* peer_filtered = nullptr;  // an agent's range-filtered peer states
+  dds::ContentFilteredTopic* state_joins = nullptr;    // uav_state, joins only
 };
 
 DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const Scenario& s,
@@ -414,42 +424,35 @@ DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const 
 // The types, the content filters, the publishers and subscribers and the topics.
 void DdsNode::CreateEntities(int uav_id) {
   dds::DomainParticipant* p = e_->participant.p;
-
   // Checked: a sample fastcdr cannot read is refused and counted, never thrown (checked_type.h).
-  dds::TypeSupport(new CheckedType<msg::TickPubSubType>(&undecodable_)).register_type(p);
-  dds::TypeSupport(new CheckedType<msg::FireTilePubSubType>(&undecodable_)).register_type(p);
-  dds::TypeSupport(new CheckedType<msg::RadioPubSubType>(&undecodable_)).register_type(p);
-  dds::TypeSupport(new CheckedType<msg::StateSamplePubSubType>(&undecodable_)).register_type(p);
-  dds::TypeSupport(new CheckedType<msg::StationStatusPubSubType>(&undecodable_)).register_type(p);
-  dds::TypeSupport(new CheckedType<msg::PeerStatePubSubType>(&undecodable_)).register_type(p);
+  std::apply(
+      [&](auto... types) {
+        (RegisterType<typename decltype(types)::PubSub>(p, RowOf(decltype(types)::topic).type,
+                                                        &undecodable_),
+         ...);
+      },
+      AllTopicTypes{});
   // On every participant, so every writer can filter for its readers.
   for (const char* filter_class :
        {RangeFilterFactory::kClassName, RangeFilterFactory::kJoinsClassName})
     if (p->register_content_filter_factory(filter_class, &range_filter_) !=
         ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("cannot register the content filter ") + filter_class);
-  e_->publisher = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  e_->subscriber = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  // The state topic is partitioned by UAV id: an agent writes in uav_<id> (with
-  // DDS Security its permissions allow no other), readers read uav_*.
-  dds::PublisherQos state_pub = dds::PUBLISHER_QOS_DEFAULT;
-  if (uav_id >= 0) state_pub.partition().push_back(("uav_" + std::to_string(uav_id)).c_str());
-  e_->state_publisher = p->create_publisher(state_pub);
-  dds::SubscriberQos state_sub = dds::SUBSCRIBER_QOS_DEFAULT;
-  state_sub.partition().push_back("uav_*");
-  e_->state_subscriber = p->create_subscriber(state_sub);
-  e_->tick = p->create_topic("wildfire/tick", "wildfire::msg::Tick", dds::TOPIC_QOS_DEFAULT);
-  e_->tile =
-      p->create_topic("wildfire/fire_tile", "wildfire::msg::FireTile", dds::TOPIC_QOS_DEFAULT);
-  e_->state =
-      p->create_topic("wildfire/uav_state", "wildfire::msg::StateSample", dds::TOPIC_QOS_DEFAULT);
-  e_->station =
-      p->create_topic("wildfire/station", "wildfire::msg::StationStatus", dds::TOPIC_QOS_DEFAULT);
-  e_->peer =
-      p->create_topic("wildfire/peer_state", "wildfire::msg::PeerState", dds::TOPIC_QOS_DEFAULT);
-  if (!e_->publisher || !e_->subscriber || !e_->state_publisher || !e_->state_subscriber ||
-      !e_->tick || !e_->tile || !e_->state || !e_->station || !e_->peer)
-    throw std::runtime_error("cannot create the DDS publishers, subscribers and topics");
+  for (const PartitionRule partition : {PartitionRule::kDefault, PartitionRule::kPerUav}) {
+    dds::PublisherQos pub = dds::PUBLISHER_QOS_DEFAULT;
+    dds::SubscriberQos sub = dds::SUBSCRIBER_QOS_DEFAULT;
+    if (partition == PartitionRule::kPerUav) {
+      if (uav_id >= 0) pub.partition().push_back(("uav_" + std::to_string(uav_id)).c_str());
+      sub.partition().push_back("uav_*");
+    }
+    const auto i = static_cast<size_t>(partition);
+    e_->publishers[i] = p->create_publisher(pub);
+    e_->subscribers[i] = p->create_subscriber(sub);
+    if (!e_->publishers[i] || !e_->subscribers[i])
+      throw std::runtime_error("cannot create the DDS publishers and subscribers");
+  }
+  for (const TopicRow& row : Topics())
+    if (!row.per_receiver) TopicOf(row.topic, -1);
 }
 
 DdsNode::~DdsNode() = default;
@@ -508,28 +511,70 @@ bool DdsNode::FromClock(const dds::SampleInfo& info) const {
   return info.sample_identity.writer_guid().guidPrefix == clock_prefix_;
 }
 
-dds::DataWriter* DdsNode::MakeWriter(dds::Publisher* pub, dds::Topic* topic,
-                                     const std::string& profile, int instances,
-                                     dds::DataWriterListener* listener) {
-  dds::DataWriterQos q;
-  if (pub->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error(QosProfilePath() + ": no data_writer profile '" + profile + "'");
-  SizeResources(&q, instances);
-  if (o_.transport == "udp") q.data_sharing().off();
-  // Per-step topics: no heartbeat after every sample (each made every reader
-  // answer at once); their periodic heartbeat (qos.xml) repairs a loss. Tiles
-  // keep it: their periodic heartbeat is slower.
-  q.reliable_writer_qos().disable_heartbeat_piggyback = topic != e_->tile;
-  // Their periodic heartbeat is then the only repair of a lost sample, and each
-  // one makes every reader answer. On shared memory a loss is rare and a 20 ms
-  // period flooded 2 cores at 100 agents (a heartbeat and an answer per writer
-  // and reader 50 times a second); on UDP, where the lab drops packets, repairs
-  // must be prompt.
-  if (topic != e_->tile)
-    q.reliable_writer_qos().times.heartbeatPeriod =
-        eprosima::fastrtps::Duration_t(0, o_.transport == "udp" ? 20000000u : 200000000u);
-  dds::DataWriter* w =
-      pub->create_datawriter(topic, q, listener, dds::StatusMask::publication_matched());
+dds::Topic* DdsNode::TopicOf(Topic t, int receiver) {
+  const std::string name = TopicName(t, receiver);
+  dds::Topic*& topic = e_->topics[name];
+  if (!topic) {
+    topic = e_->participant.p->create_topic(name, RowOf(t).type, dds::TOPIC_QOS_DEFAULT);
+    if (!topic) throw std::runtime_error("cannot create the DDS topic " + name);
+  }
+  return topic;
+}
+
+template <class Qos, class Entity>
+Qos DdsNode::ProfileQos(Entity* factory, const EndpointRow& row, const char* kind) const {
+  Qos q;
+  auto load = [&](const std::string& profile) {
+    if constexpr (std::is_same_v<Qos, dds::DataWriterQos>)
+      return factory->get_datawriter_qos_from_profile(profile, q) == ReturnCode_t::RETCODE_OK;
+    else
+      return factory->get_datareader_qos_from_profile(profile, q) == ReturnCode_t::RETCODE_OK;
+  };
+  if (!(o_.transport == "shm" && load(std::string(row.profile) + "_shm")) && !load(row.profile))
+    throw std::runtime_error(QosProfilePath() + ": no " + kind + " profile '" + row.profile +
+                             "'");
+  SizeResources(&q, InstancesOf(row.instances));
+  return q;
+}
+
+int DdsNode::InstancesOf(Instances i) const {
+  switch (i) {
+    case Instances::kOne:
+      return 1;
+    case Instances::kTiles:
+      return GridSpec::FromConfig(s_.field).tiles();
+    case Instances::kTilesSpare:
+      return GridSpec::FromConfig(s_.field).tiles() + 16;
+    case Instances::kStates:
+      return s_.team.uavs + 64;
+    case Instances::kStatuses:
+      return 4;
+  }
+  return 1;
+}
+
+dds::DataWriter* DdsNode::Writer(Endpoint e, int receiver) {
+  const EndpointRow& row = RowOf(e);
+  const TopicRow& topic_row = RowOf(row.topic);
+  if (!row.writer) throw std::logic_error(std::string(row.profile) + " is not a writer");
+  const auto part = static_cast<size_t>(topic_row.partition);
+  dds::Publisher* pub = e_->publishers[part];
+  auto q = ProfileQos<dds::DataWriterQos>(pub, row, "data_writer");
+  // Room to filter for the whole team (Fast DDS sends unfiltered to readers past the limit).
+  if (row.filter == Filter::kRange)
+    q.writer_resource_limits().reader_filters_allocation =
+        eprosima::fastrtps::ResourceLimitedContainerConfig(
+            0, static_cast<size_t>(InstancesOf(Instances::kStates)), 8);
+  MatchTracker* tracker = nullptr;
+  if (row.tracks_matches) {
+    const ClockEndpoint tracked = row.topic == Topic::kTick   ? ClockEndpoint::kTick
+                                  : row.topic == Topic::kTile ? ClockEndpoint::kTile
+                                                              : ClockEndpoint::kRadio;
+    tracker = &e_->matches[static_cast<size_t>(tracked)];
+  }
+  dds::Topic* topic = TopicOf(row.topic, receiver);
+  dds::DataWriter* w = pub->create_datawriter(
+      topic, q, tracker, tracker ? dds::StatusMask::publication_matched() : dds::StatusMask::none());
   if (!w) {
     dds::PublisherQos pq;
     pub->get_qos(pq);
@@ -539,137 +584,53 @@ dds::DataWriter* DdsNode::MakeWriter(dds::Publisher* pub, dds::Topic* topic,
   return w;
 }
 
-dds::DataReader* DdsNode::MakeReader(dds::Subscriber* sub, dds::TopicDescription* topic,
-                                     const std::string& profile, int instances) {
-  dds::DataReaderQos q;
-  if (sub->get_datareader_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error(QosProfilePath() + ": no data_reader profile '" + profile + "'");
-  SizeResources(&q, instances);
-  if (o_.transport == "udp") q.data_sharing().off();
+dds::TopicDescription* DdsNode::FilteredTopic(const EndpointRow& row, const Vec3* centre,
+                                              double radius_m) {
+  dds::Topic* topic = TopicOf(row.topic, -1);
+  if (row.filter == Filter::kJoins) {
+    // The joins only, not the team's states: a filter each writer evaluates before it sends.
+    e_->state_joins = e_->participant.p->create_contentfilteredtopic(
+        topic->get_name() + "/joins", topic, RangeFilterFactory::kJoinsExpression,
+        {std::to_string(s_.team.uavs)}, RangeFilterFactory::kJoinsClassName);
+    if (!e_->state_joins) throw std::runtime_error("cannot create the joins-only topic");
+    return e_->state_joins;
+  }
+  if (row.filter == Filter::kRange && centre) {
+    e_->peer_filtered = e_->participant.p->create_contentfilteredtopic(
+        topic->get_name() + "/in_range", topic, RangeFilterFactory::kExpression,
+        RangeFilterFactory::Parameters(*centre, radius_m), RangeFilterFactory::kClassName);
+    if (!e_->peer_filtered) throw std::runtime_error("cannot create the range-filtered topic");
+    return e_->peer_filtered;
+  }
+  return topic;
+}
+
+dds::DataReader* DdsNode::Reader(Endpoint e, int receiver, const Vec3* centre, double radius_m) {
+  const EndpointRow& row = RowOf(e);
+  if (row.writer) throw std::logic_error(std::string(row.profile) + " is not a reader");
+  dds::Subscriber* sub = e_->subscribers[static_cast<size_t>(RowOf(row.topic).partition)];
+  const auto q = ProfileQos<dds::DataReaderQos>(sub, row, "data_reader");
+  dds::TopicDescription* topic =
+      row.topic == Topic::kRadio ? TopicOf(row.topic, receiver) : FilteredTopic(row, centre, radius_m);
   dds::DataReader* r = sub->create_datareader(topic, q);
   if (!r) {
     dds::SubscriberQos sq;
     sub->get_qos(sq);
     const auto names = sq.partition().names();
-    Refused("reader", topic->get_name(), names.empty() ? "" : names[0]);
+    Refused("reader", TopicName(row.topic, receiver), names.empty() ? "" : names[0]);
   }
   return r;
 }
 
-namespace {
-int Tiles(const Scenario& s) { return GridSpec::FromConfig(s.field).tiles(); }
-// Room for the team plus hostile ids that are read, counted and dropped.
-int StateInstances(const Scenario& s) { return s.team.uavs + 64; }
-}  // namespace
-
-dds::DataWriter* DdsNode::CreateTickWriter() {
-  return MakeWriter(e_->publisher, e_->tick, "tick_writer", 1, &e_->tick_matches);
-}
-dds::DataWriter* DdsNode::CreateTileWriter() {
-  return MakeWriter(e_->publisher, e_->tile, "tile_writer", Tiles(s_), &e_->tile_matches);
-}
-dds::Topic* DdsNode::RadioTopic(int receiver) {
-  dds::Topic*& t = e_->radio[receiver];
-  if (!t) {
-    t = e_->participant.p->create_topic("wildfire/radio/uav_" + std::to_string(receiver),
-                                        "wildfire::msg::Radio", dds::TOPIC_QOS_DEFAULT);
-    if (!t)
-      throw std::runtime_error("cannot create the radio topic of uav " + std::to_string(receiver));
-  }
-  return t;
-}
-dds::DataWriter* DdsNode::CreateRadioWriter(int receiver) {
-  return MakeWriter(e_->publisher, RadioTopic(receiver), "radio_writer", 1, &e_->radio_matches);
-}
-std::vector<MatchTracker::Change> DdsNode::TakeMatches(ClockEndpoint e) {
-  switch (e) {
-    case ClockEndpoint::kTick:
-      return e_->tick_matches.Take();
-    case ClockEndpoint::kTile:
-      return e_->tile_matches.Take();
-    case ClockEndpoint::kRadio:
-      return e_->radio_matches.Take();
-  }
-  return {};
-}
-dds::DataWriter* DdsNode::CreateStateWriter(bool free_running) {
-  return MakeWriter(e_->state_publisher, e_->state,
-                    free_running ? "state_writer_free" : "state_writer", 1, nullptr);
-}
-dds::DataWriter* DdsNode::CreatePeerWriter() {
-  dds::DataWriterQos q;
-  if (e_->state_publisher->get_datawriter_qos_from_profile("peer_writer", q) !=
-      ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error(QosProfilePath() + ": no data_writer profile 'peer_writer'");
-  SizeResources(&q, 1);
-  q.data_sharing().off();  // the writer filters only what it sends itself (no data sharing)
-  // Room to filter for the whole team (Fast DDS sends unfiltered to readers past the limit).
-  q.writer_resource_limits().reader_filters_allocation =
-      eprosima::fastrtps::ResourceLimitedContainerConfig(0, static_cast<size_t>(StateInstances(s_)),
-                                                         8);
-  dds::DataWriter* w =
-      e_->state_publisher->create_datawriter(e_->peer, q, nullptr, dds::StatusMask::none());
-  if (!w) Refused("writer", e_->peer->get_name(), "uav_" + std::to_string(uav_id_));
-  return w;
-}
-dds::DataReader* DdsNode::CreatePeerReader(const Vec3* centre, double radius_m) {
-  dds::TopicDescription* topic = e_->peer;
-  if (centre) {
-    const std::vector<std::string> params = RangeFilterFactory::Parameters(*centre, radius_m);
-    e_->peer_filtered = e_->participant.p->create_contentfilteredtopic(
-        "wildfire/peer_state/in_range", e_->peer, RangeFilterFactory::kExpression, params,
-        RangeFilterFactory::kClassName);
-    if (!e_->peer_filtered)
-      throw std::runtime_error("cannot create the range-filtered peer-state topic");
-    topic = e_->peer_filtered;
-  }
-  dds::DataReaderQos q;
-  if (e_->state_subscriber->get_datareader_qos_from_profile("peer_reader", q) !=
-      ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error(QosProfilePath() + ": no data_reader profile 'peer_reader'");
-  SizeResources(&q, StateInstances(s_));
-  q.data_sharing().off();  // the writer filters only what it sends itself (no data sharing)
-  dds::DataReader* r = e_->state_subscriber->create_datareader(topic, q);
-  if (!r) Refused("reader", e_->peer->get_name(), "uav_*");
-  return r;
-}
 void DdsNode::MovePeerFilter(const Vec3& centre, double radius_m) {
   if (!e_->peer_filtered) return;
   if (e_->peer_filtered->set_expression_parameters(
           RangeFilterFactory::Parameters(centre, radius_m)) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("cannot move the peer-state range filter");
 }
-dds::DataWriter* DdsNode::CreateStationWriter() {
-  return MakeWriter(e_->publisher, e_->station, "station_writer", 1, nullptr);
-}
-dds::DataReader* DdsNode::CreateTickReader() {
-  return MakeReader(e_->subscriber, e_->tick, "tick_reader", 1);
-}
-dds::DataReader* DdsNode::CreateTileReader() {
-  return MakeReader(e_->subscriber, e_->tile, "tile_reader", Tiles(s_) + 16);
-}
-dds::DataReader* DdsNode::CreateRadioReader(int receiver) {
-  return MakeReader(e_->subscriber, RadioTopic(receiver), "radio_reader", 1);
-}
-dds::DataReader* DdsNode::CreateStateReader(bool reliable, bool free_running) {
-  return MakeReader(e_->state_subscriber, e_->state,
-                    free_running ? "state_reader_free"
-                    : reliable   ? "state_reader"
-                                 : "state_reader_clock",
-                    StateInstances(s_));
-}
-dds::DataReader* DdsNode::CreateJoinReader() {
-  // The free-running fire server and the lockstep station need the joins only, not the
-  // team's states: a filter evaluated by each writer before it sends (range_filter.h).
-  e_->state_joins = e_->participant.p->create_contentfilteredtopic(
-      "wildfire/uav_state/joins", e_->state, RangeFilterFactory::kJoinsExpression,
-      {std::to_string(s_.team.uavs)}, RangeFilterFactory::kJoinsClassName);
-  if (!e_->state_joins) throw std::runtime_error("cannot create the joins-only uav_state topic");
-  return MakeReader(e_->state_subscriber, e_->state_joins, "state_reader_clock",
-                    StateInstances(s_));
-}
-dds::DataReader* DdsNode::CreateStationReader() {
-  return MakeReader(e_->subscriber, e_->station, "station_reader", 4);
+
+std::vector<MatchTracker::Change> DdsNode::TakeMatches(ClockEndpoint endpoint) {
+  return e_->matches[static_cast<size_t>(endpoint)].Take();
 }
 
 ReaderWait::ReaderWait() { waitset_.attach_condition(stop_); }

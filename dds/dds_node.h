@@ -8,9 +8,11 @@
 // --discovery), every other participant is its client. So discovery is O(N)
 // (a client learns only the participants it shares topics with), a run on
 // another domain never meets this one, and the clock's participant is known
-// by its prefix. Transports: shared memory plus UDP on loopback by default
-// (nothing leaves the machine); --transport udp for the network lab and for
-// real hosts (no shared memory, no data sharing).
+// by its prefix. Transports: UDPv4 on one interface by default (127.0.0.1, so
+// nothing leaves the machine; the lab's or the host's address with --discovery),
+// shared memory and data sharing off; --transport shm for Fast DDS's shared
+// memory on one host. The topics, writers and readers come from the topic
+// table (dds/topics.h), their QoS from idl/qos.xml.
 #pragma once
 
 #include <atomic>
@@ -35,6 +37,7 @@
 #include "config/flags.h"
 #include "config/scenario.h"
 #include "dds/range_filter.h"
+#include "dds/topics.h"
 #include "protocol/messages.h"
 #include "protocol/transport.h"
 #include "wildfirePubSubTypes.h"
@@ -121,33 +124,17 @@ class DdsNode {
   DdsNode(const DdsNode&) = delete;
   DdsNode& operator=(const DdsNode&) = delete;
 
-  // Factories: each creates one entity (owned by the participant) or throws.
-  // The clock's three writers report their matched readers (TakeMatches).
-  dds::DataWriter* CreateTickWriter();
-  dds::DataWriter* CreateTileWriter();
-  // Each agent's radio is a topic of its own (wildfire/radio/uav_<id>): discovery
-  // routes it to that agent alone, and with DDS Security its permissions let it
-  // read no other.
-  dds::DataWriter* CreateRadioWriter(int receiver);
-  // `free_running`: best effort, the latest state (a radio); else reliable for the station.
-  dds::DataWriter* CreateStateWriter(bool free_running = false);
-  dds::DataWriter* CreateStationWriter();
-  // The free-running radio (wildfire/peer_state, best effort, in partition
-  // uav_<id>). With `centre`, the reader reads through the range filter
-  // (RangeFilterFactory) centred there; MovePeerFilter moves it.
-  dds::DataWriter* CreatePeerWriter();
-  dds::DataReader* CreatePeerReader(const Vec3* centre, double radius_m);
+  // Makes one writer or reader of the topic table (dds/topics.h), owned by the
+  // participant, or throws (with --secure, a refusal names the permissions and
+  // the rule). `receiver`: the agent of a per-receiver topic (its radio: with
+  // DDS Security, uav_<id> may read no other).
+  dds::DataWriter* Writer(Endpoint e, int receiver = -1);
+  // `centre`: a Filter::kRange reader reads through the range filter
+  // (RangeFilterFactory) centred there, radius_m wide; MovePeerFilter moves it.
+  // A Filter::kJoins reader reads the joins only (a writer-side filter).
+  dds::DataReader* Reader(Endpoint e, int receiver = -1, const Vec3* centre = nullptr,
+                          double radius_m = 0);
   void MovePeerFilter(const Vec3& centre, double radius_m);
-  dds::DataReader* CreateTickReader();
-  dds::DataReader* CreateTileReader();
-  dds::DataReader* CreateRadioReader(int receiver);
-  // `reliable`: every state (the station); else best effort (the clock, which
-  // repairs a loss itself, and every reader in the free-running mode).
-  dds::DataReader* CreateStateReader(bool reliable, bool free_running = false);
-  // wildfire/uav_state, join requests only (writer-side filter; best effort, as joins repeat):
-  // the free-running fire server and the lockstep station.
-  dds::DataReader* CreateJoinReader();
-  dds::DataReader* CreateStationReader();
 
   // The participants whose readers matched (or left) a clock writer since the last call.
   std::vector<MatchTracker::Change> TakeMatches(ClockEndpoint endpoint);
@@ -167,11 +154,14 @@ class DdsNode {
 
  private:
   struct Entities;
-  dds::DataWriter* MakeWriter(dds::Publisher* pub, dds::Topic* topic, const std::string& profile,
-                              int instances, dds::DataWriterListener* listener);
-  dds::Topic* RadioTopic(int receiver);
-  dds::DataReader* MakeReader(dds::Subscriber* sub, dds::TopicDescription* topic,
-                              const std::string& profile, int instances);
+  // The topic of a row (a per-receiver topic is made on first use).
+  dds::Topic* TopicOf(Topic t, int receiver);
+  dds::TopicDescription* FilteredTopic(const EndpointRow& row, const Vec3* centre,
+                                       double radius_m);
+  // The QoS profile of an endpoint: "<profile>_shm" on shared memory where there is one.
+  template <class Qos, class Entity>
+  Qos ProfileQos(Entity* factory, const EndpointRow& row, const char* kind) const;
+  int InstancesOf(Instances i) const;
 
   // The types, content filters, publishers, subscribers and topics on the new participant.
   void CreateEntities(int uav_id);

@@ -4,6 +4,7 @@
 
 #include "control/initial_team.h"
 #include "dds/convert.h"
+#include "dds/topic_types.h"
 
 namespace wildfire {
 
@@ -111,9 +112,12 @@ bool Inbound::Allowed(Origin origin, const dds::SampleInfo& info, const Core& co
   return true;
 }
 
-template <class Msg, class Core, class Deliver>
-void Inbound::Take(dds::DataReader* reader, Origin origin, const char* what, Deliver deliver) {
-  Msg m;
+template <Topic T, class Deliver>
+void Inbound::Take(dds::DataReader* reader, Deliver deliver) {
+  using Core = typename TopicTypes<T>::Core;
+  const TopicRow& row = RowOf(T);
+  const Origin origin = row.origin;
+  typename TopicTypes<T>::Msg m;
   dds::SampleInfo info;
   std::string why;
   while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
@@ -125,7 +129,7 @@ void Inbound::Take(dds::DataReader* reader, Origin origin, const char* what, Del
     } else if (origin == Origin::kSpeaker && !node_.WriterKnown(info)) {
       continue;  // not checkable yet: ignored, not counted as bad
     } else if (!Allowed(origin, info, core, &why)) {
-      drops_->Add(std::string("a ") + what + " " + why);
+      drops_->Add(std::string("a ") + row.what + " " + why);
     } else {
       deliver(std::move(core), info);
     }
@@ -139,12 +143,12 @@ ClockLink::ClockLink(DdsNode& node, const Scenario& s, bool free_running)
     : node_(node),
       grid_(GridSpec::FromConfig(s.field)),
       in_(node, s, &drops_),
-      tick_writer_(node.CreateTickWriter()),
-      tile_writer_(node.CreateTileWriter()),
-      state_reader_(free_running ? node.CreateJoinReader() : node.CreateStateReader(false)),
-      station_reader_(node.CreateStationReader()) {
+      tick_writer_(node.Writer(Endpoint::kTickWriter)),
+      tile_writer_(node.Writer(Endpoint::kTileWriter)),
+      state_reader_(node.Reader(free_running ? Endpoint::kJoinReader : Endpoint::kStateReaderClock)),
+      station_reader_(node.Reader(Endpoint::kStationReader)) {
   if (!free_running)  // free-running, the agents talk peer to peer
-    for (int id = 0; id < s.team.uavs; ++id) radio_writers_.push_back(node.CreateRadioWriter(id));
+    for (int id = 0; id < s.team.uavs; ++id) radio_writers_.push_back(node.Writer(Endpoint::kRadioWriter, id));
   wait_.Add(state_reader_);
   wait_.Add(station_reader_);
   wait_.Add(node.wake());
@@ -164,10 +168,9 @@ void ClockLink::SendRadio(const RadioMsg& r) {
 void ClockLink::Drain(double now_s) {
   for (ClockEndpoint e : {ClockEndpoint::kTick, ClockEndpoint::kTile, ClockEndpoint::kRadio})
     for (const auto& c : node_.TakeMatches(e)) clock_->OnMatched(e, c.participant, c.matched);
-  in_.Take<msg::StateSample, StateMsg>(
-      state_reader_, Origin::kSpeaker, "state",
+  in_.Take<Topic::kState>(state_reader_,
       [&](StateMsg s, const dds::SampleInfo& info) { clock_->OnState(s, SenderOf(info), now_s); });
-  in_.Take<msg::StationStatus, StationMsg>(station_reader_, Origin::kAnyone, "station status",
+  in_.Take<Topic::kStation>(station_reader_,
                                            [&](StationMsg st, const dds::SampleInfo& info) {
                                              clock_->OnStation(st, SenderOf(info), now_s);
                                            });
@@ -190,23 +193,24 @@ AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running
       s_(s),
       cam_(Camera::FromConfig(s.camera)),
       in_(node, s, &drops_),
-      state_writer_(node.CreateStateWriter(free_running)),
-      tile_reader_(node.CreateTileReader()),
+      state_writer_(node.Writer(free_running ? Endpoint::kStateWriterFree : Endpoint::kStateWriter)),
+      tile_reader_(node.Reader(Endpoint::kTileReader)),
       filter_radius_m_(HearingRangeM(s) + RangeFilterFactory::kMarginM) {
   if (free_running) {
     // The peers' states are taken at each step of the agent's own loop, not as
     // they come: waking for each would cost a wake-up per peer per period.
-    tick_reader_ = node.CreateTickReader();
-    peer_writer_ = node.CreatePeerWriter();
+    tick_reader_ = node.Reader(Endpoint::kTickReader);
+    peer_writer_ = node.Writer(Endpoint::kPeerWriter);
     if (range_filter) {
       filter_centre_ = InitialTeam(s).at(id).p;
       filtered_ = true;
     }
     peer_reader_ =
-        node.CreatePeerReader(range_filter ? &filter_centre_ : nullptr, filter_radius_m_);
+        node.Reader(Endpoint::kPeerReader, -1, range_filter ? &filter_centre_ : nullptr,
+                    filter_radius_m_);
     wait_.Add(tick_reader_);
   } else {
-    radio_reader_ = node.CreateRadioReader(id);
+    radio_reader_ = node.Reader(Endpoint::kRadioReader, id);
     wait_.Add(radio_reader_);
   }
   wait_.Add(tile_reader_);
@@ -253,20 +257,16 @@ void AgentLink::Flush(double timeout_s) {
 void AgentLink::SetNetworkDelay(double delay_s) { net_delay_s_ = delay_s; }
 
 void AgentLink::Drain(double now_s) {
-  in_.Take<msg::FireTile, TileMsg>(
-      tile_reader_, Origin::kClock, "tile",
+  in_.Take<Topic::kTile>(tile_reader_,
       [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
   if (radio_reader_)
-    in_.Take<msg::Radio, RadioMsg>(
-        radio_reader_, Origin::kClock, "radio sample",
+    in_.Take<Topic::kRadio>(radio_reader_,
         [&](RadioMsg r, const dds::SampleInfo&) { agent_->OnRadio(r, now_s); });
   if (tick_reader_)
-    in_.Take<msg::Tick, TickMsg>(
-        tick_reader_, Origin::kClock, "tick",
+    in_.Take<Topic::kTick>(tick_reader_,
         [&](TickMsg t, const dds::SampleInfo&) { agent_->OnTick(t, now_s); });
   if (!peer_reader_) return;
-  in_.Take<msg::PeerState, StateMsg>(
-      peer_reader_, Origin::kSpeaker, "peer state", [&](StateMsg s, const dds::SampleInfo& info) {
+  in_.Take<Topic::kPeer>(peer_reader_, [&](StateMsg s, const dds::SampleInfo& info) {
         if (net_delay_s_ > 0)
           delayed_.push_back({now_s + net_delay_s_, now_s - AgeOnArrival(info), s});
         else
@@ -281,13 +281,13 @@ void AgentLink::Drain(double now_s) {
 
 StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
     : in_(node, s, &drops_),
-      status_writer_(node.CreateStationWriter()),
-      tick_reader_(node.CreateTickReader()),
-      tile_reader_(node.CreateTileReader()),
+      status_writer_(node.Writer(Endpoint::kStationWriter)),
+      tick_reader_(node.Reader(Endpoint::kTickReader)),
+      tile_reader_(node.Reader(Endpoint::kTileReader)),
       // Lockstep, a step's states come in its tick (the clock's, which checked each
       // writer): from the agents the station needs only their joins, so an agent
       // sends each state once, to the clock. Free running, every agent's telemetry.
-      state_reader_(free_running ? node.CreateStateReader(true, true) : node.CreateJoinReader()) {
+      state_reader_(node.Reader(free_running ? Endpoint::kStateReaderFree : Endpoint::kJoinReader)) {
   wait_.Add(tick_reader_);
   wait_.Add(tile_reader_);
   // Free running, the states are taken when a row is due (the station's own clock).
@@ -317,13 +317,11 @@ void StationLink::Flush(double timeout_s) {
 
 void StationLink::Drain(double now_s) {
   station_->SetReady(Matched(tick_reader_) && Matched(tile_reader_));
-  in_.Take<msg::FireTile, TileMsg>(
-      tile_reader_, Origin::kClock, "tile",
+  in_.Take<Topic::kTile>(tile_reader_,
       [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
-  in_.Take<msg::Tick, TickMsg>(
-      tick_reader_, Origin::kClock, "tick",
+  in_.Take<Topic::kTick>(tick_reader_,
       [&](TickMsg t, const dds::SampleInfo&) { station_->OnTick(t, now_s); });
-  in_.Take<msg::StateSample, StateMsg>(state_reader_, Origin::kSpeaker, "state",
+  in_.Take<Topic::kState>(state_reader_,
                                        [&](StateMsg s, const dds::SampleInfo& info) {
                                          station_->OnState(s, SenderOf(info), now_s);
                                        });

@@ -35,24 +35,18 @@ struct DropCount {
   }
 };
 
-// Who may send a topic's samples.
-enum class Origin {
-  kClock,    // only the fire server's participant
-  kSpeaker,  // a state of uav I only from a writer in partition uav_I
-  kAnyone,   // any participant the security plugins (if on) let in
-};
-
 // The one inbound path: reader, conversion, sender check, delivery or the drop sink.
 class Inbound {
  public:
   Inbound(const DdsNode& node, const Scenario& s, DropCount* drops);
-  // Takes every sample of `reader` (of topic type Msg), converts it to `Core`,
-  // checks its sender by `origin` and hands it to `deliver(core, info)`; a
-  // malformed sample or a foreign sender is counted in the drop sink, named by
-  // `what`. A state from a writer not yet discovered is ignored, not counted:
-  // its sender cannot be checked yet (UDP delivers before discovery is told).
-  template <class Msg, class Core, class Deliver>
-  void Take(dds::DataReader* reader, Origin origin, const char* what, Deliver deliver);
+  // Takes every sample of `reader` (of topic T), converts it to the topic's core
+  // message (dds/topic_types.h), checks its sender by the topic's origin
+  // (dds/topics.h) and hands it to `deliver(core, info)`; a malformed sample or
+  // a foreign sender is counted in the drop sink, named by the row's `what`. A
+  // state from a writer not yet discovered is ignored, not counted: its sender
+  // cannot be checked yet (UDP delivers before discovery is told).
+  template <Topic T, class Deliver>
+  void Take(dds::DataReader* reader, Deliver deliver);
 
  private:
   bool Decode(const msg::StateSample& m, StateMsg* out, std::string* why) const;
@@ -134,8 +128,9 @@ class AgentLink : public Link, public AgentOutbox {
   // How often the range filter was moved (each move is a discovery update).
   long filter_moves() const { return filter_moves_; }
   // The network lab's delay (network.delay_ms, wall seconds): every peer state
-  // is handed to the agent this long after it arrived. This kernel has no netem
-  // and no nftables queue, so the delay is emulated here, at the receiver.
+  // is handed to the agent this long after it arrived: a delay at the receiver,
+  // for runs without the lab's delay stage (netlab/delay_stage.cc), which delays
+  // the packets themselves.
   void SetNetworkDelay(double delay_s);
   // Free-running best-effort writes that failed (counted, not fatal).
   long write_failures() const { return write_failures_; }

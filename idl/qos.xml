@@ -1,25 +1,52 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- Endpoint QoS of wildfire-swarm, loaded from an explicit path by every process.
-     Participant settings (discovery, transports) depend on flags and are set in
-     dds/dds_node.cc; resource limits are sized from the scenario there too.
+<!-- Endpoint QoS of wildfire-swarm, loaded from an explicit path by every process:
+     all of it. Each profile is named by an endpoint row of the topic table
+     (dds/topics.cc); on the shared-memory transport a profile "<name>_shm" replaces
+     <name> where there is one. Only what depends on the flags or the scenario is set
+     in dds/dds_node.cc: the participant (discovery, transports) and the resource
+     limits (instances from the team and the field).
+     Data sharing is off everywhere: a writer filters (peer states, joins) only what
+     it sends itself, no other type here is bounded (Fast DDS would not use it), and
+     on UDP a process must not map another's memory.
+     The reliable per-step writers (tick, state, station) send no heartbeat after
+     each sample (each one made every reader answer at once); their periodic
+     heartbeat is then the only repair of a loss: 20 ms on UDP, where the lab drops
+     packets; 200 ms on shared memory, where a loss is rare and 20 ms flooded 2
+     cores at 100 agents (a heartbeat and an answer per writer and reader 50 times
+     a second). Tiles keep the piggy-backed heartbeat: their periodic one is slower.
      Why each choice: docs/protocol.md, "QoS". -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
 
   <!-- wildfire/tick: reliable; volatile (every reader is matched before step 0, and a
        late station records from the first step it can assemble); deep enough for a
-       station the clock lets fall 200 steps behind. The heartbeat is set in code. -->
+       station the clock lets fall 200 steps behind. The heartbeat: see the top. -->
   <data_writer profile_name="tick_writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
+      <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
     </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+  <data_writer profile_name="tick_writer_shm">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+      <durability><kind>VOLATILE</kind></durability>
+      <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+    </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_writer>
   <data_reader profile_name="tick_reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -33,6 +60,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -41,6 +69,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -56,6 +85,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
     <times><heartbeatPeriod><sec>0</sec><nanosec>250000000</nanosec></heartbeatPeriod></times>
@@ -65,6 +95,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -75,21 +106,36 @@
        (a step's states reach it in the tick), so no reader of it is reliable now. The
        writer stays reliable, so that a reliable reader (a DDS tool's) still matches;
        volatile (a joiner repeats its join until admitted); deep enough for a reliable
-       reader 200 steps behind. The heartbeat is set in code. (Disabling positive
+       reader 200 steps behind. The heartbeat: see the top. (Disabling positive
        acknowledgements was tried: Fast DDS 2.9.1 asserts when a write is slower than
        the keep duration, and killed agents on a loaded machine.) -->
   <data_writer profile_name="state_writer">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
+      <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
     </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+  <data_writer profile_name="state_writer_shm">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+      <durability><kind>VOLATILE</kind></durability>
+      <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+    </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_writer>
   <data_reader profile_name="state_reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -98,6 +144,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -110,6 +157,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -118,6 +166,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -130,6 +179,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -138,6 +188,7 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
     <qos>
       <reliability><kind>BEST_EFFORT</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>VOLATILE</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -149,15 +200,29 @@
     <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
     </qos>
     <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+  </data_writer>
+  <data_writer profile_name="station_writer_shm">
+    <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+    </qos>
+    <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
   </data_writer>
   <data_reader profile_name="station_reader">
     <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
     <qos>
       <reliability><kind>RELIABLE</kind></reliability>
+      <data_sharing><kind>OFF</kind></data_sharing>
       <durability><kind>TRANSIENT_LOCAL</kind></durability>
     </qos>
     <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>

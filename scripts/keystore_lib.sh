@@ -109,46 +109,24 @@ EOF
   chmod 0644 "$1"
 }
 
-# Fast DDS 2.9.1 (Permissions.cpp, check_create_datawriter and the three other checks) takes
-# the FIRST allow_rule whose publish (or subscribe) list names the topic, and then matches
-# each of the endpoint's partitions against the partitions of ALL criteria in that list of
-# that rule. So each rule here holds topics that share one partition set: with the
-# default-partition topics and uav_state in one rule, a uav_state endpoint in the default
-# partition would pass, and a second rule naming a topic again is never read. A criteria
-# without <partitions> stands for the default (empty) partition only (PermissionsParser.cpp
-# adds ""), which the default-partition topics need; the fnmatch pattern "uav_*" does not
-# match the empty partition.
-rule() {  # publish|subscribe partition_or_empty topic...
-  local kind="$1" part="$2"; shift 2
-  echo "      <allow_rule>"
-  echo "        <domains><id_range><min>0</min><max>232</max></id_range></domains>"
-  echo "        <$kind>"
-  echo "          <topics>"
-  for t in "$@"; do echo "            <topic>$t</topic>"; done
-  echo "          </topics>"
-  [ -z "$part" ] || echo "          <partitions><partition>$part</partition></partitions>"
-  echo "        </$kind>"
-  echo "      </allow_rule>"
-}
-
-# Who may do what: the roles' rules. uav_I may write uav_state only in partition uav_I,
+# Who may do what: the <allow_rule>s of a role's grant come from the topic table
+# (dds/topics.cc: which identities write and read each topic, in which partition), printed
+# by wildfire_topics (built if missing). uav_I may write uav_state only in partition uav_I,
 # which binds the identity to the UAV id, and read only its own radio topic.
+keystore_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+topics_bin() {
+  local bin="${WILDFIRE_BIN:-$keystore_root/build/bin}/wildfire_topics"
+  if [ ! -x "$bin" ]; then
+    bash "$keystore_root/scripts/build.sh" --target wildfire_topics > /dev/null ||
+      die "cannot build wildfire_topics (scripts/build.sh)"
+    bin="$keystore_root/build/bin/wildfire_topics"
+  fi
+  echo "$bin"
+}
 rules_for() {  # role
-  case "$1" in
-    fire_server)
-      rule publish "" wildfire/tick wildfire/fire_tile "wildfire/radio/uav_*"
-      rule subscribe "" wildfire/station
-      rule subscribe "uav_*" wildfire/uav_state ;;
-    ground_station)
-      rule subscribe "" wildfire/tick wildfire/fire_tile
-      rule subscribe "uav_*" wildfire/uav_state
-      rule publish "" wildfire/station ;;
-    uav_[0-9]*)
-      rule publish "$1" wildfire/uav_state wildfire/peer_state
-      rule subscribe "" wildfire/tick wildfire/fire_tile "wildfire/radio/$1"
-      rule subscribe "uav_*" wildfire/uav_state wildfire/peer_state ;;
-    *) die "no permissions defined for role '$1'" ;;
-  esac
+  local bin
+  bin="$(topics_bin)" || exit 1
+  "$bin" --rules "$1" || die "no permissions for role '$1' (wildfire_topics --rules)"
 }
 
 # Fast DDS parses <not_before>/<not_after> as "%Y-%m-%dT%T" and converts them with mktime,

@@ -115,6 +115,12 @@ if(WILDFIRE_WITH_DDS)
   set_tests_properties(security_test PROPERTIES LABELS "unit;cpp" TIMEOUT ${t120})
   set_property(GLOBAL APPEND PROPERTY WILDFIRE_CPP_TESTS security_test)
   # The DDS layer's conversions and content filters, and the .npy writer.
+  add_executable(topics_test unit/topics_test.cc)
+  target_link_libraries(topics_test PRIVATE wildfire_topics_table GTest::gtest_main)
+  target_compile_definitions(topics_test PRIVATE WILDFIRE_QOS_XML="${PROJECT_SOURCE_DIR}/idl/qos.xml")
+  wildfire_warnings(topics_test)
+  wildfire_gtest(topics_test)
+
   add_executable(convert_test unit/convert_test.cc)
   target_link_libraries(convert_test PRIVATE wildfire_dds GTest::gtest_main)
   wildfire_warnings(convert_test)

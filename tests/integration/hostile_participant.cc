@@ -173,19 +173,19 @@ int main(int argc, char** argv) {
       if (node_ptr) retired.push_back(std::move(node_ptr));
       node_ptr = std::make_unique<DdsNode>(o.dds, Role::kObserver, "hostile", s, o.pose_as);
       DdsNode& node = *node_ptr;
-      state = make([&] { return node.CreateStateWriter(); });
-      tile = make([&] { return node.CreateTileWriter(); });
-      tick = make([&] { return node.CreateTickWriter(); });
-      radio = make([&] { return node.CreateRadioWriter(0); });
-      ticks = node.CreateTickReader();
+      state = make([&] { return node.Writer(Endpoint::kStateWriter); });
+      tile = make([&] { return node.Writer(Endpoint::kTileWriter); });
+      tick = make([&] { return node.Writer(Endpoint::kTickWriter); });
+      radio = make([&] { return node.Writer(Endpoint::kRadioWriter, 0); });
+      ticks = node.Reader(Endpoint::kTickReader);
     };
     std::unique_ptr<RawWriter> raw_state, raw_tick;
     open();
     DdsNode* node = node_ptr.get();
     if (o.listen) {
-      wildfire::dds::DataReader* tiles = node->CreateTileReader();
-      wildfire::dds::DataReader* states = node->CreateStateReader(true);
-      wildfire::dds::DataReader* radio0 = node->CreateRadioReader(0);
+      wildfire::dds::DataReader* tiles = node->Reader(Endpoint::kTileReader);
+      wildfire::dds::DataReader* states = node->Reader(Endpoint::kStateReader);
+      wildfire::dds::DataReader* radio0 = node->Reader(Endpoint::kRadioReader, 0);
       long counts[4] = {0, 0, 0, 0};
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
       while (std::chrono::steady_clock::now() < end) {
