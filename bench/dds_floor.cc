@@ -219,7 +219,7 @@ int BarrierCoordinator(const Options& o) {
   std::printf(
       "barrier agents=%d answer=%s transport=%s steps=%d wall_s=%.3f steps_per_s=%.1f "
       "resends=%ld\n",
-      o.agents, o.answer.c_str(), o.dds.transport.c_str(), o.steps, wall, o.steps / wall, resends);
+      o.agents, o.answer.c_str(), Name(o.dds.transport), o.steps, wall, o.steps / wall, resends);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   return 0;
 }
@@ -339,7 +339,7 @@ int Run(const Options& o) {
           "exchange agents=%d rate_hz=%g transport=%s wall_s=%.2f deliveries_per_s=%.0f "
           "delivered_of_sent=%.3f cpu_cores=%.2f cpu_us_per_delivery=%.1f late_loops=%.2f%% "
           "loops_run=%.1f%%\n",
-          o.agents, o.rate_hz, o.dds.transport.c_str(), total.wall_s,
+          o.agents, o.rate_hz, Name(o.dds.transport), total.wall_s,
           total.deliveries / total.wall_s,
           total.sent ? static_cast<double>(total.deliveries) / (total.sent * (o.agents - 1)) : 0,
           total.cpu_s / total.wall_s, 1e6 * total.cpu_s / std::max(1L, total.deliveries),

@@ -111,8 +111,8 @@ int ParticipantId(const DdsOptions& o, Role role, int uav_id, int team) {
       if (access(("/dev/shm/fastrtps_port" + std::to_string(port)).c_str(), F_OK) == 0) return true;
     return false;
   };
-  if (role == Role::kAgent && (o.transport == "udp" || !taken(2 + uav_id))) return 2 + uav_id;
-  if (o.transport == "udp") return -1;
+  if (role == Role::kAgent && (o.transport == Transport::kUdp || !taken(2 + uav_id))) return 2 + uav_id;
+  if (o.transport == Transport::kUdp) return -1;
   for (int id = 2 + team; id < 2 + team + 1000; ++id)
     if (!taken(id)) return id;
   return -1;
@@ -190,10 +190,10 @@ void SetDiscovery(const DdsOptions& o, Role role, const GuidPrefix_t& clock_pref
   // lease: the protocol's own deadlines drop a silent process in seconds.
   wire.builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(kLeaseSeconds, 0);
   rtps::Locator_t server;
-  if (o.transport == "shm") {
+  if (o.transport == Transport::kShm) {
     server = ShmLocator(static_cast<uint32_t>(o.DiscoveryPort()));
   } else {
-    rtps::IPLocator::setIPv4(server, o.SimpleDiscovery() ? "127.0.0.1" : o.discovery);
+    rtps::IPLocator::setIPv4(server, o.SimpleDiscovery() ? "127.0.0.1" : o.discovery.server);
     server.port = static_cast<uint32_t>(o.DiscoveryPort());
   }
   if (o.SimpleDiscovery()) {
@@ -218,7 +218,7 @@ void SetDiscovery(const DdsOptions& o, Role role, const GuidPrefix_t& clock_pref
     // domain would listen on (whose health check failed the whole start-up
     // when one listener lagged).
     rtps::Locator_t own;
-    if (o.transport == "shm") {
+    if (o.transport == Transport::kShm) {
       own = ShmLocator(0);
     } else {
       rtps::IPLocator::setIPv4(own, o.Interface());
@@ -232,7 +232,7 @@ void SetDiscovery(const DdsOptions& o, Role role, const GuidPrefix_t& clock_pref
 void SetTransport(const DdsOptions& o, Role role, dds::DomainParticipantQos* pq) {
   auto& transport = pq->transport();
   transport.use_builtin_transports = false;
-  if (o.transport == "shm") {
+  if (o.transport == Transport::kShm) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(SegmentBytes(role));
     // Fast DDS declares a port dead, for good, when its listener has not
@@ -287,11 +287,12 @@ std::string IdentityOf(const DdsOptions& o, Role role, int uav_id) {
 
 void DdsOptions::AddTo(FlagSet* f) {
   f->Int("domain", &domain, 0, 232, "D", "DDS domain id (required); every run needs its own");
-  f->String("discovery", &discovery, "ADDR",
+  f->Parsed("discovery", "ADDR|simple",
             "IPv4 address of the fire server, which runs discovery (fire_server: the address it "
             "listens on; default 127.0.0.1); or simple: standard SPDP/SEDP discovery with no "
-            "server, so any DDS implementation or tool on the host can discover and read the team");
-  f->Choice("transport", &transport, {"udp", "shm"},
+            "server, so any DDS implementation or tool on the host can discover and read the team",
+            [this](const std::string& v) { discovery = Discovery::Parse(v); });
+  f->Enum("transport", &transport, {{"udp", Transport::kUdp}, {"shm", Transport::kShm}},
             "udp: UDPv4 only, shared memory and data sharing off (the default: one host on "
             "loopback, the network lab, several hosts); shm: Fast DDS shared memory (one host, "
             "about 4% faster, but a process killed or frozen while it holds a port's lock "
@@ -308,8 +309,6 @@ void DdsOptions::AddTo(FlagSet* f) {
 
 void DdsOptions::Check(const FlagSet& flags) const {
   flags.Require("domain");
-  if (discovery != "simple" && !ValidIPv4(discovery))
-    throw ConfigError("--discovery = " + discovery + ": must be an IPv4 address or simple");
   if (!interface.empty() && !ValidIPv4(interface))
     throw ConfigError("--interface = " + interface + ": must be an IPv4 address");
   if (secure && keystore.empty())
@@ -320,7 +319,22 @@ void DdsOptions::Check(const FlagSet& flags) const {
 
 std::string DdsOptions::Interface() const {
   if (!interface.empty()) return interface;
-  return transport == "udp" && discovery != "simple" ? discovery : "127.0.0.1";
+  return transport == Transport::kUdp && !discovery.simple ? discovery.server : "127.0.0.1";
+}
+
+const char* Name(Transport t) { return t == Transport::kShm ? "shm" : "udp"; }
+
+Discovery Discovery::Parse(const std::string& text) {
+  Discovery d;
+  if (text == "simple") {
+    d.simple = true;
+  } else if (ValidIPv4(text)) {
+    d.server = text;
+  } else {
+    throw ConfigError("--discovery = " + text + ": must be an IPv4 address or simple",
+                      "--discovery", text, "an IPv4 address or simple");
+  }
+  return d;
 }
 
 uint64_t HashGuid(const GUID_t& g) { return Fnv(g.entityId.value, 4, Fnv(g.guidPrefix.value, 12)); }
@@ -530,7 +544,7 @@ Qos DdsNode::ProfileQos(Entity* factory, const EndpointRow& row, const char* kin
     else
       return factory->get_datareader_qos_from_profile(profile, q) == ReturnCode_t::RETCODE_OK;
   };
-  if (!(o_.transport == "shm" && load(std::string(row.profile) + "_shm")) && !load(row.profile))
+  if (!(o_.transport == Transport::kShm && load(std::string(row.profile) + "_shm")) && !load(row.profile))
     throw std::runtime_error(QosProfilePath() + ": no " + kind + " profile '" + row.profile +
                              "'");
   SizeResources(&q, InstancesOf(row.instances));

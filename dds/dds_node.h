@@ -48,12 +48,27 @@ namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::GUID_t;
 using eprosima::fastrtps::rtps::GuidPrefix_t;
 
+// The DDS transport: UDPv4 only (shared memory and data sharing off), or Fast
+// DDS's shared memory (one host).
+enum class Transport { kUdp, kShm };
+const char* Name(Transport t);
+
+// How participants find one another: through the fire server, a discovery
+// server at an IPv4 address (the fire server: where it listens), or simple
+// (standard SPDP/SEDP, no server).
+struct Discovery {
+  bool simple = false;
+  std::string server = "127.0.0.1";  // when not simple
+  // "simple" or an IPv4 address; anything else throws ConfigError naming --discovery.
+  static Discovery Parse(const std::string& text);
+  std::string ToString() const { return simple ? "simple" : server; }
+};
+
 // Where and how a process talks DDS (flags shared by the three programs).
 struct DdsOptions {
   int domain = -1;
-  std::string discovery =
-      "127.0.0.1";                // the fire server's address (the fire server: where it listens)
-  std::string transport = "udp";  // udp: UDPv4 only (default); shm: Fast DDS shared memory
+  Discovery discovery;
+  Transport transport = Transport::kUdp;
   std::string interface;  // UDP interface address (default: 127.0.0.1, or --discovery with udp)
   bool secure = false;    // DDS Security: authentication, access control, encryption
   std::string keystore;   // made by scripts/make_keystore.sh (required with --secure)
@@ -61,10 +76,10 @@ struct DdsOptions {
   bool simple_discovery = false;  // every participant discovers every other (no server)
   // Standard SPDP/SEDP discovery (--discovery simple, or secured, or simple_discovery):
   // any DDS implementation or tool on the host can discover and read the team.
-  bool SimpleDiscovery() const { return simple_discovery || secure || discovery == "simple"; }
+  bool SimpleDiscovery() const { return simple_discovery || secure || discovery.simple; }
 
   void AddTo(FlagSet* flags);
-  // Checks what the flags cannot (the domain given, addresses well formed).
+  // Checks what the flags cannot (the domain given, the flags that go together).
   void Check(const FlagSet& flags) const;
   int DiscoveryPort() const { return 7400 + 250 * domain + 2; }
   std::string Interface() const;

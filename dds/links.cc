@@ -139,15 +139,16 @@ void Inbound::Take(dds::DataReader* reader, Deliver deliver) {
     drops_->Add("a sample that does not deserialize");
 }
 
-ClockLink::ClockLink(DdsNode& node, const Scenario& s, bool free_running)
+ClockLink::ClockLink(DdsNode& node, const Scenario& s, Mode mode)
     : node_(node),
       grid_(GridSpec::FromConfig(s.field)),
       in_(node, s, &drops_),
       tick_writer_(node.Writer(Endpoint::kTickWriter)),
       tile_writer_(node.Writer(Endpoint::kTileWriter)),
-      state_reader_(node.Reader(free_running ? Endpoint::kJoinReader : Endpoint::kStateReaderClock)),
+      state_reader_(node.Reader(mode == Mode::kFreeRunning ? Endpoint::kJoinReader
+                                                        : Endpoint::kStateReaderClock)),
       station_reader_(node.Reader(Endpoint::kStationReader)) {
-  if (!free_running)  // free-running, the agents talk peer to peer
+  if (mode == Mode::kLockstep)  // free-running, the agents talk peer to peer
     for (int id = 0; id < s.team.uavs; ++id) radio_writers_.push_back(node.Writer(Endpoint::kRadioWriter, id));
   wait_.Add(state_reader_);
   wait_.Add(station_reader_);
@@ -188,15 +189,16 @@ bool ClockLink::Discovered(std::string* missing) const {
   return true;
 }
 
-AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running, bool range_filter)
+AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, Mode mode, bool range_filter)
     : node_(node),
       s_(s),
       cam_(Camera::FromConfig(s.camera)),
       in_(node, s, &drops_),
-      state_writer_(node.Writer(free_running ? Endpoint::kStateWriterFree : Endpoint::kStateWriter)),
+      state_writer_(node.Writer(mode == Mode::kFreeRunning ? Endpoint::kStateWriterFree
+                                                        : Endpoint::kStateWriter)),
       tile_reader_(node.Reader(Endpoint::kTileReader)),
       filter_radius_m_(HearingRangeM(s) + RangeFilterFactory::kMarginM) {
-  if (free_running) {
+  if (mode == Mode::kFreeRunning) {
     // The peers' states are taken at each step of the agent's own loop, not as
     // they come: waking for each would cost a wake-up per peer per period.
     tick_reader_ = node.Reader(Endpoint::kTickReader);
@@ -279,7 +281,7 @@ void AgentLink::Drain(double now_s) {
   }
 }
 
-StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
+StationLink::StationLink(DdsNode& node, const Scenario& s, Mode mode)
     : in_(node, s, &drops_),
       status_writer_(node.Writer(Endpoint::kStationWriter)),
       tick_reader_(node.Reader(Endpoint::kTickReader)),
@@ -287,11 +289,12 @@ StationLink::StationLink(DdsNode& node, const Scenario& s, bool free_running)
       // Lockstep, a step's states come in its tick (the clock's, which checked each
       // writer): from the agents the station needs only their joins, so an agent
       // sends each state once, to the clock. Free running, every agent's telemetry.
-      state_reader_(node.Reader(free_running ? Endpoint::kStateReaderFree : Endpoint::kJoinReader)) {
+      state_reader_(node.Reader(mode == Mode::kFreeRunning ? Endpoint::kStateReaderFree
+                                                        : Endpoint::kJoinReader)) {
   wait_.Add(tick_reader_);
   wait_.Add(tile_reader_);
   // Free running, the states are taken when a row is due (the station's own clock).
-  if (!free_running) wait_.Add(state_reader_);
+  if (mode == Mode::kLockstep) wait_.Add(state_reader_);
 }
 
 void StationLink::Attach(StationRole* station, ViewAssembler* view) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "config/mode.h"
 #include "dds/dds_node.h"
 #include "model/coverage.h"
 #include "protocol/roles.h"
@@ -86,7 +87,7 @@ class Link {
 
 class ClockLink : public Link, public ClockOutbox {
  public:
-  ClockLink(DdsNode& node, const Scenario& s, bool free_running);
+  ClockLink(DdsNode& node, const Scenario& s, Mode mode);
   // The clock the samples go to; it counts the link's drops in its ticks.
   void Attach(ClockRole* clock);
   void SendTile(const TileMsg& tile) override;
@@ -110,10 +111,10 @@ class ClockLink : public Link, public ClockOutbox {
 
 class AgentLink : public Link, public AgentOutbox {
  public:
-  // `free_running`: ticks and the peers' states (wildfire/peer_state) in place
+  // Free running: ticks and the peers' states (wildfire/peer_state) in place
   // of the radio, and a best-effort state writer; `range_filter`: the peers'
   // states through the range filter (interest management, RangeFilterFactory).
-  AgentLink(DdsNode& node, const Scenario& s, int id, bool free_running = false,
+  AgentLink(DdsNode& node, const Scenario& s, int id, Mode mode = Mode::kLockstep,
             bool range_filter = true);
   void Attach(AgentRole* agent, ViewAssembler* view);
   void SendState(const StateMsg& state) override;
@@ -163,7 +164,7 @@ class AgentLink : public Link, public AgentOutbox {
 
 class StationLink : public Link, public StationOutbox {
  public:
-  StationLink(DdsNode& node, const Scenario& s, bool free_running = false);
+  StationLink(DdsNode& node, const Scenario& s, Mode mode = Mode::kLockstep);
   void Attach(StationRole* station, ViewAssembler* view);
   void SendStatus(const StationMsg& status) override;
   void Drain(double now_s) override;

@@ -40,8 +40,8 @@ SessionOptions SessionOptionsOf(const Scenario& s, const FireServerOptions& o) {
 FireServerApp::FireServerApp(const Scenario& s, const FireServerOptions& o)
     : s_(s), o_(o), session_(s, SessionOptionsOf(s, o), [s, o](DdsNode& node) {
         Session<ClockRole, ClockLink>::Parts p;
-        p.link = std::make_unique<ClockLink>(node, s, o.mode.realtime);
-        if (o.mode.realtime)
+        p.link = std::make_unique<ClockLink>(node, s, o.mode.kind);
+        if (o.mode.free_running())
           p.role = std::make_unique<FreeRunningClock>(s, LoadRosGrid(s), o.timing.Resolve(),
                                                       o.mode.speed, p.link.get());
         else {
@@ -56,11 +56,11 @@ FireServerApp::FireServerApp(const Scenario& s, const FireServerOptions& o)
 
 ExitCode FireServerApp::Run() {
   session_.Log((o_.dds.SimpleDiscovery() ? std::string("simple discovery (SPDP/SEDP)")
-                                         : "discovery on " + o_.dds.discovery + ":" +
+                                         : "discovery on " + o_.dds.discovery.server + ":" +
                                                std::to_string(o_.dds.DiscoveryPort())) +
                ", domain " + std::to_string(o_.dds.domain) + "; waiting for " +
                std::to_string(s_.team.uavs) + " agents and the ground station" +
-               (o_.mode.realtime ? " (free-running)" : ""));
+               (o_.mode.free_running() ? " (free-running)" : ""));
   const RunState state = session_.Run();
   ClockRole& clock = session_.role();
   // Where the time went once the run had started: taking samples, the clock's

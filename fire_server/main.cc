@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
       "DDS, and runs discovery for the domain.");
   o.AddTo(&flags);
   return RunProcessMain<FireServerApp>(argc, argv, flags, o, [&o](const Scenario&) {
-    if (o.pace > 0 && o.mode.realtime)
+    if (o.pace > 0 && o.mode.free_running())
       throw ConfigError("--pace takes effect only in lockstep (free running: --speed)", "--pace",
                         std::to_string(o.pace), "lockstep only");
   });

@@ -35,16 +35,16 @@ SessionOptions SessionOptionsOf(const Scenario& s, const StationOptions& o) {
 GroundStationApp::GroundStationApp(const Scenario& s, const StationOptions& o)
     : s_(s),
       o_(o),
-      rec_(o.out_dir, s, o.mode.realtime),
+      rec_(o.out_dir, s, o.mode.kind),
       live_server_(o.live.port ? std::make_unique<LiveServer>(o.live, &live_state_) : nullptr),
-      live_sink_(o.live.port ? std::make_unique<LiveSink>(s, o.mode.realtime, &rec_, &live_state_)
+      live_sink_(o.live.port ? std::make_unique<LiveSink>(s, o.mode.kind, &rec_, &live_state_)
                              : nullptr),
       session_(s, SessionOptionsOf(s, o), [this](DdsNode& node) {
         Session<StationRole, StationLink>::Parts p;
-        p.link = std::make_unique<StationLink>(node, s_, o_.mode.realtime);
+        p.link = std::make_unique<StationLink>(node, s_, o_.mode.kind);
         p.view = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s_.field));
         RowSink* rows = live_sink_ ? static_cast<RowSink*>(live_sink_.get()) : &rec_;
-        if (o_.mode.realtime)
+        if (o_.mode.free_running())
           p.role = std::make_unique<FreeRunningStation>(s_, o_.mode.speed, rows, p.view.get(),
                                                         p.link.get(), o_.timing.Resolve());
         else
@@ -78,7 +78,7 @@ void GroundStationApp::Finish(bool completed) {
   const double wall = station.recording_s();
   const int step = station.recorded_step();
   nlohmann::ordered_json extra = {
-      {"mode", o_.mode.realtime ? "free-running" : "distributed"},
+      {"mode", o_.mode.free_running() ? "free-running" : "distributed"},
       {"wall_s", std::round(wall * 1000) / 1000},
       {"steps_per_s", wall > 0 ? std::round(10 * step / wall) / 10 : 0.0},
       {"completed", completed},
@@ -93,7 +93,7 @@ void GroundStationApp::Finish(bool completed) {
                  "ground_station: ignored %llu states that arrived before their writer was "
                  "discovered\n",
                  static_cast<unsigned long long>(session_.node().unverified()));
-  if (o_.mode.realtime) {
+  if (o_.mode.free_running()) {
     extra["speed"] = o_.mode.speed;
     extra["overruns"] = station.overruns();
   }

@@ -169,9 +169,9 @@ std::string LiveState::Snapshot() {
 
 // ---- LiveSink ----
 
-LiveSink::LiveSink(const Scenario& s, bool free_running, RunRecorder* rec, LiveState* live)
+LiveSink::LiveSink(const Scenario& s, Mode mode, RunRecorder* rec, LiveState* live)
     : s_(s),
-      free_running_(free_running),
+      free_running_(mode == Mode::kFreeRunning),
       cam_(Camera::FromConfig(s.camera)),
       rec_(rec),
       live_(live),

@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "config/mode.h"
 #include "config/flags.h"
 #include "config/scenario.h"
 #include "io/run_recorder.h"
@@ -96,7 +97,7 @@ class LiveState {
 // The RowSink the station writes to when the live view is on.
 class LiveSink : public RowSink {
  public:
-  LiveSink(const Scenario& s, bool free_running, RunRecorder* rec, LiveState* live);
+  LiveSink(const Scenario& s, Mode mode, RunRecorder* rec, LiveState* live);
 
   void Record(int step, const FireView& view, const std::vector<UavState>& alive,
               const FreeRunningColumns* extra) override;

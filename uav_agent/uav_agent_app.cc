@@ -39,10 +39,10 @@ SessionOptions SessionOptionsOf(const Scenario& s, const AgentOptions& o) {
 Session<AgentRole, AgentLink>::Parts Build(DdsNode& node, const Scenario& s,
                                            const AgentOptions& o) {
   Session<AgentRole, AgentLink>::Parts p;
-  p.link = std::make_unique<AgentLink>(node, s, o.id, o.mode.realtime, o.interest == "range");
+  p.link = std::make_unique<AgentLink>(node, s, o.id, o.mode.kind, o.interest == "range");
   p.link->SetNetworkDelay(o.net_delay_ms / 1000.0);
   p.view = std::make_unique<ViewAssembler>(GridSpec::FromConfig(s.field));
-  if (o.mode.realtime)
+  if (o.mode.free_running())
     p.role = std::make_unique<FreeRunningAgent>(s, o.id, o.mode.speed, o.timing.Resolve(),
                                                 p.view.get(), p.link.get());
   else
@@ -63,7 +63,7 @@ ExitCode UavAgentApp::Run() {
   const RunState state = session_.Run();
   AgentRole& agent = session_.role();
   AgentLink& link = session_.link();
-  if (o_.mode.realtime)
+  if (o_.mode.free_running())
     session_.Log(agent.Report() + "; range filter moved " + std::to_string(link.filter_moves()) +
                  " times; " + std::to_string(link.write_failures()) + " failed writes");
   if (link.drops().count)
@@ -72,7 +72,7 @@ ExitCode UavAgentApp::Run() {
   switch (state) {
     case RunState::kDone:
       // The station has the last state before the participant goes.
-      if (!o_.mode.realtime) link.Flush(o_.timing.Resolve().flush_s);
+      if (!o_.mode.free_running()) link.Flush(o_.timing.Resolve().flush_s);
       return ExitCode::kOk;
     case RunState::kRefused:
       std::fprintf(stderr, "uav_agent %d: %s\n", o_.id, agent.Why().c_str());

@@ -71,6 +71,10 @@ void FlagSet::Bool(const std::string& name, bool* target, const std::string& hel
   Add({name, "", help, false, [target](const std::string&) { *target = true; }});
 }
 
+void FlagSet::Switch(const std::string& name, const std::string& help, std::function<void()> on) {
+  Add({name, "", help, false, [on](const std::string&) { on(); }});
+}
+
 void FlagSet::Int(const std::string& name, int* target, long long lo, long long hi,
                   const std::string& arg, const std::string& help) {
   Add({name, arg, help, true,
@@ -111,17 +115,27 @@ void FlagSet::String(const std::string& name, std::string* target, const std::st
 
 void FlagSet::Choice(const std::string& name, std::string* target,
                      const std::vector<std::string>& choices, const std::string& help) {
+  ChoiceIndex(name, choices, help, [=](size_t i) { *target = choices[i]; });
+}
+
+void FlagSet::ChoiceIndex(const std::string& name, const std::vector<std::string>& names,
+                          const std::string& help, std::function<void(size_t)> set) {
   std::string arg;
-  for (const auto& c : choices) arg += (arg.empty() ? "" : "|") + c;
+  for (const auto& c : names) arg += (arg.empty() ? "" : "|") + c;
   Add({name, arg, help, true, [=](const std::string& v) {
-         for (const auto& c : choices)
-           if (v == c) {
-             *target = v;
+         for (size_t i = 0; i < names.size(); ++i)
+           if (v == names[i]) {
+             set(i);
              return;
            }
          throw ConfigError("--" + name + " = " + v + ": must be one of " + arg, "--" + name, v,
                            "must be one of " + arg);
        }});
+}
+
+void FlagSet::Parsed(const std::string& name, const std::string& arg, const std::string& help,
+                     std::function<void(const std::string&)> parse) {
+  Add({name, arg, help, true, std::move(parse)});
 }
 
 bool FlagSet::Parse(int argc, char** argv) {

@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "config/scenario.h"
@@ -21,6 +22,8 @@ class FlagSet {
   FlagSet(std::string program, std::string summary);
 
   void Bool(const std::string& name, bool* target, const std::string& help);
+  // A flag without a value: `on` runs when it is given.
+  void Switch(const std::string& name, const std::string& help, std::function<void()> on);
   void Int(const std::string& name, int* target, long long lo, long long hi, const std::string& arg,
            const std::string& help);
   void Int(const std::string& name, std::optional<int>* target, long long lo, long long hi,
@@ -37,6 +40,21 @@ class FlagSet {
   // One of `choices`.
   void Choice(const std::string& name, std::string* target, const std::vector<std::string>& choices,
               const std::string& help);
+
+  // One of `choices`, each a name and the value it stands for.
+  template <class E>
+  void Enum(const std::string& name, E* target,
+            const std::vector<std::pair<std::string, E>>& choices, const std::string& help) {
+    std::vector<std::string> names;
+    for (const auto& c : choices) names.push_back(c.first);
+    ChoiceIndex(name, names, help, [=](size_t i) { *target = choices[i].second; });
+  }
+  // One of `names`; `set` is given its index.
+  void ChoiceIndex(const std::string& name, const std::vector<std::string>& names,
+                   const std::string& help, std::function<void(size_t)> set);
+  // A value that `parse` turns into its type; parse throws ConfigError for a bad one.
+  void Parsed(const std::string& name, const std::string& arg, const std::string& help,
+              std::function<void(const std::string&)> parse);
 
   // Parses argv. Returns false when --help was given (the caller prints Usage()).
   bool Parse(int argc, char** argv);

@@ -456,8 +456,8 @@ void Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
 
 Scenario DefaultScenario() { return Scenario{}; }
 
-void CheckLockstepScenario(const Scenario& s, bool free_running) {
-  if (!free_running && s.comm.beacon_period_s > 0) {
+void CheckLockstepScenario(const Scenario& s, Mode mode) {
+  if (mode == Mode::kLockstep && s.comm.beacon_period_s > 0) {
     const std::string v = FormatDouble(s.comm.beacon_period_s);
     const std::string rule =
         "free-running only (run_swarm.sh --realtime): lockstep and wildfire_sim send every "

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/mode.h"
 #include "config/scenario.h"
 
 namespace wildfire {
@@ -48,7 +49,7 @@ void ValidateScenario(const Scenario& s, const std::string& source);
 
 // The keys only free-running runs may set (comm.beacon_period_s): a ConfigError
 // for a run that sends every state every step (lockstep, wildfire_sim).
-void CheckLockstepScenario(const Scenario& s, bool free_running);
+void CheckLockstepScenario(const Scenario& s, Mode mode);
 
 // The resolved scenario as YAML that loads back to the same values.
 std::string DumpScenario(const Scenario& s);

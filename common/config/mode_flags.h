@@ -3,20 +3,22 @@
 
 #include "config/flags.h"
 #include "config/load_scenario.h"
+#include "config/mode.h"
 
 namespace wildfire {
 
 struct ModeFlags {
-  bool realtime = false;  // free-running (else lockstep)
-  double speed = 10.0;    // simulated seconds per wall second
+  Mode kind = Mode::kLockstep;
+  double speed = 10.0;  // free-running: simulated seconds per wall second
+  bool free_running() const { return kind == Mode::kFreeRunning; }
   void AddTo(FlagSet* flags) {
-    flags->Bool("realtime", &realtime,
-                "free-running mode: every process on its own clock, no barrier");
+    flags->Switch("realtime", "free-running mode: every process on its own clock, no barrier",
+                  [this] { kind = Mode::kFreeRunning; });
     flags->Double("speed", &speed, 0.01, 1000, "X",
                   "free-running mode: simulated seconds per wall second (default 10)");
   }
   // What only free-running runs may set.
-  void Check(const Scenario& s) const { CheckLockstepScenario(s, realtime); }
+  void Check(const Scenario& s) const { CheckLockstepScenario(s, kind); }
 };
 
 }  // namespace wildfire

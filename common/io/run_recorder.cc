@@ -2,11 +2,11 @@
 
 namespace wildfire {
 
-RunRecorder::RunRecorder(const std::string& dir, const Scenario& s, bool free_running)
+RunRecorder::RunRecorder(const std::string& dir, const Scenario& s, Mode mode)
     : s_(s),
       cam_(Camera::FromConfig(s.camera)),
       grid_(GridSpec::FromConfig(s.field)),
-      writer_(dir, s, free_running) {}
+      writer_(dir, s, mode) {}
 
 void RunRecorder::WriteHeard(int step, const std::vector<HeardRow>& rows) {
   if (step % s_.output.metrics_every == 0 || step == s_.steps) writer_.WriteHeard(step, rows);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "config/mode.h"
 #include "config/scenario.h"
 #include "io/run_writer.h"
 #include "metrics/run_summary.h"
@@ -17,8 +18,8 @@ namespace wildfire {
 
 class RunRecorder : public RowSink {
  public:
-  // `free_running`: the metrics rows carry the free-running mode's columns.
-  RunRecorder(const std::string& dir, const Scenario& s, bool free_running = false);
+  // Free running: the metrics rows carry the mode's columns.
+  RunRecorder(const std::string& dir, const Scenario& s, Mode mode = Mode::kLockstep);
 
   // Records step k: metrics (every output.metrics_every steps and the last),
   // UAV rows, and a fire snapshot every output.fire_every steps.

@@ -72,7 +72,8 @@ void OutFile::Close() {
   if (std::fclose(f) != 0 || bad) Fail(errno ? errno : EIO);
 }
 
-RunWriter::RunWriter(const std::string& dir, const Scenario& s, bool free_running) : dir_(dir) {
+RunWriter::RunWriter(const std::string& dir, const Scenario& s, Mode mode) : dir_(dir) {
+  const bool free_running = mode == Mode::kFreeRunning;
   MakeDirs(dir_ + "/fire");
   {
     std::ofstream cfg(dir_ + "/config.yaml");

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "config/mode.h"
 #include "config/scenario.h"
 #include "metrics/run_summary.h"
 #include "metrics/team_metrics.h"
@@ -76,8 +77,8 @@ class OutFile {
 class RunWriter {
  public:
   // Creates `dir` (and fire/), writes config.yaml and the CSV headers;
-  // `free_running` adds the free-running mode's metrics columns.
-  RunWriter(const std::string& dir, const Scenario& s, bool free_running = false);
+  // Free running adds the mode's metrics columns and heard.csv.
+  RunWriter(const std::string& dir, const Scenario& s, Mode mode = Mode::kLockstep);
   ~RunWriter();
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;

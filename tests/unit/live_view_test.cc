@@ -64,7 +64,7 @@ TEST_F(LiveSinkTest, LockstepFrameHoldsTheTeamTheRadioNeighboursAndTheFire) {
   s.comm.range_m = 50;
   RunRecorder rec(dir_, s);
   LiveState live;
-  LiveSink sink(s, /*free_running=*/false, &rec, &live);
+  LiveSink sink(s, Mode::kLockstep, &rec, &live);
   FireView view(GridSpec::FromConfig(s.field));
   // Tile 0 (cells 0..63 x 0..63): cell (1, 2) in the border band, (3, 4) in the core.
   std::vector<float> tile(64 * 64, 0.0f);
@@ -98,7 +98,7 @@ TEST_F(LiveSinkTest, RasterLevelsMarkTheBorderBandAndTheCore) {
   Scenario s = SmallScenario();
   RunRecorder rec(dir_, s);
   LiveState live;
-  LiveSink sink(s, false, &rec, &live);
+  LiveSink sink(s, Mode::kLockstep, &rec, &live);
   FireView view(GridSpec::FromConfig(s.field));
   std::vector<float> tile(64 * 64, 0.0f);
   tile[0] = 4.0f;    // below I_min (5): no fire
@@ -134,7 +134,7 @@ TEST_F(LiveSinkTest, FramesAreThrottledButTheLastStepIsAlwaysSent) {
   s.steps = 3;
   RunRecorder rec(dir_, s);
   LiveState live;
-  LiveSink sink(s, false, &rec, &live);
+  LiveSink sink(s, Mode::kLockstep, &rec, &live);
   FireView view(GridSpec::FromConfig(s.field));
   LiveState::Cursor c;
   sink.Record(0, view, {Uav(0, 10, 10, 20)}, nullptr);
@@ -157,9 +157,9 @@ TEST_F(LiveSinkTest, FramesAreThrottledButTheLastStepIsAlwaysSent) {
 TEST_F(LiveSinkTest, FreeRunningLinksAreTheHeardPairsOfTheSameStepOnce) {
   Scenario s = SmallScenario();
   s.network.partitions.push_back({5.0, 8.0, {{0}, {1, 2}}});
-  RunRecorder rec(dir_, s, /*free_running=*/true);
+  RunRecorder rec(dir_, s, Mode::kFreeRunning);
   LiveState live;
-  LiveSink sink(s, true, &rec, &live);
+  LiveSink sink(s, Mode::kFreeRunning, &rec, &live);
   FireView view(GridSpec::FromConfig(s.field));
   FreeRunningColumns x;
   x.heard_components = 2;
@@ -181,7 +181,7 @@ TEST_F(LiveSinkTest, LostAndRejoinedAgentsAreCountedAndListed) {
   Scenario s = SmallScenario();
   RunRecorder rec(dir_, s);
   LiveState live;
-  LiveSink sink(s, false, &rec, &live);
+  LiveSink sink(s, Mode::kLockstep, &rec, &live);
   FireView view(GridSpec::FromConfig(s.field));
   sink.Lost(4, 2, "silent");
   sink.Rejoined(9, 2, "back");

@@ -130,10 +130,10 @@ TEST(LoadScenarioTest, BeaconPeriod) {
   const Scenario s = LoadScenarioFromString("comm:\n  beacon_period_s: 0.5\n", "test.yaml");
   EXPECT_EQ(BeaconEverySteps(s), 5);
   EXPECT_EQ(BeaconEverySteps(DefaultScenario()), 1);
-  CheckLockstepScenario(s, true);
-  CheckLockstepScenario(DefaultScenario(), false);
+  CheckLockstepScenario(s, Mode::kFreeRunning);
+  CheckLockstepScenario(DefaultScenario(), Mode::kLockstep);
   try {
-    CheckLockstepScenario(s, false);
+    CheckLockstepScenario(s, Mode::kLockstep);
     FAIL() << "lockstep with a beacon period";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("comm.beacon_period_s = 0.5: free-running only"),
