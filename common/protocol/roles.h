@@ -25,22 +25,6 @@ enum class RunState {
   kClockLost,  // heard no fire server for ProtocolTimeouts::clock_silence_s
 };
 
-// A clock's phase in RunState's terms (both clocks name theirs alike).
-template <class Phase>
-RunState RunStateOf(Phase p) {
-  switch (p) {
-    case Phase::kStarting:
-      return RunState::kStarting;
-    case Phase::kRunning:
-      return RunState::kRunning;
-    case Phase::kFinished:
-      return RunState::kDone;
-    case Phase::kFailed:
-      break;
-  }
-  return RunState::kFailed;
-}
-
 class ProtocolRole {
  public:
   static constexpr double kNever = std::numeric_limits<double>::infinity();

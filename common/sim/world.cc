@@ -62,8 +62,8 @@ World::World(const Scenario& s, std::vector<double> ros_grid, int threads, RunRe
   Deliver();
   station_.Poll(0);
   clock_.Poll(0);  // the start: frame 0, tick 0, the radios
-  if (clock_.phase() != LockstepClock::Phase::kRunning &&
-      clock_.phase() != LockstepClock::Phase::kFinished)
+  if (clock_.run_state() != RunState::kRunning &&
+      clock_.run_state() != RunState::kDone)
     throw std::logic_error("in-process world did not start: " + clock_.Why());
   Settle();
 }
@@ -114,7 +114,7 @@ void World::Settle() {
   view_.Prepare(frame_);
   uavs_.clear();
   for (const auto& a : agents_)
-    if (a->status() == LockstepAgent::Status::kFlying) uavs_.push_back(a->state());
+    if (a->run_state() == RunState::kRunning) uavs_.push_back(a->state());
 }
 
 }  // namespace wildfire

@@ -57,7 +57,7 @@ class World {
   void Flush();
 
   int step() const { return clock_.step(); }
-  bool finished() const { return clock_.phase() == LockstepClock::Phase::kFinished; }
+  bool finished() const { return clock_.run_state() == RunState::kDone; }
   // The team's states of the current step, ascending id.
   const std::vector<UavState>& uavs() const { return uavs_; }
   const FireView& view() const { return view_.view(); }

@@ -28,8 +28,8 @@ void FreeRunningAgent::OnTick(const TickMsg& tick, double now_s) {
       (tick.frame.epoch == frame_.epoch && tick.frame.revision > frame_.revision))
     frame_ = tick.frame;
   done_ = done_ || tick.done;
-  if (status_ == Status::kJoining && !tick.done) {
-    status_ = Status::kFlying;
+  if (state_ == RunState::kStarting && !tick.done) {
+    state_ = RunState::kRunning;
     self_ = InitialTeam(s_).at(id_);
     self_.step = tick.step;
     next_step_s_ = now_s;
@@ -38,7 +38,7 @@ void FreeRunningAgent::OnTick(const TickMsg& tick, double now_s) {
 
 void FreeRunningAgent::OnPeerState(const StateMsg& m, double age_s, double now_s) {
   const int sender = m.state.id;
-  if (m.join || sender == id_ || status_ != Status::kFlying) return;
+  if (m.join || sender == id_ || state_ != RunState::kRunning) return;
   ++received_;
   // The radio: in range of where this UAV is now, and not lost by the seeded model;
   // with the distance radio the network has done both (what arrives was heard).
@@ -83,7 +83,7 @@ void FreeRunningAgent::Step(double now_s) {
 
 double FreeRunningAgent::Poll(double now_s) {
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
-  if (status_ == Status::kJoining) {
+  if (state_ == RunState::kStarting) {
     if (now_s >= next_join_s_) {
       StateMsg join;
       join.state.id = id_;
@@ -92,10 +92,10 @@ double FreeRunningAgent::Poll(double now_s) {
       next_join_s_ = now_s + t_.join_repeat_s;
     }
     if (now_s - first_poll_s_ > t_.ClockSilenceSeconds(false, s_.team.uavs))
-      status_ = Status::kClockLost;
+      state_ = RunState::kClockLost;
     return next_join_s_;
   }
-  if (status_ != Status::kFlying) return now_s + 1.0;
+  if (state_ != RunState::kRunning) return now_s + 1.0;
   if (now_s >= next_step_s_ && !done_) {
     // A loop that starts more than a period late missed its period: counted,
     // and the schedule starts again from now rather than catching up in a burst.
@@ -107,21 +107,14 @@ double FreeRunningAgent::Poll(double now_s) {
     Step(now_s);
     next_step_s_ += period_s_;
   }
-  if (done_) status_ = Status::kDone;
+  if (done_) state_ = RunState::kDone;
   if (now_s - last_tick_s_ > t_.ClockSilenceSeconds(true, s_.team.uavs))
-    status_ = Status::kClockLost;
+    state_ = RunState::kClockLost;
   return next_step_s_;
 }
 
-RunState FreeRunningAgent::run_state() const {
-  // By Status: kJoining, kFlying, kDone, kClockLost.
-  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
-                                     RunState::kClockLost};
-  return kOf[static_cast<int>(status_)];
-}
-
 std::string FreeRunningAgent::Why() const {
-  return status_ == Status::kClockLost ? "heard no fire server for a while" : "";
+  return state_ == RunState::kClockLost ? "heard no fire server for a while" : "";
 }
 
 std::string FreeRunningAgent::Report() const {

@@ -26,7 +26,6 @@ namespace wildfire {
 
 class FreeRunningAgent : public AgentRole {
  public:
-  enum class Status { kJoining, kFlying, kDone, kClockLost };
 
   FreeRunningAgent(const Scenario& s, int id, double speed, const ProtocolTimeouts& t,
                    ViewAssembler* view, AgentOutbox* out);
@@ -35,8 +34,7 @@ class FreeRunningAgent : public AgentRole {
   // Runs the loop; returns when it wants to be polled next (its next period).
   double Poll(double now_s) override;
 
-  Status status() const { return status_; }
-  RunState run_state() const override;
+  RunState run_state() const override { return state_; }
   std::string Why() const override;
   std::vector<std::string> TakeLog() override { return {}; }
   std::string Report() const override;
@@ -66,7 +64,7 @@ class FreeRunningAgent : public AgentRole {
   ViewAssembler* view_;
   AgentOutbox* out_;
   LinkModel link_;
-  Status status_ = Status::kJoining;
+  RunState state_ = RunState::kStarting;
   UavState self_;
   FrameRef frame_;  // the newest frame announced
   bool done_ = false;

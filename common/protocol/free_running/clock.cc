@@ -15,8 +15,6 @@ FreeRunningClock::FreeRunningClock(const Scenario& s, std::vector<double> ros_gr
       gate_(s.team.uavs, {ClockEndpoint::kTick, ClockEndpoint::kTile},
             t.StartupSeconds(s.team.uavs)) {}
 
-RunState FreeRunningClock::run_state() const { return RunStateOf(phase_); }
-
 std::vector<std::string> FreeRunningClock::TakeLog() {
   std::vector<std::string> out;
   out.swap(log_);
@@ -36,7 +34,7 @@ void FreeRunningClock::OnMatched(ClockEndpoint endpoint, uint64_t participant, b
 }
 
 double FreeRunningClock::Poll(double now_s) {
-  if (phase_ == Phase::kStarting) {
+  if (state_ == RunState::kStarting) {
     std::vector<StartupGate::StationView> stations;
     for (const auto& [w, st] : stations_) stations.push_back({st.first, &st.second});
     const StartupGate::Verdict v = gate_.Check(joins_, stations, matched_, now_s);
@@ -46,7 +44,7 @@ double FreeRunningClock::Poll(double now_s) {
     if (!v.log.empty()) log_.push_back(v.log);
     Start(now_s);
   }
-  if (phase_ != Phase::kRunning) return now_s + 1.0;
+  if (state_ != RunState::kRunning) return now_s + 1.0;
   // Step the fire to the wall clock; a frame goes out every publish_every steps.
   const int due = std::min(s_.steps, static_cast<int>(std::floor((now_s - start_s_) / period_s_)));
   if (due - fire_.step() > s_.fire.publish_every)
@@ -63,7 +61,7 @@ double FreeRunningClock::Poll(double now_s) {
     out_->SendTick(tick);
   }
   if (fire_.step() >= s_.steps) {
-    phase_ = Phase::kFinished;
+    state_ = RunState::kDone;
     return now_s + 1.0;
   }
   const int next_frame = (fire_.step() / s_.fire.publish_every + 1) * s_.fire.publish_every;
@@ -72,7 +70,7 @@ double FreeRunningClock::Poll(double now_s) {
 
 void FreeRunningClock::Start(double now_s) {
   start_s_ = now_s;
-  phase_ = Phase::kRunning;
+  state_ = RunState::kRunning;
   log_.push_back("starting: " + std::to_string(joins_.size()) + " agents joined, " +
                  std::to_string(s_.steps) + " steps at " + std::to_string(s_.dt_s / period_s_) +
                  " simulated s per s");
@@ -82,7 +80,7 @@ void FreeRunningClock::Start(double now_s) {
   tick.frame = frame_;
   tick.done = s_.steps == 0;
   out_->SendTick(tick);
-  if (s_.steps == 0) phase_ = Phase::kFinished;
+  if (s_.steps == 0) state_ = RunState::kDone;
 }
 
 void FreeRunningClock::PublishBatch() { frame_ = frames_.Publish(fire_, out_); }

@@ -29,7 +29,6 @@ namespace wildfire {
 
 class FreeRunningClock : public ClockRole {
  public:
-  enum class Phase { kStarting, kRunning, kFinished, kFailed };
 
   FreeRunningClock(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& t,
                    double speed, ClockOutbox* out);
@@ -45,8 +44,7 @@ class FreeRunningClock : public ClockRole {
   // Steps the fire to the wall clock; returns when it wants to be polled next.
   double Poll(double now_s) override;
 
-  Phase phase() const { return phase_; }
-  RunState run_state() const override;
+  RunState run_state() const override { return state_; }
   std::string Why() const override { return failure_; }
   int step() const override { return fire_.step(); }
   // It waits for nobody at the end: the station samples on its own clock.
@@ -64,7 +62,7 @@ class FreeRunningClock : public ClockRole {
   double period_s_;
   ClockOutbox* out_;
   FireModel fire_;
-  Phase phase_ = Phase::kStarting;
+  RunState state_ = RunState::kStarting;
   std::string failure_;
   double start_s_ = 0;
   std::map<int, Sender> joins_;

@@ -40,8 +40,8 @@ void FreeRunningStation::OnTick(const TickMsg& tick, double now_s) {
   frame_ = tick.frame;
   done_ = done_ || tick.done;
   clock_dropped_ = tick.dropped_samples;
-  if (status_ == Status::kWaiting) {
-    status_ = Status::kRecording;
+  if (state_ == RunState::kStarting) {
+    state_ = RunState::kRunning;
     first_step_ = tick.step;
     start_s_ = now_s;
     first_s_ = now_s;
@@ -161,7 +161,7 @@ void FreeRunningStation::Finish() {
     rows_->WriteLinks(rows);
     rows_->Event(recorded_, "finished", -1, "");
   }
-  status_ = Status::kDone;
+  state_ = RunState::kDone;
 }
 
 void FreeRunningStation::SendStatus(double now_s) {
@@ -178,18 +178,18 @@ void FreeRunningStation::SendStatus(double now_s) {
 }
 
 double FreeRunningStation::Poll(double now_s) {
-  if (status_ == Status::kDone || status_ == Status::kClockLost) return kNever;
+  if (state_ == RunState::kDone || state_ == RunState::kClockLost) return kNever;
   SendStatus(now_s);
   // Silence from the clock: before the first tick it may be waiting for slow peers.
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
   const double heard = last_tick_s_ >= 0 ? last_tick_s_ : first_poll_s_;
   const double bound = t_.ClockSilenceSeconds(last_tick_s_ >= 0, s_.team.uavs);
   if (now_s - heard > bound) {
-    status_ = Status::kClockLost;
+    state_ = RunState::kClockLost;
     if (rows_) rows_->Event(recorded_, "server_lost", -1, "");
     return kNever;
   }
-  if (status_ != Status::kRecording) return std::min(now_s + 0.1, heard + bound);
+  if (state_ != RunState::kRunning) return std::min(now_s + 0.1, heard + bound);
   // Rows are due one period apart on this clock; at the end, every row up to the last step.
   int due = first_step_ + static_cast<int>(std::floor((now_s - start_s_) / period_s_));
   if (done_) due = s_.steps;
@@ -203,15 +203,8 @@ double FreeRunningStation::Poll(double now_s) {
                    start_s_ + (recorded_ + 1 - first_step_) * period_s_, heard + bound});
 }
 
-RunState FreeRunningStation::run_state() const {
-  // By Status: kWaiting, kRecording, kDone, kClockLost.
-  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
-                                     RunState::kClockLost};
-  return kOf[static_cast<int>(status_)];
-}
-
 std::string FreeRunningStation::Why() const {
-  if (status_ != Status::kClockLost) return "";
+  if (state_ != RunState::kClockLost) return "";
   return "heard no fire server for " +
          std::to_string(static_cast<int>(t_.ClockSilenceSeconds(last_tick_s_ >= 0, s_.team.uavs))) +
          " s";

@@ -25,7 +25,6 @@ namespace wildfire {
 
 class FreeRunningStation : public StationRole {
  public:
-  enum class Status { kWaiting, kRecording, kDone, kClockLost };
 
   // `rows` may be null (bookkeeping only, nothing written).
   FreeRunningStation(const Scenario& s, double speed, RowSink* rows, ViewAssembler* view,
@@ -36,8 +35,7 @@ class FreeRunningStation : public StationRole {
   // Writes the rows that are due; returns when it wants to be polled next.
   double Poll(double now_s) override;
 
-  Status status() const { return status_; }
-  RunState run_state() const override;
+  RunState run_state() const override { return state_; }
   std::string Why() const override;
   std::vector<std::string> TakeLog() override { return {}; }
   int recorded_step() const override { return recorded_; }
@@ -67,7 +65,7 @@ class FreeRunningStation : public StationRole {
   ViewAssembler* view_;
   StationOutbox* out_;
   ProtocolTimeouts t_;
-  Status status_ = Status::kWaiting;
+  RunState state_ = RunState::kStarting;
   bool ready_ = false;
   std::map<int, std::set<uint64_t>> joins_;  // id -> writers that asked for it
   std::map<int, Agent> agents_;

@@ -23,31 +23,31 @@ std::vector<std::string> LockstepAgent::TakeLog() {
 }
 
 void LockstepAgent::OnRadio(const RadioMsg& m, double now_s) {
-  if (m.receiver != id_ || status_ == Status::kDone || status_ == Status::kRefused) return;
+  if (m.receiver != id_ || state_ == RunState::kDone || state_ == RunState::kRefused) return;
   last_radio_s_ = now_s;
   switch (m.status) {
     case RadioStatus::kMember:
       if (m.owner == self_writer_) {
         inbox_.push_back(m);
-      } else if (status_ == Status::kJoining) {
+      } else if (state_ == RunState::kStarting) {
         if (foreign_since_s_ < 0) {
           foreign_since_s_ = now_s;
           Log("uav " + std::to_string(id_) + " is flown by another process; waiting up to " +
               std::to_string(static_cast<int>(t_.claim_timeout_s)) + " s for it to be lost");
         }
-        if (m.done) status_ = Status::kRefused;
+        if (m.done) state_ = RunState::kRefused;
       }
       break;
     case RadioStatus::kPending:
-      if (status_ != Status::kJoining) break;
+      if (state_ != RunState::kStarting) break;
       foreign_since_s_ = -1;
       join_frame_ = m.frame;
-      if (m.done) status_ = Status::kDone;
+      if (m.done) state_ = RunState::kDone;
       break;
     case RadioStatus::kDropped:
-      if (m.owner != self_writer_ || status_ != Status::kFlying) break;
+      if (m.owner != self_writer_ || state_ != RunState::kRunning) break;
       Log("dropped from the roster at step " + std::to_string(m.step) + "; asking to rejoin");
-      status_ = Status::kJoining;
+      state_ = RunState::kStarting;
       inbox_.clear();
       view_revision_ = -1;
       next_join_s_ = now_s;
@@ -71,25 +71,25 @@ double LockstepAgent::Poll(double now_s) {
   now_s_ = now_s;
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
   waiting_view_ = false;
-  while (!inbox_.empty() && (status_ == Status::kJoining || status_ == Status::kFlying)) {
+  while (!inbox_.empty() && (state_ == RunState::kStarting || state_ == RunState::kRunning)) {
     const RadioMsg& m = inbox_.front();
     if (m.admit) {  // admitted (or readmitted after a drop): fly on from the clock's state
       self_ = *m.admit;
-      if (status_ == Status::kJoining && m.step > 0)
+      if (state_ == RunState::kStarting && m.step > 0)
         Log("joined at step " + std::to_string(m.step));
-      status_ = Status::kFlying;
+      state_ = RunState::kRunning;
       foreign_since_s_ = -1;
     }
-    if (status_ == Status::kFlying && m.step + 1 == self_.step && last_sent_s_ >= 0) {
+    if (state_ == RunState::kRunning && m.step + 1 == self_.step && last_sent_s_ >= 0) {
       out_->SendState(last_sent_);  // the clock repeats a radio: our answer was lost
       last_sent_s_ = now_s;
     }
-    if (status_ != Status::kFlying || m.step != self_.step) {  // not ours to step on
+    if (state_ != RunState::kRunning || m.step != self_.step) {  // not ours to step on
       inbox_.pop_front();
       continue;
     }
     if (m.done) {
-      status_ = Status::kDone;
+      state_ = RunState::kDone;
       break;
     }
     if (!view_->Prepare(m.frame)) {  // the frame's tiles are still on their way
@@ -111,7 +111,7 @@ double LockstepAgent::Poll(double now_s) {
     inbox_.pop_front();
   }
   double wake = waiting_view_ ? wait_notice_s_ + t_.view_wait_notice_s : kNever;
-  if (status_ == Status::kJoining) {
+  if (state_ == RunState::kStarting) {
     if (join_frame_.revision >= 0 && view_revision_ < join_frame_.revision &&
         view_->Prepare(join_frame_)) {
       view_revision_ = join_frame_.revision;
@@ -128,9 +128,9 @@ double LockstepAgent::Poll(double now_s) {
     }
     wake = next_join_s_;
     if (foreign_since_s_ >= 0 && now_s - foreign_since_s_ > t_.claim_timeout_s)
-      status_ = Status::kRefused;
+      state_ = RunState::kRefused;
   }
-  if (status_ == Status::kFlying && last_sent_s_ >= 0) {
+  if (state_ == RunState::kRunning && last_sent_s_ >= 0) {
     // Nothing for a while: say where we are (a clock that dropped us answers so).
     const double quiet_since = std::max(last_radio_s_, last_sent_s_);
     if (now_s - quiet_since >= t_.nudge_s) {
@@ -139,37 +139,32 @@ double LockstepAgent::Poll(double now_s) {
     }
     wake = std::min(wake, std::max(last_radio_s_, last_sent_s_) + t_.nudge_s);
   }
-  if (status_ == Status::kJoining || status_ == Status::kFlying) {
+  if (state_ == RunState::kStarting || state_ == RunState::kRunning) {
     // Silence from the clock: before the start it may be waiting for slow peers.
     const double heard = last_radio_s_ >= 0 ? last_radio_s_ : first_poll_s_;
     const double bound = t_.ClockSilenceSeconds(last_radio_s_ >= 0, s_.team.uavs);
-    if (now_s - heard > bound) status_ = Status::kClockLost;
+    if (now_s - heard > bound) state_ = RunState::kClockLost;
     wake = std::min(wake, heard + bound);
   }
   return wake;
 }
 
-RunState LockstepAgent::run_state() const {
-  // By Status: kJoining, kFlying, kDone, kRefused, kClockLost.
-  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
-                                     RunState::kRefused, RunState::kClockLost};
-  return kOf[static_cast<int>(status_)];
-}
-
 std::string LockstepAgent::Why() const {
-  switch (status_) {
-    case Status::kRefused:
+  switch (state_) {
+    case RunState::kRefused:
       return "uav " + std::to_string(id_) + " is flown by another process (the id is taken)";
-    case Status::kClockLost:
+    case RunState::kClockLost:
       return "heard no fire server for " + std::to_string(static_cast<int>(t_.clock_silence_s)) +
              " s";
-    case Status::kDone:
+    case RunState::kDone:
       return "the run is finished";
-    case Status::kJoining:
+    case RunState::kStarting:
       return "waiting to be admitted";
-    case Status::kFlying:
+    case RunState::kRunning:
       return inbox_.empty() ? "flying"
                             : "waiting for the fire view: " + view_->Missing(inbox_.front().frame);
+    case RunState::kFailed:  // an agent does not fail on its own: it is refused or loses the clock
+      break;
   }
   return "";
 }

@@ -29,7 +29,6 @@ namespace wildfire {
 
 class LockstepAgent : public AgentRole {
  public:
-  enum class Status { kJoining, kFlying, kDone, kRefused, kClockLost };
 
   // `view` assembles the frames (the caller offers it tiles); `self_writer` is
   // how the transport names this agent's state writer (Sender::writer).
@@ -42,8 +41,7 @@ class LockstepAgent : public AgentRole {
   // arriving are reasons to poll sooner).
   double Poll(double now_s) override;
 
-  Status status() const { return status_; }
-  RunState run_state() const override;
+  RunState run_state() const override { return state_; }
   const UavState& state() const override { return self_; }
   int id() const { return id_; }
   // Why it stopped (kRefused, kClockLost), or what it waits for.
@@ -61,7 +59,7 @@ class LockstepAgent : public AgentRole {
   ProtocolTimeouts t_;
   ViewAssembler* view_;
   AgentOutbox* out_;
-  Status status_ = Status::kJoining;
+  RunState state_ = RunState::kStarting;
   UavState self_;
   std::deque<RadioMsg> inbox_;
   StateMsg last_sent_;  // sent again when the clock repeats a radio

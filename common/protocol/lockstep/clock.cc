@@ -40,8 +40,6 @@ std::vector<int> LockstepClock::Roster() const {
   return ids;
 }
 
-RunState LockstepClock::run_state() const { return RunStateOf(phase_); }
-
 std::vector<std::string> LockstepClock::TakeLog() {
   std::vector<std::string> out;
   out.swap(log_);
@@ -54,7 +52,7 @@ void LockstepClock::OnState(const StateMsg& m, const Sender& from, double now_s)
     Drop("uav_id " + std::to_string(id) + " outside the team");
     return;
   }
-  if (phase_ == Phase::kFinished || phase_ == Phase::kFailed) return;
+  if (state_ == RunState::kDone || state_ == RunState::kFailed) return;
   auto member = roster_.find(id);
   if (m.join) {
     if (member != roster_.end() && member->second.owner == from.writer) return;  // a repeat
@@ -96,13 +94,13 @@ void LockstepClock::OnState(const StateMsg& m, const Sender& from, double now_s)
     return;
   }
   if (m.waiting_view) {  // alive, its view of this step's frame is still on the way
-    if (phase_ == Phase::kRunning && m.state.step == k_ && !next_.count(id)) {
+    if (state_ == RunState::kRunning && m.state.step == k_ && !next_.count(id)) {
       if (member->second.waiting_s < tick_sent_s_) ++view_waits_;
       member->second.waiting_s = now_s;
     }
     return;
   }
-  if (phase_ != Phase::kRunning || m.state.step <= k_) return;  // late or repeated
+  if (state_ != RunState::kRunning || m.state.step <= k_) return;  // late or repeated
   if (m.state.step > k_ + 1) {
     Drop("state of uav " + std::to_string(id) + " for step " + std::to_string(m.state.step) +
          " at step " + std::to_string(k_));
@@ -144,7 +142,7 @@ void LockstepClock::TryStart(double now_s) {
     }
   const std::vector<int>& ready = v.agents;
   if (ready.empty()) {
-    phase_ = Phase::kFailed;
+    state_ = RunState::kFailed;
     failure_ = "no agent was ready after " +
                std::to_string(static_cast<int>(gate_.waited_s(now_s))) + " s (" +
                (v.missing.empty() ? "the ground station has heard none" : v.missing.front()) + ")";
@@ -160,7 +158,7 @@ void LockstepClock::TryStart(double now_s) {
     last_known_[id] = initial_[id];
     claims_.erase(id);
   }
-  phase_ = Phase::kRunning;
+  state_ = RunState::kRunning;
   Log("starting: " + std::to_string(roster_.size()) + " agents, " + std::to_string(s_.steps) +
       " steps");
   PublishBatch();
@@ -173,7 +171,7 @@ void LockstepClock::TryStart(double now_s) {
   for (const auto& [id, m] : roster_) admitted.insert(id);
   SendRadios(admitted, now_s);
   tick_sent_s_ = started_s_ = now_s;
-  if (s_.steps == 0) phase_ = Phase::kFinished;
+  if (s_.steps == 0) state_ = RunState::kDone;
 }
 
 void LockstepClock::PublishBatch() {
@@ -323,22 +321,22 @@ void LockstepClock::Advance(double now_s) {
   tick_sent_s_ = now_s;
   fire_stepped_ = false;
   batch_due_ = batch_sent_ = false;
-  if (k_ >= s_.steps) phase_ = Phase::kFinished;
+  if (k_ >= s_.steps) state_ = RunState::kDone;
 }
 
 void LockstepClock::StepFire() {
-  if (phase_ != Phase::kRunning || fire_stepped_) return;
+  if (state_ != RunState::kRunning || fire_stepped_) return;
   fire_.Step();
   fire_stepped_ = true;
   batch_due_ = fire_.step() % s_.fire.publish_every == 0;
 }
 
 double LockstepClock::Poll(double now_s) {
-  if (phase_ == Phase::kStarting) {
+  if (state_ == RunState::kStarting) {
     TryStart(now_s);
-    if (phase_ == Phase::kStarting) return now_s + t_.startup_poll_s;
+    if (state_ == RunState::kStarting) return now_s + t_.startup_poll_s;
   }
-  while (phase_ == Phase::kRunning) {
+  while (state_ == RunState::kRunning) {
     // The fire steps while the members compute; a frame goes out when stations allow.
     if (!caller_steps_fire_) StepFire();
     double wake = kNever;

@@ -54,7 +54,6 @@ namespace wildfire {
 
 class LockstepClock : public ClockRole {
  public:
-  enum class Phase { kStarting, kRunning, kFinished, kFailed };
 
   LockstepClock(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& timeouts,
                 ClockOutbox* out);
@@ -79,8 +78,7 @@ class LockstepClock : public ClockRole {
   // At most `sim_s_per_wall_s` simulated seconds a wall second (0: as fast as the team answers).
   void SetPace(double sim_s_per_wall_s) { pace_ = sim_s_per_wall_s; }
 
-  Phase phase() const { return phase_; }
-  RunState run_state() const override;
+  RunState run_state() const override { return state_; }
   std::string Why() const override { return failure_; }
   int step() const override { return k_; }
   const FireModel& fire() const { return fire_; }
@@ -139,7 +137,7 @@ class LockstepClock : public ClockRole {
   RadioMedium medium_;
   std::vector<UavState> initial_;
 
-  Phase phase_ = Phase::kStarting;
+  RunState state_ = RunState::kStarting;
   std::string failure_;
   int k_ = 0;
   std::map<int, Member> roster_;

@@ -15,13 +15,6 @@ LockstepStation::LockstepStation(const Scenario& s, RowSink* rows, ViewAssembler
                                  StationOutbox* out, const ProtocolTimeouts& t)
     : s_(s), rows_(rows), view_(view), out_(out), t_(t) {}
 
-RunState LockstepStation::run_state() const {
-  // By Status: kWaiting, kRecording, kDone, kFailed, kClockLost.
-  static constexpr RunState kOf[] = {RunState::kStarting, RunState::kRunning, RunState::kDone,
-                                     RunState::kFailed, RunState::kClockLost};
-  return kOf[static_cast<int>(status_)];
-}
-
 std::vector<std::string> LockstepStation::TakeLog() {
   std::vector<std::string> out;
   out.swap(log_);
@@ -90,8 +83,8 @@ bool LockstepStation::Complete(const TickMsg& t, std::vector<UavState>* alive) c
 
 void LockstepStation::Record(const TickMsg& t, std::vector<UavState> alive, double now_s) {
   const int k = t.step;
-  if (status_ == Status::kWaiting) {
-    status_ = Status::kRecording;
+  if (state_ == RunState::kStarting) {
+    state_ = RunState::kRunning;
     first_record_s_ = now_s;
     if (rows_)
       rows_->Event(
@@ -113,12 +106,12 @@ void LockstepStation::Record(const TickMsg& t, std::vector<UavState> alive, doub
   states_.erase(states_.begin(), states_.upper_bound(k));
   if (t.done) {
     if (rows_) rows_->Event(k, "finished", -1, "");
-    status_ = Status::kDone;
+    state_ = RunState::kDone;
   }
 }
 
 double LockstepStation::Poll(double now_s) {
-  while (!ticks_.empty() && (status_ == Status::kWaiting || status_ == Status::kRecording)) {
+  while (!ticks_.empty() && (state_ == RunState::kStarting || state_ == RunState::kRunning)) {
     const TickMsg& t = ticks_.front();
     std::vector<UavState> alive;
     const bool view_ok = view_->Prepare(t.frame);
@@ -130,7 +123,7 @@ double LockstepStation::Poll(double now_s) {
       continue;
     }
     // A late station skips the steps it cannot assemble until one it can.
-    if (late_ && status_ == Status::kWaiting && ticks_.size() > 1) {
+    if (late_ && state_ == RunState::kStarting && ticks_.size() > 1) {
       ticks_.pop_front();
       continue;
     }
@@ -145,7 +138,7 @@ double LockstepStation::Poll(double now_s) {
     }
     if (waited > t_.record_timeout_s) {
       if (rows_) rows_->Event(t.step, !view_ok ? "view_incomplete" : "states_incomplete", -1, what);
-      status_ = Status::kFailed;
+      state_ = RunState::kFailed;
       failure_ = "step " + std::to_string(t.step) + " could not be completed in " +
                  std::to_string(static_cast<int>(t_.record_timeout_s)) + " s: " + what;
       break;
@@ -155,14 +148,14 @@ double LockstepStation::Poll(double now_s) {
                     sent_s_ + t_.status_heartbeat_s);
   }
   // The last step recorded: say so at once (the clock waits for it before it goes).
-  SendStatus(now_s, status_ == Status::kDone && sent_.recorded_step != recorded_);
-  if (status_ == Status::kDone || status_ == Status::kFailed) return kNever;
+  SendStatus(now_s, state_ == RunState::kDone && sent_.recorded_step != recorded_);
+  if (state_ == RunState::kDone || state_ == RunState::kFailed) return kNever;
   // Silence from the clock: before the first tick it may be waiting for slow peers.
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
   const double heard = last_tick_s_ >= 0 ? last_tick_s_ : first_poll_s_;
   const double bound = t_.ClockSilenceSeconds(last_tick_s_ >= 0, s_.team.uavs);
   if (now_s - heard > bound) {
-    status_ = Status::kClockLost;
+    state_ = RunState::kClockLost;
     failure_ = "heard no fire server for " + std::to_string(static_cast<int>(bound)) + " s";
     if (rows_) rows_->Event(recorded_, "server_lost", -1, "");
     return kNever;

@@ -32,7 +32,6 @@ namespace wildfire {
 
 class LockstepStation : public StationRole {
  public:
-  enum class Status { kWaiting, kRecording, kDone, kFailed, kClockLost };
 
   // `view` assembles the frames (the caller offers it tiles); `rows` may be null
   // (bookkeeping only, nothing written).
@@ -47,8 +46,7 @@ class LockstepStation : public StationRole {
   // when it wants to be polled again at the latest.
   double Poll(double now_s) override;
 
-  Status status() const { return status_; }
-  RunState run_state() const override;
+  RunState run_state() const override { return state_; }
   std::string Why() const override { return failure_; }
   int recorded_step() const override { return recorded_; }
   uint64_t clock_dropped() const override { return clock_dropped_; }
@@ -72,7 +70,7 @@ class LockstepStation : public StationRole {
   ViewAssembler* view_;
   StationOutbox* out_;
   ProtocolTimeouts t_;
-  Status status_ = Status::kWaiting;
+  RunState state_ = RunState::kStarting;
   std::string failure_;
   bool ready_ = false;
   std::deque<TickMsg> ticks_;

@@ -57,7 +57,7 @@ TEST_F(LockstepAgentTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersE
   agent_->OnRadio(r, 1.1);
   out_.sent.clear();
   agent_->Poll(1.1);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
+  EXPECT_EQ(agent_->run_state(), RunState::kRunning);
   ASSERT_EQ(out_.sent.size(), 1u);
   const StateMsg& m = out_.sent[0];
   EXPECT_FALSE(m.join);
@@ -88,7 +88,7 @@ TEST_F(LockstepAgentTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersE
   last.done = true;
   agent_->OnRadio(last, 2.3);
   agent_->Poll(2.3);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kDone);
+  EXPECT_EQ(agent_->run_state(), RunState::kDone);
   EXPECT_EQ(out_.sent.size(), 3u);
 }
 
@@ -99,7 +99,7 @@ TEST_F(LockstepAgentTest, WaitsForTheFramesTilesBeforeStepping) {
   r.admit = InitialTeam(s_)[1];
   agent_->OnRadio(r, 0);
   const double wake = agent_->Poll(0);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
+  EXPECT_EQ(agent_->run_state(), RunState::kRunning);
   EXPECT_EQ(Joins(), 0) << "admitted before its first poll: no join needed";
   EXPECT_NE(agent_->Why().find("waiting for the fire view"), std::string::npos);
   // The frame's tile has not arrived: no state, but a word to the clock that it waits.
@@ -133,7 +133,7 @@ TEST_F(LockstepAgentTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJ
   agent_->OnRadio(Radio(3, RadioStatus::kDropped), 2);
   out_.sent.clear();
   agent_->Poll(2);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kJoining);
+  EXPECT_EQ(agent_->run_state(), RunState::kStarting);
   ASSERT_EQ(Joins(), 1);
   EXPECT_EQ(out_.sent.back().view_revision, -1);
   // A pending radio names frame 5; the (empty) view is complete for it: the next join says so.
@@ -149,7 +149,7 @@ TEST_F(LockstepAgentTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJ
   back.admit->p = Vec3(7, 8, 30);
   agent_->OnRadio(back, 2.2);
   agent_->Poll(2.2);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
+  EXPECT_EQ(agent_->run_state(), RunState::kRunning);
   EXPECT_EQ(out_.sent.back().state.step, 11);
   EXPECT_NEAR(out_.sent.back().state.p.x(), 7, 1.0);
 }
@@ -158,10 +158,10 @@ TEST_F(LockstepAgentTest, AnIdFlownByAnotherProcessIsGivenUpAfterTheClaimTimeout
   agent_->Poll(0);
   agent_->OnRadio(Radio(7, RadioStatus::kMember, kOther), 0.1);
   agent_->Poll(5);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kJoining);
+  EXPECT_EQ(agent_->run_state(), RunState::kStarting);
   agent_->OnRadio(Radio(8, RadioStatus::kMember, kOther), 10.0);
   agent_->Poll(10.2);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kRefused);
+  EXPECT_EQ(agent_->run_state(), RunState::kRefused);
   EXPECT_NE(agent_->Why().find("flown by another process"), std::string::npos);
 }
 
@@ -171,9 +171,9 @@ TEST_F(LockstepAgentTest, SilenceFromTheClockEndsIt) {
   agent_->OnRadio(r, 0);
   agent_->Poll(0);
   agent_->Poll(59);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kFlying);
+  EXPECT_EQ(agent_->run_state(), RunState::kRunning);
   agent_->Poll(60.5);
-  EXPECT_EQ(agent_->status(), LockstepAgent::Status::kClockLost);
+  EXPECT_EQ(agent_->run_state(), RunState::kClockLost);
 }
 
 }  // namespace

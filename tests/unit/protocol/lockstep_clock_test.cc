@@ -51,7 +51,7 @@ class LockstepClockTest : public ::testing::Test {
     }
     ReadyStation(ids, -1, -1, t0);
     clock_->Poll(t0);
-    ASSERT_EQ(clock_->phase(), LockstepClock::Phase::kRunning);
+    ASSERT_EQ(clock_->run_state(), RunState::kRunning);
   }
   // Every member in `ids` answers step k + 1; the station keeps up.
   void Answer(const std::vector<int>& ids, double now) {
@@ -85,17 +85,17 @@ TEST_F(LockstepClockTest, NothingIsPublishedBeforeEveryoneIsReady) {
   MatchAgent(0);
   MatchAgent(1);
   clock_->Poll(0.1);
-  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting);
+  EXPECT_EQ(clock_->run_state(), RunState::kStarting);
   MatchAgent(2);
   clock_->Poll(0.2);
-  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting) << "no station yet";
+  EXPECT_EQ(clock_->run_state(), RunState::kStarting) << "no station yet";
   ReadyStation({0, 1});
   clock_->Poll(0.3);
-  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting) << "the station has not heard uav 2";
+  EXPECT_EQ(clock_->run_state(), RunState::kStarting) << "the station has not heard uav 2";
   EXPECT_TRUE(out_.tiles.empty() && out_.ticks.empty() && out_.radios.empty());
   ReadyStation({0, 1, 2});
   clock_->Poll(0.4);
-  ASSERT_EQ(clock_->phase(), LockstepClock::Phase::kRunning);
+  ASSERT_EQ(clock_->run_state(), RunState::kRunning);
   ASSERT_EQ(out_.ticks.size(), 1u);
   EXPECT_EQ(out_.ticks[0].step, 0);
   EXPECT_EQ(out_.ticks[0].states.size(), 3u) << "tick 0 carries the start states";
@@ -120,9 +120,9 @@ TEST_F(LockstepClockTest, StartupTimeoutStartsWithTheReadyAndNamesTheMissing) {
   ReadyStation({0, 1});
   clock_->Poll(0);
   clock_->Poll(29.9);
-  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kStarting);
+  EXPECT_EQ(clock_->run_state(), RunState::kStarting);
   clock_->Poll(30.0);
-  ASSERT_EQ(clock_->phase(), LockstepClock::Phase::kRunning);
+  ASSERT_EQ(clock_->run_state(), RunState::kRunning);
   EXPECT_EQ(clock_->Roster(), std::vector<int>{0});
   const auto log = clock_->TakeLog();
   EXPECT_TRUE(LogHas(log, "1 of 3 agents ready after 30 s")) << log[0];
@@ -138,7 +138,7 @@ TEST_F(LockstepClockTest, NoReadyAgentFailsTheStartWithAReason) {
   ReadyStation({});
   clock_->Poll(0);
   clock_->Poll(31);
-  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kFailed);
+  EXPECT_EQ(clock_->run_state(), RunState::kFailed);
   EXPECT_NE(clock_->Why().find("uav 0: no join heard"), std::string::npos) << clock_->Why();
 }
 
@@ -273,7 +273,7 @@ TEST_F(LockstepClockTest, WhenNobodyAnswersTheClockWaitsLongerBeforeDropping) {
   EXPECT_TRUE(LogHas(clock_->TakeLog(), "may have stalled"));
   clock_->Poll(11.0);
   EXPECT_TRUE(clock_->Roster().empty()) << "10 s later they are dropped after all";
-  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kFinished)
+  EXPECT_EQ(clock_->run_state(), RunState::kDone)
       << "with nobody to wait for, the clock runs to the end";
 }
 
@@ -480,7 +480,7 @@ TEST_F(LockstepClockTest, TheLastTickSaysDoneAndNothingFollows) {
     StationKeepsUp(0.01 * k);
     clock_->Poll(0.01 * k);
   }
-  EXPECT_EQ(clock_->phase(), LockstepClock::Phase::kFinished);
+  EXPECT_EQ(clock_->run_state(), RunState::kDone);
   EXPECT_EQ(clock_->step(), 6);
   EXPECT_TRUE(out_.ticks.back().done);
   EXPECT_EQ(out_.ticks.back().step, 6);

@@ -112,9 +112,9 @@ TEST_F(LockstepStationTest, AStepThatCannotBeCompletedFailsTheRunInsteadOfWaitin
   station_.OnTick(Tick(0, {0, 1}, {0}), 0);
   station_.Poll(0);
   station_.Poll(10);
-  EXPECT_EQ(station_.status(), LockstepStation::Status::kWaiting);
+  EXPECT_EQ(station_.run_state(), RunState::kStarting);
   station_.Poll(30.5);
-  EXPECT_EQ(station_.status(), LockstepStation::Status::kFailed);
+  EXPECT_EQ(station_.run_state(), RunState::kFailed);
   EXPECT_NE(station_.Why().find("step 0"), std::string::npos);
   EXPECT_NE(Events().find("states_incomplete"), std::string::npos);
 }
