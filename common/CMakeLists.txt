@@ -1,5 +1,5 @@
-# wildfire_core: the pure model, controller, metrics, config and the lockstep
-# protocol. No DDS header here (scripts/test.sh checks it).
+# wildfire_core: the pure model, controller, metrics, config and the protocol
+# (both modes, lockstep/ and free_running/). No DDS header here (scripts/test.sh checks it).
 add_library(wildfire_core STATIC
   comm/link_model.cc
   config/flags.cc

@@ -17,6 +17,7 @@
 
 #include "config/flags.h"
 #include "config/load_scenario.h"
+#include "protocol/timeouts.h"
 #include "util/exit_code.h"
 
 namespace wildfire {
@@ -73,8 +74,9 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
       // The run is over and its results written; tearing the participant down must
       // not keep the process alive (a supervisor waits for it). Bound it.
       std::thread([rc, name] {
-        std::this_thread::sleep_for(std::chrono::seconds(10));
-        std::fprintf(stderr, "%s: DDS teardown took over 10 s; exiting\n", name.c_str());
+        const double bound_s = ProtocolTimeouts{}.teardown_s;
+        std::this_thread::sleep_for(std::chrono::duration<double>(bound_s));
+        std::fprintf(stderr, "%s: DDS teardown took over %.0f s; exiting\n", name.c_str(), bound_s);
         std::fflush(nullptr);  // _Exit skips stdio: a redirected summary must not vanish
         std::_Exit(static_cast<int>(rc));
       }).detach();

@@ -142,7 +142,8 @@ ExitCode GroundStationApp::Report(RunState state) {
   switch (state) {
     case RunState::kDone:
       Finish(true);
-      session_.link().Flush(2.0);  // the clock hears that the last step is recorded
+      // The clock hears that the last step is recorded.
+      session_.link().Flush(o_.timing.Resolve().final_flush_s);
       if (!o_.quiet) PrintSummaryTable(stdout, rec_.summary(), station.recording_s(), rec_.dir());
       return ExitCode::kOk;
     case RunState::kClockLost:

@@ -37,7 +37,8 @@ except ImportError as e:  # another python3 than Debian's, or the packages are m
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+import yaml  # noqa: E402
 from matplotlib import animation, colors  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
@@ -48,23 +49,24 @@ def fail(msg):
 
 
 def load_config(path):
-    """Reads the run's config.yaml (the simple nested 'key: value' form the programs write)."""
-    cfg, stack = {}, []
-    with open(path) as f:
-        for line in f:
-            if not line.strip() or line.lstrip().startswith("#"):
-                continue
-            indent = (len(line) - len(line.lstrip(" "))) // 2
-            key, _, value = line.strip().partition(":")
-            stack = stack[:indent] + [key]
-            value = value.strip()
-            if value:
-                v = value.strip('"')
-                try:
-                    v = float(v) if v not in ("true", "false") else v == "true"
-                except ValueError:
-                    pass
-                cfg[".".join(stack)] = v
+    """Reads the run's config.yaml as {dotted key: value} (nested mappings flattened)."""
+    try:
+        with open(path) as f:
+            doc = yaml.safe_load(f)
+    except yaml.YAMLError as e:
+        fail("%s: not YAML: %s" % (path, e))
+    if not isinstance(doc, dict):
+        fail("%s: not a YAML mapping" % path)
+    cfg = {}
+
+    def flatten(prefix, node):
+        for key, value in node.items():
+            name = prefix + str(key)
+            if isinstance(value, dict):
+                flatten(name + ".", value)
+            else:
+                cfg[name] = value
+    flatten("", doc)
     return cfg
 
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <vector>
 
@@ -40,7 +41,10 @@ int RenderPlots(const std::string& run_dir, bool quiet) {
                  ExecutableDir().c_str());
     return -1;
   }
-  std::vector<std::string> args = {"python3", script, run_dir};
+  // The interpreter scripts/setup.sh provides (Debian's, with numpy, matplotlib and yaml),
+  // as the scripts themselves name it: not whichever python3 is first on PATH.
+  static const char kPython[] = "/usr/bin/python3";
+  std::vector<std::string> args = {kPython, script, run_dir};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -48,10 +52,11 @@ int RenderPlots(const std::string& run_dir, bool quiet) {
   posix_spawn_file_actions_init(&actions);
   if (quiet) posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid;
-  const int err = posix_spawnp(&pid, "python3", &actions, nullptr, argv.data(), environ);
+  const int err = posix_spawn(&pid, kPython, &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (err != 0) {
-    std::fprintf(stderr, "plots: cannot run python3 (not on PATH?)\n");
+    std::fprintf(stderr, "plots: cannot run %s: %s (scripts/setup.sh installs it)\n", kPython,
+                 std::strerror(err));
     return -1;
   }
   int status = 0;

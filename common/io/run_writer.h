@@ -10,6 +10,7 @@
 //   summary.json     the run's headline figures
 // The free-running mode adds four metrics columns (FreeRunningColumns) and
 //   links.csv        receiver,sender,sent_in_range,heard,delivery_ratio,mean_age_s
+//   heard.csv        step,receiver,sender,age_s
 // Every row is flushed when written: a killed run keeps each completed step.
 #pragma once
 
@@ -24,32 +25,10 @@
 #include "metrics/run_summary.h"
 #include "metrics/team_metrics.h"
 #include "model/fire_view.h"
+#include "types/run_rows.h"
 #include "types/uav_state.h"
 
 namespace wildfire {
-
-// The metrics columns only the free-running mode has, appended to the others.
-struct FreeRunningColumns {
-  int heard_components = 0;  // of the graph of links that delivered a state within comm.max_age_s
-  double neighbor_age_mean_s = 0;  // age of the neighbour states the agents use [simulated s]
-  double neighbor_age_max_s = 0;
-  long overruns = 0;  // agent loops that missed their period so far
-};
-
-// A link that delivered a state younger than comm.max_age_s to `receiver` at a
-// step: one row of heard.csv (free running).
-struct HeardRow {
-  int receiver = 0, sender = 0;
-  double age_s = 0;  // the age of the sender's latest state the receiver holds [simulated s]
-};
-
-// One ordered pair of links.csv.
-struct LinkRow {
-  int receiver = 0, sender = 0;
-  long sent_in_range = 0;  // states the sender sent while the receiver was within comm.range_m
-  long heard = 0;          // of those, what the receiver's radio delivered
-  double mean_age_s = 0;   // their age on arrival [simulated s]
-};
 
 // One output file, written through stdio: every write and flush is checked,
 // and a failure (a full disk, a quota) throws at once, naming the file and the

@@ -1,4 +1,4 @@
-// The lockstep protocol's messages, as core value types (the DDS layer maps
+// The protocol's messages (both modes), as core value types (the DDS layer maps
 // them to and from the IDL types in one place). Who sends what:
 //
 //   clock -> all       TileMsg   a tile of a camera frame (fire intensity, undecayed units)

@@ -5,8 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "io/run_writer.h"
 #include "model/fire_view.h"
+#include "types/run_rows.h"
+#include "types/uav_state.h"
 
 namespace wildfire {
 

@@ -68,6 +68,15 @@ struct ProtocolTimeouts {
   // most flush_s at the end for its last samples to be acknowledged.
   double max_wait_s = 0.5;
   double flush_s = 5.0;
+  // A free-running role that is not running (before the start, after the end)
+  // asks to be polled again this long after.
+  double idle_poll_s = 1.0;
+  // After the run, a session feeds its role for its last samples in waits this long.
+  double settle_poll_s = 0.1;
+  // A station that recorded the last step waits this long for the clock to hear so.
+  double final_flush_s = 2.0;
+  // A process whose run is over exits this long after, even if the DDS teardown hangs.
+  double teardown_s = 10.0;
 
   double StartupSeconds(int team_size) const {
     return startup_s >= 0 ? startup_s : 30.0 + 0.3 * team_size;

@@ -5,7 +5,7 @@ dump(sim, args) runs `wildfire_sim ARGS --dump-config --json` and returns the sc
 ordered {dotted key: value}; check(sim, args) runs `--check --json` and returns its verdict
 ({"ok": true} or the error's key, value, rule and message). to_yaml(flat) writes the flat
 scenario back as the YAML that `--dump-config` prints, byte for byte (same order, the same
-number and string forms: tests/unit/test_supervisor.py compares them).
+number and string forms: tests/unit/supervisor_test.py compares them).
 
 Command line (for scripts/run_swarm.sh):
   scenario.py swarm-fields < DUMP.json

@@ -95,7 +95,7 @@ double FreeRunningAgent::Poll(double now_s) {
       state_ = RunState::kClockLost;
     return next_join_s_;
   }
-  if (state_ != RunState::kRunning) return now_s + 1.0;
+  if (state_ != RunState::kRunning) return now_s + t_.idle_poll_s;
   if (now_s >= next_step_s_ && !done_) {
     // A loop that starts more than a period late missed its period: counted,
     // and the schedule starts again from now rather than catching up in a burst.

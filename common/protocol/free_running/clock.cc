@@ -44,7 +44,7 @@ double FreeRunningClock::Poll(double now_s) {
     if (!v.log.empty()) log_.push_back(v.log);
     Start(now_s);
   }
-  if (state_ != RunState::kRunning) return now_s + 1.0;
+  if (state_ != RunState::kRunning) return now_s + t_.idle_poll_s;
   // Step the fire to the wall clock; a frame goes out every publish_every steps.
   const int due = std::min(s_.steps, static_cast<int>(std::floor((now_s - start_s_) / period_s_)));
   if (due - fire_.step() > s_.fire.publish_every)
@@ -62,7 +62,7 @@ double FreeRunningClock::Poll(double now_s) {
   }
   if (fire_.step() >= s_.steps) {
     state_ = RunState::kDone;
-    return now_s + 1.0;
+    return now_s + t_.idle_poll_s;
   }
   const int next_frame = (fire_.step() / s_.fire.publish_every + 1) * s_.fire.publish_every;
   return start_s_ + std::min(next_frame, s_.steps) * period_s_;
