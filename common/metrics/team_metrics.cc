@@ -137,28 +137,17 @@ int Find(std::vector<int>& parent, int i) {
   return i;
 }
 
-}  // namespace
+// The cells whose centres lie in one UAV's field of view, and 1 / f of its height.
+struct Span {
+  int ix0, ix1, iy0, iy1;
+  double inv_f;
+};
 
-TeamMetrics ComputeTeamMetrics(const Scenario& s, const Camera& cam, const GridSpec& g,
-                               const FireStats& stats, const std::vector<Vec3>& alive) {
-  TeamMetrics m;
-  const int n = static_cast<int>(alive.size());
-  m.agents_alive = n;
-  m.fire_cells = stats.fire_cells();
-  m.border_cells = stats.border_cells();
-  const double area = g.cell_m * g.cell_m;
-  m.cost_uncovered = cam.w * stats.phi_sum() * area;
-
-  // Coverage: sweep each row's FOV segments; within a segment N_q is constant.
-  struct Span {
-    int ix0, ix1, iy0, iy1;
-    double inv_f;
-  };
+std::vector<Span> FovSpans(const Camera& cam, const GridSpec& g, const std::vector<Vec3>& alive) {
   std::vector<Span> spans;
   for (const Vec3& p : alive) {
     if (p.z() <= 0) continue;
     const Fov F = FovOf(cam, p);
-    // Cells whose centres lie in F.
     Span sp{static_cast<int>(std::ceil(F.x0 / g.cell_m - 0.5)),
             static_cast<int>(std::floor(F.x1 / g.cell_m - 0.5)),
             static_cast<int>(std::ceil(F.y0 / g.cell_m - 0.5)),
@@ -169,72 +158,88 @@ TeamMetrics ComputeTeamMetrics(const Scenario& s, const Camera& cam, const GridS
     sp.iy1 = std::min(sp.iy1, g.ny - 1);
     if (sp.ix1 >= sp.ix0 && sp.iy1 >= sp.iy0) spans.push_back(sp);
   }
-  double saved = 0.0, phi_cov = 0.0;
-  long fire_cov = 0, border_cov = 0;
+  return spans;
+}
+
+// What the team's fields of view cover, summed over the fire's rows.
+struct Covered {
+  double saved = 0.0, phi = 0.0;  // cost saved per unit cell area; importance covered
+  long fire = 0, border = 0;      // cells
+};
+
+// A row's segments of constant N_q, between the cuts of the spans `ids` that cover it.
+struct Segment {
+  int a, b;
+  double saved_per_phi;  // w - h_N
+};
+
+void SegmentsOf(const Camera& cam, const std::vector<Span>& spans, const std::vector<int>& ids,
+                std::vector<int>* cuts, std::vector<Segment>* segments) {
+  cuts->clear();
+  for (int k : ids) {
+    cuts->push_back(spans[k].ix0);
+    cuts->push_back(spans[k].ix1 + 1);
+  }
+  std::sort(cuts->begin(), cuts->end());
+  cuts->erase(std::unique(cuts->begin(), cuts->end()), cuts->end());
+  segments->clear();
+  for (size_t c = 0; c + 1 < cuts->size(); ++c) {
+    const int a = (*cuts)[c], b = (*cuts)[c + 1] - 1;
+    double inv = 1.0 / cam.w;
+    bool covered = false;
+    for (int k : ids)
+      if (a >= spans[k].ix0 && a <= spans[k].ix1) {
+        inv += spans[k].inv_f;
+        covered = true;
+      }
+    if (covered) segments->push_back({a, b, cam.w - 1.0 / inv});
+  }
+}
+
+// Sweeps each row's FOV segments; within a segment N_q is constant.
+Covered Cover(const Camera& cam, const FireStats& stats, const std::vector<Span>& spans) {
+  Covered c;
   const CellBox& box = stats.box();
-  if (!box.empty() && !spans.empty()) {
-    int y_lo = box.y1 + 1, y_hi = box.y0 - 1;
-    for (const auto& sp : spans) {
-      y_lo = std::min(y_lo, sp.iy0);
-      y_hi = std::max(y_hi, sp.iy1);
+  if (box.empty() || spans.empty()) return c;
+  int y_lo = box.y1 + 1, y_hi = box.y0 - 1;
+  for (const auto& sp : spans) {
+    y_lo = std::min(y_lo, sp.iy0);
+    y_hi = std::max(y_hi, sp.iy1);
+  }
+  y_lo = std::max(y_lo, box.y0);
+  y_hi = std::min(y_hi, box.y1);
+  // A row's segments depend only on which spans cover it, so consecutive rows covered
+  // by the same spans share them.
+  std::vector<int> cuts, ids, last_ids;
+  std::vector<Segment> segments;
+  bool have_segments = false;
+  for (int iy = y_lo; iy <= y_hi; ++iy) {
+    ids.clear();
+    for (size_t k = 0; k < spans.size(); ++k)
+      if (iy >= spans[k].iy0 && iy <= spans[k].iy1) ids.push_back(static_cast<int>(k));
+    if (ids.empty()) continue;
+    if (!have_segments || ids != last_ids) {
+      SegmentsOf(cam, spans, ids, &cuts, &segments);
+      last_ids.swap(ids);
+      have_segments = true;
     }
-    y_lo = std::max(y_lo, box.y0);
-    y_hi = std::min(y_hi, box.y1);
-    // A row's segments depend only on which spans cover it, so consecutive rows covered
-    // by the same spans share them (each segment's weight w - h_N computed as before).
-    struct Segment {
-      int a, b;
-      double saved_per_phi;
-    };
-    std::vector<int> cuts, ids, last_ids;
-    std::vector<Segment> segments;
-    bool have_segments = false;
-    for (int iy = y_lo; iy <= y_hi; ++iy) {
-      ids.clear();
-      for (size_t k = 0; k < spans.size(); ++k)
-        if (iy >= spans[k].iy0 && iy <= spans[k].iy1) ids.push_back(static_cast<int>(k));
-      if (ids.empty()) continue;
-      if (!have_segments || ids != last_ids) {
-        cuts.clear();
-        for (int k : ids) {
-          cuts.push_back(spans[k].ix0);
-          cuts.push_back(spans[k].ix1 + 1);
-        }
-        std::sort(cuts.begin(), cuts.end());
-        cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-        segments.clear();
-        for (size_t c = 0; c + 1 < cuts.size(); ++c) {
-          const int a = cuts[c], b = cuts[c + 1] - 1;
-          double inv = 1.0 / cam.w;
-          bool covered = false;
-          for (int k : ids)
-            if (a >= spans[k].ix0 && a <= spans[k].ix1) {
-              inv += spans[k].inv_f;
-              covered = true;
-            }
-          if (covered) segments.push_back({a, b, cam.w - 1.0 / inv});
-        }
-        last_ids.swap(ids);
-        have_segments = true;
-      }
-      for (const Segment& sg : segments) {
-        double phi;
-        int fire, border;
-        stats.RowSums(iy, sg.a, sg.b, &phi, &fire, &border);
-        saved += sg.saved_per_phi * phi;
-        phi_cov += phi;
-        fire_cov += fire;
-        border_cov += border;
-      }
+    for (const Segment& sg : segments) {
+      double phi;
+      int fire, border;
+      stats.RowSums(iy, sg.a, sg.b, &phi, &fire, &border);
+      c.saved += sg.saved_per_phi * phi;
+      c.phi += phi;
+      c.fire += fire;
+      c.border += border;
     }
   }
-  m.cost = m.cost_uncovered - saved * area;
-  m.fire_covered_frac = m.fire_cells ? static_cast<double>(fire_cov) / m.fire_cells : 0.0;
-  m.border_covered_frac = m.border_cells ? static_cast<double>(border_cov) / m.border_cells : 0.0;
-  m.phi_covered_frac = stats.phi_sum() > 0 ? phi_cov / stats.phi_sum() : 0.0;
+  return c;
+}
 
-  // Separation, comm graph, altitude.
-  m.min_sep_m = std::numeric_limits<double>::quiet_NaN();
+// Separation, the communication graph's components, the mean altitude.
+void AddGeometry(const Scenario& s, const std::vector<Vec3>& alive, TeamMetrics* m) {
+  const int n = static_cast<int>(alive.size());
+  m->min_sep_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   const double d = s.control.safe_distance_m, r = s.comm.range_m;
@@ -243,13 +248,31 @@ TeamMetrics ComputeTeamMetrics(const Scenario& s, const Camera& cam, const GridS
     alt += alive[i].z();
     for (int j = i + 1; j < n; ++j) {
       const double dist = (alive[i] - alive[j]).norm();
-      if (std::isnan(m.min_sep_m) || dist < m.min_sep_m) m.min_sep_m = dist;
-      if (dist < d) ++m.pairs_below_d;
+      if (std::isnan(m->min_sep_m) || dist < m->min_sep_m) m->min_sep_m = dist;
+      if (dist < d) ++m->pairs_below_d;
       if (dist <= r) parent[Find(parent, i)] = Find(parent, j);
     }
   }
-  for (int i = 0; i < n; ++i) m.comm_components += Find(parent, i) == i;
-  m.mean_alt_m = n ? alt / n : 0.0;
+  for (int i = 0; i < n; ++i) m->comm_components += Find(parent, i) == i;
+  m->mean_alt_m = n ? alt / n : 0.0;
+}
+
+}  // namespace
+
+TeamMetrics ComputeTeamMetrics(const Scenario& s, const Camera& cam, const GridSpec& g,
+                               const FireStats& stats, const std::vector<Vec3>& alive) {
+  TeamMetrics m;
+  m.agents_alive = static_cast<int>(alive.size());
+  m.fire_cells = stats.fire_cells();
+  m.border_cells = stats.border_cells();
+  const double area = g.cell_m * g.cell_m;
+  m.cost_uncovered = cam.w * stats.phi_sum() * area;
+  const Covered c = Cover(cam, stats, FovSpans(cam, g, alive));
+  m.cost = m.cost_uncovered - c.saved * area;
+  m.fire_covered_frac = m.fire_cells ? static_cast<double>(c.fire) / m.fire_cells : 0.0;
+  m.border_covered_frac = m.border_cells ? static_cast<double>(c.border) / m.border_cells : 0.0;
+  m.phi_covered_frac = stats.phi_sum() > 0 ? c.phi / stats.phi_sum() : 0.0;
+  AddGeometry(s, alive, &m);
   return m;
 }
 
