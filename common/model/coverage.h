@@ -228,162 +228,179 @@ void MidpointMasks(const double* mid, int n, size_t nb, Lo lo, Hi hi, std::vecto
   for (int i = 0; i < n; ++i) (*masks)[i].SetXor(i == 0 ? none : (*masks)[i - 1], flips[i]);
 }
 
-template <class Mask, class Field>
-void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B,
-              const std::vector<Nb>& nb, CoverageResult* out) {
-  const GridSpec& g = field.grid();
+// The cells of the grid that B_i meets: columns ix0 .. ix0 + ncol - 1, rows iy0 .. .
+struct Window {
+  int ix0, iy0, ncol, nrow;
+};
+
+// What Evaluate keeps per thread (a UAV's step evaluates once; no allocation once
+// large enough): per column and row the length shared with B_i (ox, oy) and which
+// sensing neighbours' FOVs contain its midpoint (colmask, rowmask), and the area
+// sums' runs and tables.
+template <class Mask>
+struct Scratch {
+  std::vector<double> ox, oy, mid, hs, run_h;
+  std::vector<Mask> colmask, rowmask;
+  std::vector<int> runs, run_group;
+  std::vector<uint8_t> need;
+  Mask cur{0}, last{0};  // last: the mask h_last was computed for
+};
+
+// 1/w plus the 1/f of every neighbour in `mask`, in ascending k.
+template <class Mask>
+double InvSum(double inv_w, const std::vector<Nb>& nb, const Mask& mask) {
+  double s = inv_w;
+  mask.ForEach([&](size_t k) { s += nb[k].inv_f; });
+  return s;
+}
+
+// ox, oy and the column and row masks of the window.
+template <class Mask>
+void AxisMasks(const GridSpec& g, const Fov& B, const Window& w, const std::vector<Nb>& nb,
+               Scratch<Mask>* s) {
   const double c = g.cell_m;
-  const int ix0 = std::max(0, g.CellX(B.x0)), ix1 = std::min(g.nx - 1, g.CellX(B.x1));
-  const int iy0 = std::max(0, g.CellY(B.y0)), iy1 = std::min(g.ny - 1, g.CellY(B.y1));
-  if (ix1 < ix0 || iy1 < iy0) return;
-
-  const double inv_w = 1.0 / cam.w;
-  const double inv_fi = 1.0 / cam.F(p.z());
-  // Per column and row: the length shared with B_i, its midpoint, and which
-  // neighbours' FOVs contain that midpoint.
-  const int ncol = ix1 - ix0 + 1, nrow = iy1 - iy0 + 1;
-  // Scratch kept per thread (a UAV's step evaluates once; no allocation once large enough).
-  static thread_local std::vector<double> ox, oy, hs, mid;
-  static thread_local std::vector<Mask> colmask, rowmask;
-  static thread_local std::vector<int> runs, run_group;
-  static thread_local std::vector<double> run_h;
-  static thread_local std::vector<uint8_t> need;
-  ox.resize(ncol);
-  oy.resize(nrow);
-  mid.resize(std::max(ncol, nrow));
-  for (int i = 0; i < ncol; ++i) {
-    const double lo = std::max(B.x0, (ix0 + i) * c), hi = std::min(B.x1, (ix0 + i + 1) * c);
-    ox[i] = std::max(0.0, hi - lo);
-    mid[i] = 0.5 * (lo + hi);
+  s->ox.resize(w.ncol);
+  s->oy.resize(w.nrow);
+  s->mid.resize(std::max(w.ncol, w.nrow));
+  for (int i = 0; i < w.ncol; ++i) {
+    const double lo = std::max(B.x0, (w.ix0 + i) * c), hi = std::min(B.x1, (w.ix0 + i + 1) * c);
+    s->ox[i] = std::max(0.0, hi - lo);
+    s->mid[i] = 0.5 * (lo + hi);
   }
   MidpointMasks(
-      mid.data(), ncol, nb.size(), [&](size_t k) { return nb[k].fov.x0; },
-      [&](size_t k) { return nb[k].fov.x1; }, &colmask);
-  for (int j = 0; j < nrow; ++j) {
-    const double lo = std::max(B.y0, (iy0 + j) * c), hi = std::min(B.y1, (iy0 + j + 1) * c);
-    oy[j] = std::max(0.0, hi - lo);
-    mid[j] = 0.5 * (lo + hi);
+      s->mid.data(), w.ncol, nb.size(), [&](size_t k) { return nb[k].fov.x0; },
+      [&](size_t k) { return nb[k].fov.x1; }, &s->colmask);
+  for (int j = 0; j < w.nrow; ++j) {
+    const double lo = std::max(B.y0, (w.iy0 + j) * c), hi = std::min(B.y1, (w.iy0 + j + 1) * c);
+    s->oy[j] = std::max(0.0, hi - lo);
+    s->mid[j] = 0.5 * (lo + hi);
   }
   MidpointMasks(
-      mid.data(), nrow, nb.size(), [&](size_t k) { return nb[k].fov.y0; },
-      [&](size_t k) { return nb[k].fov.y1; }, &rowmask);
-  auto inv_sum = [&](const Mask& mask) {
-    double s = inv_w;
-    mask.ForEach([&](size_t k) { s += nb[k].inv_f; });
-    return s;
-  };
+      s->mid.data(), w.nrow, nb.size(), [&](size_t k) { return nb[k].fov.y0; },
+      [&](size_t k) { return nb[k].fov.y1; }, &s->rowmask);
+}
 
-  // Area terms: local cost and the resolution part of dO/dz.
-  const double zb = p.z() - cam.b;
-  const double dvol = 2.0 / (cam.a * zb * zb * zb);
-  double cost = 0.0, gz_vol = 0.0;
-  bool sees = false;
-  if constexpr (HasFloatRows<Field>::value) {
-    // The same sums by SumArea: h_N once per run of columns whose masks agree and row
-    // (from the same mask, so the same value as per cell), then the cells row by row.
-    // Only the cells inside the view's active box: every other holds 0 < I_min, which
-    // the loop would skip (a row of them adds an exact +0 to the sums).
-    CellBox act = field.active_box();
-    act = cam.i_min > 0 ? act.Intersect({ix0, iy0, ix1, iy1})
-                        : CellBox{ix0, iy0, ix1, iy1};  // (I_min <= 0: zeros count)
-    if (!act.empty()) {
-      const int c0 = act.x0 - ix0, c1 = act.x1 - ix0, r0 = act.y0 - iy0, rows = act.y1 - act.y0 + 1;
-      runs.clear();
-      for (int i = c0; i <= c1; ++i)
-        if (i == c0 || colmask[i] != colmask[i - 1]) runs.push_back(i);
-      const int nruns = static_cast<int>(runs.size());
-      runs.push_back(c1 + 1);
-      hs.resize(static_cast<size_t>(nruns) * rows);
-      AreaRows a;
-      a.cells = field.cells().data() + g.Index(ix0, act.y0);
-      a.stride = g.nx;
-      a.ncol = ncol;
-      a.nrow = rows;
-      a.scale = field.scale();
-      a.i_min = cam.i_min;
-      a.i_max = cam.i_max;
-      a.kappa = cam.kappa;
-      a.ox = ox.data();
-      a.oy = oy.data() + r0;
-      a.runs = runs.data();
-      a.nruns = nruns;
-      // h_N along a row computed again only where the mask changes, and kept for the
-      // next rows while the row mask stays the same. With many sensing neighbours (a
-      // table of h costing more than a pass over the cells), only where a cell of the
-      // run has phi > 0: elsewhere every term is +0 and h is not used.
-      int groups = 1;
-      for (int j = 1; j < rows; ++j) groups += rowmask[r0 + j] != rowmask[r0 + j - 1];
-      need.resize(hs.size());
-      if (static_cast<double>(groups) * nruns * nb.size() > 2.0 * rows * (c1 - c0 + 1))
-        RunsWithImportance(a, need.data());
-      else
-        std::fill(need.begin(), need.end(), uint8_t{1});
-      run_group.assign(nruns, -1);
-      run_h.resize(nruns);
-      int group = -1;
-      static thread_local Mask cur(0), last(0);  // last: the mask h_last was computed for
-      bool have_last = false;
-      double h_last = 0.0;
-      for (int j = 0; j < rows; ++j) {
-        if (j == 0 || rowmask[r0 + j] != rowmask[r0 + j - 1]) ++group;
-        double* hj = &hs[static_cast<size_t>(j) * nruns];
-        const uint8_t* nj = &need[static_cast<size_t>(j) * nruns];
-        for (int r = 0; r < nruns; ++r) {
-          if (!nj[r]) {
-            hj[r] = 0.0;
-            continue;
-          }
-          if (run_group[r] != group) {
-            cur.SetAnd(colmask[runs[r]], rowmask[r0 + j]);
-            if (!have_last || cur != last) {
-              h_last = 1.0 / (inv_sum(cur) + inv_fi);
-              std::swap(cur, last);
-              have_last = true;
-            }
-            run_h[r] = h_last;
-            run_group[r] = group;
-          }
-          hj[r] = run_h[r];
-        }
+// The table of h_N per run of columns whose masks agree and row of a.nrow rows from
+// r0 (the same value as per cell, from the same mask): computed again only where the
+// mask changes, and kept for the next rows while the row mask stays the same. With
+// many sensing neighbours (a table of h costing more than a pass over the cells), only
+// where a cell of the run has phi > 0: elsewhere every term is +0 and h is not used.
+template <class Mask>
+void RunTable(const AreaRows& a, int r0, int width, double inv_w, double inv_fi,
+              const std::vector<Nb>& nb, Scratch<Mask>* s) {
+  const int rows = a.nrow, nruns = a.nruns;
+  int groups = 1;
+  for (int j = 1; j < rows; ++j) groups += s->rowmask[r0 + j] != s->rowmask[r0 + j - 1];
+  s->need.resize(s->hs.size());
+  if (static_cast<double>(groups) * nruns * nb.size() > 2.0 * rows * width)
+    RunsWithImportance(a, s->need.data());
+  else
+    std::fill(s->need.begin(), s->need.end(), uint8_t{1});
+  s->run_group.assign(nruns, -1);
+  s->run_h.resize(nruns);
+  int group = -1;
+  bool have_last = false;
+  double h_last = 0.0;
+  for (int j = 0; j < rows; ++j) {
+    if (j == 0 || s->rowmask[r0 + j] != s->rowmask[r0 + j - 1]) ++group;
+    double* hj = &s->hs[static_cast<size_t>(j) * nruns];
+    const uint8_t* nj = &s->need[static_cast<size_t>(j) * nruns];
+    for (int r = 0; r < nruns; ++r) {
+      if (!nj[r]) {
+        hj[r] = 0.0;
+        continue;
       }
-      a.h = hs.data();
-      const AreaSums sums = SumArea(a);
-      cost = sums.cost;
-      gz_vol = sums.gz;
-      sees = sums.sees;
-    }
-  } else {
-    for (int j = 0; j < nrow; ++j) {
-      const int iy = iy0 + j;
-      double row_cost = 0.0, row_gz = 0.0;
-      bool have_mask = false;
-      Mask last_mask(nb.size());
-      double h = 0.0;
-      for (int i = 0; i < ncol; ++i) {
-        const double I = field.Intensity(ix0 + i, iy);
-        if (I < cam.i_min) continue;
-        sees = true;
-        const double phi = cam.Phi(I);
-        if (phi <= 0.0) continue;
-        const Mask mask = colmask[i] & rowmask[j];
-        if (!have_mask || mask != last_mask) {
-          h = 1.0 / (inv_sum(mask) + inv_fi);
-          last_mask = mask;
-          have_mask = true;
+      if (s->run_group[r] != group) {
+        s->cur.SetAnd(s->colmask[s->runs[r]], s->rowmask[r0 + j]);
+        if (!have_last || s->cur != s->last) {
+          h_last = 1.0 / (InvSum(inv_w, nb, s->cur) + inv_fi);
+          std::swap(s->cur, s->last);
+          have_last = true;
         }
-        const double wphi = phi * ox[i];
-        row_cost += h * wphi;
-        row_gz += h * h * wphi;
+        s->run_h[r] = h_last;
+        s->run_group[r] = group;
       }
-      cost += row_cost * oy[j];
-      gz_vol += row_gz * oy[j];
+      hj[r] = s->run_h[r];
     }
   }
-  out->sees_fire = sees;
-  out->local_cost = cost;
+}
 
-  // Edge terms: (h_N - h_{N\i}) phi along each edge of B_i.
-  out->grad_z_area = dvol * gz_vol;
+// The area terms (local cost, the resolution part of dO/dz) over a field of float
+// rows, by SumArea. Only the cells inside the view's active box: every other holds
+// 0 < I_min, which the loop would skip (a row of them adds an exact +0 to the sums).
+template <class Mask, class Field>
+AreaSums AreaOfRows(const Camera& cam, const Field& field, const Window& w, double inv_w,
+                    double inv_fi, const std::vector<Nb>& nb, Scratch<Mask>* s) {
+  const GridSpec& g = field.grid();
+  const CellBox mine{w.ix0, w.iy0, w.ix0 + w.ncol - 1, w.iy0 + w.nrow - 1};
+  const CellBox act = cam.i_min > 0 ? field.active_box().Intersect(mine)
+                                    : mine;  // (I_min <= 0: zeros count)
+  if (act.empty()) return {};
+  const int c0 = act.x0 - w.ix0, c1 = act.x1 - w.ix0, r0 = act.y0 - w.iy0;
+  s->runs.clear();
+  for (int i = c0; i <= c1; ++i)
+    if (i == c0 || s->colmask[i] != s->colmask[i - 1]) s->runs.push_back(i);
+  const int nruns = static_cast<int>(s->runs.size());
+  s->runs.push_back(c1 + 1);
+  AreaRows a;
+  a.cells = field.cells().data() + g.Index(w.ix0, act.y0);
+  a.stride = g.nx;
+  a.ncol = w.ncol;
+  a.nrow = act.y1 - act.y0 + 1;
+  a.scale = field.scale();
+  a.i_min = cam.i_min;
+  a.i_max = cam.i_max;
+  a.kappa = cam.kappa;
+  a.ox = s->ox.data();
+  a.oy = s->oy.data() + r0;
+  a.runs = s->runs.data();
+  a.nruns = nruns;
+  s->hs.resize(static_cast<size_t>(nruns) * a.nrow);
+  RunTable(a, r0, c1 - c0 + 1, inv_w, inv_fi, nb, s);
+  a.h = s->hs.data();
+  return SumArea(a);
+}
+
+// The same sums over any field, cell by cell.
+template <class Mask, class Field>
+AreaSums AreaOfCells(const Camera& cam, const Field& field, const Window& w, double inv_w,
+                     double inv_fi, const std::vector<Nb>& nb, const Scratch<Mask>& s) {
+  AreaSums sums;
+  for (int j = 0; j < w.nrow; ++j) {
+    const int iy = w.iy0 + j;
+    double row_cost = 0.0, row_gz = 0.0;
+    bool have_mask = false;
+    Mask last_mask(nb.size());
+    double h = 0.0;
+    for (int i = 0; i < w.ncol; ++i) {
+      const double I = field.Intensity(w.ix0 + i, iy);
+      if (I < cam.i_min) continue;
+      sums.sees = true;
+      const double phi = cam.Phi(I);
+      if (phi <= 0.0) continue;
+      const Mask mask = s.colmask[i] & s.rowmask[j];
+      if (!have_mask || mask != last_mask) {
+        h = 1.0 / (InvSum(inv_w, nb, mask) + inv_fi);
+        last_mask = mask;
+        have_mask = true;
+      }
+      const double wphi = phi * s.ox[i];
+      row_cost += h * wphi;
+      row_gz += h * h * wphi;
+    }
+    sums.cost += row_cost * s.oy[j];
+    sums.gz += row_gz * s.oy[j];
+  }
+  return sums;
+}
+
+// The edge terms: (h_N - h_{N\i}) phi along each edge of B_i, added to out->grad
+// (whose z starts from the area part, out->grad_z_area).
+template <class Mask, class Field>
+void AddEdgeTerms(const Camera& cam, const Field& field, const Fov& B, const Window& w,
+                  double inv_w, double inv_fi, const std::vector<Nb>& nb,
+                  const Scratch<Mask>& s, CoverageResult* out) {
+  const GridSpec& g = field.grid();
   double gx = 0.0, gy = 0.0, gz = out->grad_z_area;
   // The sum along one edge of (h_N - h_{N\i}) phi times each cell's length on it, over its
   // n cells; h_N - h_{N\i} computed again only where the neighbour mask changes.
@@ -397,7 +414,7 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
       if (phi <= 0.0) continue;
       const Mask mask = emask & masks[t];
       if (!have_mask || mask != last_mask) {
-        const double inv_wo = inv_sum(mask);
+        const double inv_wo = InvSum(inv_w, nb, mask);
         dh = 1.0 / (inv_wo + inv_fi) - 1.0 / inv_wo;
         last_mask = mask;
         have_mask = true;
@@ -413,7 +430,7 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
     for (size_t k = 0; k < nb.size(); ++k)
       if (x >= nb[k].fov.x0 && x <= nb[k].fov.x1) emask.Set(k);
     const double sum = edge_sum(
-        emask, nrow, [&](int j) { return field.Intensity(ix, iy0 + j); }, rowmask, oy);
+        emask, w.nrow, [&](int j) { return field.Intensity(ix, w.iy0 + j); }, s.rowmask, s.oy);
     gx += sign * sum;
     gz += cam.tan1 * sum;
   };
@@ -424,7 +441,7 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
     for (size_t k = 0; k < nb.size(); ++k)
       if (y >= nb[k].fov.y0 && y <= nb[k].fov.y1) emask.Set(k);
     const double sum = edge_sum(
-        emask, ncol, [&](int i) { return field.Intensity(ix0 + i, iy); }, colmask, ox);
+        emask, w.ncol, [&](int i) { return field.Intensity(w.ix0 + i, iy); }, s.colmask, s.ox);
     gy += sign * sum;
     gz += cam.tan2 * sum;
   };
@@ -433,6 +450,31 @@ void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B
   edge_y(B.y1, +1.0);
   edge_y(B.y0, -1.0);
   out->grad = Vec3(gx, gy, gz);
+}
+
+template <class Mask, class Field>
+void Evaluate(const Camera& cam, const Field& field, const Vec3& p, const Fov& B,
+              const std::vector<Nb>& nb, CoverageResult* out) {
+  const GridSpec& g = field.grid();
+  const int ix0 = std::max(0, g.CellX(B.x0)), ix1 = std::min(g.nx - 1, g.CellX(B.x1));
+  const int iy0 = std::max(0, g.CellY(B.y0)), iy1 = std::min(g.ny - 1, g.CellY(B.y1));
+  if (ix1 < ix0 || iy1 < iy0) return;
+  const Window w{ix0, iy0, ix1 - ix0 + 1, iy1 - iy0 + 1};
+  const double inv_w = 1.0 / cam.w;
+  const double inv_fi = 1.0 / cam.F(p.z());
+  static thread_local Scratch<Mask> s;
+  AxisMasks(g, B, w, nb, &s);
+  AreaSums area;
+  if constexpr (HasFloatRows<Field>::value)
+    area = AreaOfRows(cam, field, w, inv_w, inv_fi, nb, &s);
+  else
+    area = AreaOfCells(cam, field, w, inv_w, inv_fi, nb, s);
+  out->sees_fire = area.sees;
+  out->local_cost = area.cost;
+  const double zb = p.z() - cam.b;
+  const double dvol = 2.0 / (cam.a * zb * zb * zb);
+  out->grad_z_area = dvol * area.gz;
+  AddEdgeTerms(cam, field, B, w, inv_w, inv_fi, nb, s, out);
 }
 
 }  // namespace coverage_internal
