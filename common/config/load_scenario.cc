@@ -466,10 +466,10 @@ void CheckLockstepScenario(const Scenario& s, Mode mode) {
   }
 }
 
-void ValidateScenario(const Scenario& scenario, const std::string& source) {
-  Scenario s = scenario;
-  Validator v(source);
-  VisitScenario(s, v);
+namespace {
+
+// The field's grid, the camera and the altitude band.
+void CheckGeometry(const Scenario& s, Validator& v) {
   const double cells_x = s.field.size_x_m / s.field.cell_m;
   const double cells_y = s.field.size_y_m / s.field.cell_m;
   if (std::fabs(cells_x - std::round(cells_x)) > 1e-9 ||
@@ -492,6 +492,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
     v.Fail(
         "camera.w", FormatDouble(s.camera.w),
         "must be > f(z_max) = " + FormatDouble(f_top) + " so that covering a point always helps");
+}
+
+// Where the fire starts, the team gathers and starts: over the field.
+void CheckPlaces(const Scenario& s, Validator& v) {
   auto inside = [&](double x, double y) {
     return x >= 0 && x <= s.field.size_x_m && y >= 0 && y <= s.field.size_y_m;
   };
@@ -507,6 +511,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
   if (!inside(s.team.start_x_m, s.team.start_y_m))
     v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m),
            "team start must lie inside the field");
+}
+
+// The radio, the beacons and the network lab's delay and partitions.
+void CheckComm(const Scenario& s, Validator& v) {
   if (s.network.jitter_ms > s.network.delay_ms)
     v.Fail(
         "network.jitter_ms", FormatDouble(s.network.jitter_ms),
@@ -543,7 +551,10 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
           v.Fail(key + ".groups", std::to_string(id), "is in two groups");
       }
   }
-  // The start disc grows with the team (control/initial_team.h); grown, it must fit the field.
+}
+
+// The start disc grows with the team (control/initial_team.h); grown, it must fit the field.
+void CheckStartDisc(const Scenario& s, Validator& v) {
   const double r = StartDiscRadius(s.team);
   if (r > s.team.start_radius_m &&
       (s.team.start_x_m - r < 0 || s.team.start_x_m + r > s.field.size_x_m ||
@@ -553,6 +564,18 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
                " m apart need a start disc of radius " + Short(std::ceil(r)) +
                " m around (team.start_x_m, team.start_y_m), which leaves the field: move the start "
                "point that far from every edge or lower team.start_min_spacing_m");
+}
+
+}  // namespace
+
+void ValidateScenario(const Scenario& scenario, const std::string& source) {
+  Scenario s = scenario;
+  Validator v(source);
+  VisitScenario(s, v);
+  CheckGeometry(s, v);
+  CheckPlaces(s, v);
+  CheckComm(s, v);
+  CheckStartDisc(s, v);
 }
 
 std::string ScenarioWarnings(const Scenario& s) {

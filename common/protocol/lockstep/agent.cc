@@ -71,6 +71,16 @@ double LockstepAgent::Poll(double now_s) {
   now_s_ = now_s;
   if (first_poll_s_ < 0) first_poll_s_ = now_s;
   waiting_view_ = false;
+  TakeInbox(now_s);
+  double wake = waiting_view_ ? wait_notice_s_ + t_.view_wait_notice_s : kNever;
+  if (state_ == RunState::kStarting) wake = Join(now_s);
+  if (state_ == RunState::kRunning && last_sent_s_ >= 0) wake = std::min(wake, Nudge(now_s));
+  if (state_ == RunState::kStarting || state_ == RunState::kRunning)
+    wake = std::min(wake, CheckClockSilence(now_s));
+  return wake;
+}
+
+void LockstepAgent::TakeInbox(double now_s) {
   while (!inbox_.empty() && (state_ == RunState::kStarting || state_ == RunState::kRunning)) {
     const RadioMsg& m = inbox_.front();
     if (m.admit) {  // admitted (or readmitted after a drop): fly on from the clock's state
@@ -93,60 +103,64 @@ double LockstepAgent::Poll(double now_s) {
       break;
     }
     if (!view_->Prepare(m.frame)) {  // the frame's tiles are still on their way
-      if (++view_waits_ % 200 == 0) Log("waiting for the fire view: " + view_->Missing(m.frame));
-      // Tell the clock we are alive and waiting for the network, not gone.
-      if (wait_notice_step_ != m.step || now_s >= wait_notice_s_ + t_.view_wait_notice_s) {
-        StateMsg w;
-        w.state = self_;
-        w.view_revision = m.frame.revision;
-        w.waiting_view = true;
-        out_->SendState(w);
-        wait_notice_step_ = m.step;
-        wait_notice_s_ = now_s;
-      }
+      SayWaitingForView(m, now_s);
       waiting_view_ = true;
       break;
     }
     StepOn(m);
     inbox_.pop_front();
   }
-  double wake = waiting_view_ ? wait_notice_s_ + t_.view_wait_notice_s : kNever;
-  if (state_ == RunState::kStarting) {
-    if (join_frame_.revision >= 0 && view_revision_ < join_frame_.revision &&
-        view_->Prepare(join_frame_)) {
-      view_revision_ = join_frame_.revision;
-      next_join_s_ = now_s;  // tell the clock at once that the view is complete
-    }
-    if (now_s >= next_join_s_) {
-      StateMsg join;
-      join.state = self_;
-      join.state.id = id_;
-      join.view_revision = view_revision_;
-      join.join = true;
-      out_->SendState(join);
-      next_join_s_ = now_s + t_.join_repeat_s;
-    }
-    wake = next_join_s_;
-    if (foreign_since_s_ >= 0 && now_s - foreign_since_s_ > t_.claim_timeout_s)
-      state_ = RunState::kRefused;
+}
+
+void LockstepAgent::SayWaitingForView(const RadioMsg& m, double now_s) {
+  if (++view_waits_ % 200 == 0) Log("waiting for the fire view: " + view_->Missing(m.frame));
+  // Tell the clock we are alive and waiting for the network, not gone.
+  if (wait_notice_step_ == m.step && now_s < wait_notice_s_ + t_.view_wait_notice_s) return;
+  StateMsg w;
+  w.state = self_;
+  w.view_revision = m.frame.revision;
+  w.waiting_view = true;
+  out_->SendState(w);
+  wait_notice_step_ = m.step;
+  wait_notice_s_ = now_s;
+}
+
+double LockstepAgent::Join(double now_s) {
+  if (join_frame_.revision >= 0 && view_revision_ < join_frame_.revision &&
+      view_->Prepare(join_frame_)) {
+    view_revision_ = join_frame_.revision;
+    next_join_s_ = now_s;  // tell the clock at once that the view is complete
   }
-  if (state_ == RunState::kRunning && last_sent_s_ >= 0) {
-    // Nothing for a while: say where we are (a clock that dropped us answers so).
-    const double quiet_since = std::max(last_radio_s_, last_sent_s_);
-    if (now_s - quiet_since >= t_.nudge_s) {
-      out_->SendState(last_sent_);
-      last_sent_s_ = now_s;
-    }
-    wake = std::min(wake, std::max(last_radio_s_, last_sent_s_) + t_.nudge_s);
+  if (now_s >= next_join_s_) {
+    StateMsg join;
+    join.state = self_;
+    join.state.id = id_;
+    join.view_revision = view_revision_;
+    join.join = true;
+    out_->SendState(join);
+    next_join_s_ = now_s + t_.join_repeat_s;
   }
-  if (state_ == RunState::kStarting || state_ == RunState::kRunning) {
-    // Silence from the clock: before the start it may be waiting for slow peers.
-    const double heard = last_radio_s_ >= 0 ? last_radio_s_ : first_poll_s_;
-    const double bound = t_.ClockSilenceSeconds(last_radio_s_ >= 0, s_.team.uavs);
-    if (now_s - heard > bound) state_ = RunState::kClockLost;
-    wake = std::min(wake, heard + bound);
+  if (foreign_since_s_ >= 0 && now_s - foreign_since_s_ > t_.claim_timeout_s)
+    state_ = RunState::kRefused;
+  return next_join_s_;
+}
+
+double LockstepAgent::Nudge(double now_s) {
+  // Nothing for a while: say where we are (a clock that dropped us answers so).
+  const double quiet_since = std::max(last_radio_s_, last_sent_s_);
+  if (now_s - quiet_since >= t_.nudge_s) {
+    out_->SendState(last_sent_);
+    last_sent_s_ = now_s;
   }
-  return wake;
+  return std::max(last_radio_s_, last_sent_s_) + t_.nudge_s;
+}
+
+double LockstepAgent::CheckClockSilence(double now_s) {
+  // Silence from the clock: before the start it may be waiting for slow peers.
+  const double heard = last_radio_s_ >= 0 ? last_radio_s_ : first_poll_s_;
+  const double bound = t_.ClockSilenceSeconds(last_radio_s_ >= 0, s_.team.uavs);
+  if (now_s - heard > bound) state_ = RunState::kClockLost;
+  return heard + bound;
 }
 
 std::string LockstepAgent::Why() const {

@@ -51,6 +51,14 @@ class LockstepAgent : public AgentRole {
  private:
   void Log(const std::string& line) { log_.push_back(line); }
   void StepOn(const RadioMsg& m);  // at now_s_
+  // The parts of Poll: the radios taken in order; the wait for a frame's tiles said
+  // to the clock; the joins repeated; the nudge when quiet; the clock's silence.
+  // Each of the last three returns when it wants to be polled again.
+  void TakeInbox(double now_s);
+  void SayWaitingForView(const RadioMsg& m, double now_s);
+  double Join(double now_s);
+  double Nudge(double now_s);
+  double CheckClockSilence(double now_s);
 
   Scenario s_;
   Camera cam_;
