@@ -130,8 +130,10 @@ double Number(const char* flag, const char* v, double lo, double hi) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Stage st;
+namespace {
+
+// The flags into st (the queue number returned); a bad one exits 2 (Usage).
+int ParseFlags(int argc, char** argv, Stage* st) {
   int queue = -1;
   for (int i = 1; i < argc; i += 2) {
     const std::string f = argv[i];
@@ -140,51 +142,29 @@ int main(int argc, char** argv) {
     if (f == "--queue")
       queue = static_cast<int>(Number("--queue", v, 0, 65535));
     else if (f == "--delay-ms")
-      st.options.delay_s = Number("--delay-ms", v, 0, 10000) / 1000;
+      st->options.delay_s = Number("--delay-ms", v, 0, 10000) / 1000;
     else if (f == "--jitter-ms")
-      st.options.jitter_s = Number("--jitter-ms", v, 0, 10000) / 1000;
+      st->options.jitter_s = Number("--jitter-ms", v, 0, 10000) / 1000;
     else if (f == "--seed")
-      st.options.seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
+      st->options.seed = static_cast<uint64_t>(Number("--seed", v, 0, 1e15));
     else if (f == "--max-held")
-      st.options.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
+      st->options.max_held = static_cast<size_t>(Number("--max-held", v, 1, 1e6));
     else if (f == "--books") {
-      st.books = std::fopen(v, "w");
-      if (!st.books) Usage((std::string("--books ") + v + ": " + std::strerror(errno)).c_str());
-      std::fprintf(st.books, "monotonic_s,dst,packets,delay_ms_mean\n");
+      st->books = std::fopen(v, "w");
+      if (!st->books) Usage((std::string("--books ") + v + ": " + std::strerror(errno)).c_str());
+      std::fprintf(st->books, "monotonic_s,dst,packets,delay_ms_mean\n");
     } else
       Usage(("unknown flag " + f).c_str());
   }
   if (queue < 0) Usage("--queue is required");
-  if (st.options.jitter_s > st.options.delay_s)
+  if (st->options.jitter_s > st->options.delay_s)
     Usage("--jitter-ms must not exceed --delay-ms (no negative delay)");
-  st.hold = std::make_unique<wildfire::netlab::DelayHold>(st.options);
+  return queue;
+}
 
-  nfq_handle* h = nfq_open();
-  if (!h) {
-    std::fprintf(stderr, "delay_stage: nfq_open: %s (needs root and nfnetlink_queue)\n",
-                 std::strerror(errno));
-    return 1;
-  }
-  nfq_bind_pf(h, AF_INET);  // needed by old kernels, a no-op on new ones
-  st.q = nfq_create_queue(h, static_cast<uint16_t>(queue), &OnPacket, &st);
-  if (!st.q) {
-    std::fprintf(stderr, "delay_stage: cannot bind queue %d: %s\n", queue, std::strerror(errno));
-    nfq_close(h);
-    return 1;
-  }
-  nfq_set_mode(st.q, NFQNL_COPY_PACKET, 20);  // the IP header only
-  nfq_set_queue_maxlen(st.q, static_cast<uint32_t>(st.options.max_held + 1024));
-  nfnl_rcvbufsiz(nfq_nfnlh(h), 8 << 20);
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
+// Holds and releases packets until SIGTERM or SIGINT.
+void Serve(nfq_handle* h, Stage& st) {
   const int fd = nfq_fd(h);
-  std::printf(
-      "delay_stage: queue %d, delay %.1f ms, jitter +-%.1f ms (uniform), in order per "
-      "destination\n",
-      queue, st.options.delay_s * 1e3, st.options.jitter_s * 1e3);
-  std::fflush(stdout);
   alignas(8) char buf[65536];
   while (!g_stop) {
     double now = Now();
@@ -217,6 +197,10 @@ int main(int argc, char** argv) {
     }
   }
   ReleaseDue(st, Now(), true);
+}
+
+// The closing line of books.
+void PrintBooks(const Stage& st) {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const double cpu =
@@ -232,6 +216,41 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(st.packets), 1e3 * st.delay_sum / n, 1e3 * st.delay_max,
       1e3 * sched_mean, 1e3 * sched_sd, static_cast<unsigned long long>(st.hold->overflow()),
       st.packets ? 1e6 * cpu / st.packets : 0.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Stage st;
+  const int queue = ParseFlags(argc, argv, &st);
+  st.hold = std::make_unique<wildfire::netlab::DelayHold>(st.options);
+  nfq_handle* h = nfq_open();
+  if (!h) {
+    std::fprintf(stderr, "delay_stage: nfq_open: %s (needs root and nfnetlink_queue)\n",
+                 std::strerror(errno));
+    return 1;
+  }
+  nfq_bind_pf(h, AF_INET);  // needed by old kernels, a no-op on new ones
+  st.q = nfq_create_queue(h, static_cast<uint16_t>(queue), &OnPacket, &st);
+  if (!st.q) {
+    std::fprintf(stderr, "delay_stage: cannot bind queue %d: %s\n", queue, std::strerror(errno));
+    nfq_close(h);
+    return 1;
+  }
+  nfq_set_mode(st.q, NFQNL_COPY_PACKET, 20);  // the IP header only
+  nfq_set_queue_maxlen(st.q, static_cast<uint32_t>(st.options.max_held + 1024));
+  nfnl_rcvbufsiz(nfq_nfnlh(h), 8 << 20);
+  struct sigaction sa {};
+  sa.sa_handler = OnSignal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  std::printf(
+      "delay_stage: queue %d, delay %.1f ms, jitter +-%.1f ms (uniform), in order per "
+      "destination\n",
+      queue, st.options.delay_s * 1e3, st.options.jitter_s * 1e3);
+  std::fflush(stdout);
+  Serve(h, st);
+  PrintBooks(st);
   nfq_destroy_queue(st.q);
   nfq_close(h);
   return 0;

@@ -115,59 +115,54 @@ def level(d, loss, radio):
     return min(LEVELS - 1, max(0, int(p * LEVELS + 0.5)))  # within range never all
 
 
-def main():
-    run, lab, uavs, dt, loss, radio_arg = sys.argv[1:7]
-    books_dir = sys.argv[7] if len(sys.argv) > 7 else None
-    initial = sys.argv[8] if len(sys.argv) > 8 else None
-    lab, uavs, dt, loss = int(lab), int(uavs), float(dt), float(loss)
-    radio = None
-    if radio_arg != "fixed":
-        _, r, a, e = radio_arg.split("/")
-        radio = (float(r), float(a), float(e))
-    stop = []
-    signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-    addr = lambda i: "198.18.%d.%d" % (lab, 128 + i)
-    # Two sessions: an update never waits behind a listing of the books.
-    updater, lister = NftSession("wf%d-br" % lab), NftSession("wf%d-br" % lab)
+class LabRadio:
+    """The radio of one lab run: the nft verdict map from the live positions, and the books."""
 
-    def counters(name):
-        return {(int(a) - 128, int(b) - 128): int(n)
-                for a, b, n in COUNTER.findall(lister.run("list set bridge wildfire " + name))}
+    def __init__(self, run, lab, uavs, dt, loss, radio, books_dir):
+        self.run_dir, self.lab, self.uavs, self.dt, self.loss, self.radio = (
+            run, lab, uavs, dt, loss, radio)
+        # Two sessions: an update never waits behind a listing of the books.
+        self.updater = NftSession("wf%d-br" % lab)
+        self.lister = NftSession("wf%d-br" % lab)
+        self.positions = Positions(os.path.join(run, "uavs.csv"), uavs)
+        level0 = level(0, loss, None)
+        self.current = {(i, j): level0 for i in range(uavs) for j in range(uavs) if i != j}
+        self.radio_f = open(os.path.join(run, "radio.csv"), "w", buffering=1)
+        self.radio_f.write("wall_s,step,lag_steps,pairs_changed,apply_ms\n")
+        self.books = open(os.path.join(run, "network.csv"), "w", buffering=1)
+        self.books.write("t_s,src,dst,dist_m,packets,dropped,delay_ms_mean\n")
+        self.last_tx, self.last_rx = {}, {}
+        self.t0 = time.monotonic()
+        self.dist_sum = {}  # by ordered pair: [sum, steps] of its distance over the books' interval
+        self.stages = [(i, Tail(os.path.join(books_dir, "delay_wf%d-a%d.csv" % (lab, i))))
+                       for i in range(uavs)] if books_dir else []
 
-    positions = Positions(os.path.join(run, "uavs.csv"), uavs)
-    level0 = level(0, loss, None)
-    current = {(i, j): level0 for i in range(uavs) for j in range(uavs) if i != j}
-    radio_f = open(os.path.join(run, "radio.csv"), "w", buffering=1)
-    radio_f.write("wall_s,step,lag_steps,pairs_changed,apply_ms\n")
-    books = open(os.path.join(run, "network.csv"), "w", buffering=1)
-    books.write("t_s,src,dst,dist_m,packets,dropped,delay_ms_mean\n")
-    last_tx, last_rx = {}, {}
-    t0 = time.monotonic()
-    deadline = t0 + 24 * 3600
-    next_books = t0 + BOOKS_EVERY_S
+    def addr(self, i):
+        return "198.18.%d.%d" % (self.lab, 128 + i)
 
-    def dist(i, j):
-        a, b = positions.pos.get(i), positions.pos.get(j)
+    def counters(self, name):
+        return {(int(a) - 128, int(b) - 128): int(n) for a, b, n in
+                COUNTER.findall(self.lister.run("list set bridge wildfire " + name))}
+
+    def dist(self, i, j):
+        a, b = self.positions.pos.get(i), self.positions.pos.get(j)
         return math.dist(a, b) if a and b else None
 
-    dist_sum = {}  # by ordered pair: [sum, steps] of its distance over the books' interval
-    stages = [(i, Tail(os.path.join(books_dir, "delay_wf%d-a%d.csv" % (lab, i))))
-              for i in range(uavs)] if books_dir else []
-
-    def add_distances():
-        for i in positions.pos:
-            for j in positions.pos:
+    def add_distances(self):
+        pos = self.positions.pos
+        for i in pos:
+            for j in pos:
                 if i < j:
-                    d = dist(i, j)
+                    d = self.dist(i, j)
                     for pair in ((i, j), (j, i)):
-                        acc = dist_sum.setdefault(pair, [0.0, 0])
+                        acc = self.dist_sum.setdefault(pair, [0.0, 0])
                         acc[0] += d
                         acc[1] += 1
 
-    def stage_delays(until):
-        """(src, dst) -> [packets, delay sum in ms] of the stages' seconds that ended by `until`."""
+    def stage_delays(self):
+        """(src, dst) -> [packets, delay sum in ms] of the stages' seconds written so far."""
         out = {}
-        for src, tail in stages:
+        for src, tail in self.stages:
             for line in tail.lines():
                 f = line.split(",")
                 if len(f) != 4 or f[0] == "monotonic_s":
@@ -180,90 +175,118 @@ def main():
                 acc[1] += int(f[2]) * float(f[3])
         return out
 
-    def key(pair):
-        return "%s . %s" % (addr(pair[0]), addr(pair[1]))
+    def key(self, pair):
+        return "%s . %s" % (self.addr(pair[0]), self.addr(pair[1]))
 
-    def element(pair, k):
-        return "%s : %s" % (key(pair), "drop" if k >= LEVELS else "jump l%d" % k)
+    def element(self, pair, k):
+        return "%s : %s" % (self.key(pair), "drop" if k >= LEVELS else "jump l%d" % k)
 
-    def update(exact=False):
+    def changes(self, exact):
+        """The verdicts that move (past the hysteresis, or `exact`): (old keys, new elements)."""
         old, new = [], []
-        for pair, k in current.items():
-            d = dist(*pair)
+        for pair, k in self.current.items():
+            d = self.dist(*pair)
             if d is None:
                 continue
-            want = level(d, loss, radio)
+            want = level(d, self.loss, self.radio)
             if want != k and (exact or abs(want - k) >= HYSTERESIS or want in (0, LEVELS)
                               or k == LEVELS):
                 if k > 0:
-                    old.append(key(pair))
+                    old.append(self.key(pair))
                 if want > 0:
-                    new.append(element(pair, want))
-                current[pair] = want
+                    new.append(self.element(pair, want))
+                self.current[pair] = want
+        return old, new
+
+    def update(self, exact=False):
+        old, new = self.changes(exact)
         if not old and not new:
             return
-        started, applied = time.monotonic(), positions.step
+        started, applied = time.monotonic(), self.positions.step
         stmts = []
         if old:
             stmts.append("delete element bridge wildfire radio { %s }" % ", ".join(old))
         if new:
             stmts.append("add element bridge wildfire radio { %s }" % ", ".join(new))
         # One line, one transaction; the echo after it says the transaction is done.
-        for line in updater.run("; ".join(stmts) + "\nlist set bridge wildfire cut").splitlines():
+        out = self.updater.run("; ".join(stmts) + "\nlist set bridge wildfire cut")
+        for line in out.splitlines():
             if line.startswith("Error"):
                 print("lab_radio: nft refused an update: %s" % line.strip(), file=sys.stderr)
         apply_ms = 1000 * (time.monotonic() - started)
-        positions.poll()  # how far the station got meanwhile (a step it completed stays fresh)
-        radio_f.write("%.3f,%d,%d,%d,%.2f\n" % (started - t0, applied,
-                                                  max(0, positions.seen - applied),
-                                                  max(len(old), len(new)), apply_ms))
+        self.positions.poll()  # how far the station got meanwhile (a completed step stays fresh)
+        self.radio_f.write("%.3f,%d,%d,%d,%.2f\n" % (
+            started - self.t0, applied, max(0, self.positions.seen - applied),
+            max(len(old), len(new)), apply_ms))
 
-    def take_books():
-        tx, rx = counters("tx"), counters("rx")
-        delays = stage_delays(time.monotonic())
-        t_s = max(positions.step, 0) * dt
+    def take_books(self):
+        tx, rx = self.counters("tx"), self.counters("rx")
+        delays = self.stage_delays()
+        t_s = max(self.positions.step, 0) * self.dt
         for pair in sorted(tx):
-            sent = tx[pair] - last_tx.get(pair, 0)
+            sent = tx[pair] - self.last_tx.get(pair, 0)
             if sent <= 0:
                 continue
-            got = rx.get(pair, 0) - last_rx.get(pair, 0)
-            acc = dist_sum.get(pair)
-            d = acc[0] / acc[1] if acc and acc[1] else dist(*pair)
+            got = rx.get(pair, 0) - self.last_rx.get(pair, 0)
+            acc = self.dist_sum.get(pair)
+            d = acc[0] / acc[1] if acc and acc[1] else self.dist(*pair)
             held = delays.get(pair)
-            books.write("%g,%d,%d,%s,%d,%d,%s\n" % (
+            self.books.write("%g,%d,%d,%s,%d,%d,%s\n" % (
                 t_s, pair[0], pair[1], "" if d is None else "%.2f" % d, sent, max(0, sent - got),
                 "%.2f" % (held[1] / held[0]) if held else ""))
-        last_tx.update(tx)
-        last_rx.update(rx)
-        dist_sum.clear()
+        self.last_tx.update(tx)
+        self.last_rx.update(rx)
+        self.dist_sum.clear()
 
-    if initial and radio is not None:
+    def start_from(self, initial):
+        """The verdicts of step 0 from the initial team (uavs.csv's form), before any process."""
         with open(initial) as f:
             for line in f:
                 v = line.split(",")
                 if v[0] == "0":
-                    positions.pos[int(v[1])] = (float(v[2]), float(v[3]), float(v[4]))
-        positions.step = 0
-        update(exact=True)
+                    self.positions.pos[int(v[1])] = (float(v[2]), float(v[3]), float(v[4]))
+        self.positions.step = 0
+        self.update(exact=True)
+
+    def serve(self, stop):
+        """Follows the run until it ends (summary.json), `stop` is set, or a day has passed."""
+        deadline = self.t0 + 24 * 3600
+        next_books = self.t0 + BOOKS_EVERY_S
+        while not stop and time.monotonic() < deadline:
+            ended = os.path.exists(os.path.join(self.run_dir, "summary.json"))
+            self.positions.poll()
+            if self.positions.take_fresh():
+                self.add_distances()
+                if self.radio is not None:
+                    self.update()
+            now = time.monotonic()
+            if now >= next_books:
+                self.take_books()
+                next_books = now + BOOKS_EVERY_S
+            if ended:
+                break
+            select.select([], [], [], POLL_S)
+        self.positions.close()
+        self.take_books()
+        self.updater.close()
+        self.lister.close()
+
+
+def main():
+    run, lab, uavs, dt, loss, radio_arg = sys.argv[1:7]
+    books_dir = sys.argv[7] if len(sys.argv) > 7 else None
+    initial = sys.argv[8] if len(sys.argv) > 8 else None
+    radio = None
+    if radio_arg != "fixed":
+        _, r, a, e = radio_arg.split("/")
+        radio = (float(r), float(a), float(e))
+    stop = []
+    signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+    lab_radio = LabRadio(run, int(lab), int(uavs), float(dt), float(loss), radio, books_dir)
+    if initial and radio is not None:
+        lab_radio.start_from(initial)
     print("lab_radio: ready", flush=True)
-    while not stop and time.monotonic() < deadline:
-        ended = os.path.exists(os.path.join(run, "summary.json"))
-        positions.poll()
-        if positions.take_fresh():
-            add_distances()
-            if radio is not None:
-                update()
-        now = time.monotonic()
-        if now >= next_books:
-            take_books()
-            next_books = now + BOOKS_EVERY_S
-        if ended:
-            break
-        select.select([], [], [], POLL_S)
-    positions.close()
-    take_books()
-    updater.close()
-    lister.close()
+    lab_radio.serve(stop)
 
 
 if __name__ == "__main__":
