@@ -138,6 +138,52 @@ int BarrierAgent(const Options& o, int id) {
   return 0;
 }
 
+// One barrier step k: the radios out, then every agent's answer taken, the
+// silent sent their radio again every resend_s as the clock does (best effort).
+// False, with the silent named, once `limit` passes.
+bool BarrierStep(const Options& o, int k, const std::vector<dds::DataWriter*>& radios,
+                 dds::DataReader* states, ReaderWait& wait, double limit, long* resends) {
+  const ProtocolTimeouts t;
+  msg::StateSample m;
+  dds::SampleInfo info;
+  std::vector<bool> answered(o.agents, false);
+  int left = o.agents;
+  double sent = NowSeconds();
+  for (int i = 0; i < o.agents; ++i) {
+    msg::Radio r = RadioOf(i, k);
+    radios[i]->write(&r);
+  }
+  while (left > 0) {
+    while (states->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      const int id = m.uav_id();
+      if (info.valid_data && id < o.agents && m.state().step() == k + 1 && !answered[id]) {
+        answered[id] = true;
+        --left;
+      }
+    }
+    if (left == 0) break;
+    if (NowSeconds() > limit) {
+      std::string silent;
+      for (int i = 0; i < o.agents; ++i)
+        if (!answered[i]) silent += " " + std::to_string(i);
+      std::fprintf(stderr, "dds_floor: step %d not complete by the time limit; silent agents:%s\n",
+                   k + 1, silent.c_str());
+      return false;
+    }
+    if (NowSeconds() - sent > t.resend_s) {
+      for (int i = 0; i < o.agents; ++i)
+        if (!answered[i]) {
+          msg::Radio r = RadioOf(i, k);
+          radios[i]->write(&r);
+          ++*resends;
+        }
+      sent = NowSeconds();
+    }
+    wait.Wait(t.resend_s);
+  }
+  return true;
+}
+
 int BarrierCoordinator(const Options& o) {
   const Scenario s = TeamOf(o.agents);
   DdsNode node(o.dds, Role::kClock, "floor_coordinator", s);
@@ -163,53 +209,14 @@ int BarrierCoordinator(const Options& o) {
     std::fprintf(stderr, "dds_floor: the agents did not all match within the start-up time\n");
     return 1;
   }
-  const ProtocolTimeouts t;
   const int warmup = std::min(100, o.steps / 10);
   double start = 0;
   long resends = 0;
-  msg::StateSample m;
-  dds::SampleInfo info;
   // Bounded as the agents are: a step nobody completes within it is a failure, named.
   const double limit = NowSeconds() + 60 + o.steps * 0.1;
   for (int k = 0; k < warmup + o.steps; ++k) {
     if (k == warmup) start = NowSeconds();
-    std::vector<bool> answered(o.agents, false);
-    int left = o.agents;
-    double sent = NowSeconds();
-    for (int i = 0; i < o.agents; ++i) {
-      msg::Radio r = RadioOf(i, k);
-      radios[i]->write(&r);
-    }
-    while (left > 0) {
-      while (states->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-        const int id = m.uav_id();
-        if (info.valid_data && id < o.agents && m.state().step() == k + 1 && !answered[id]) {
-          answered[id] = true;
-          --left;
-        }
-      }
-      if (left == 0) break;
-      if (NowSeconds() > limit) {
-        std::string silent;
-        for (int i = 0; i < o.agents; ++i)
-          if (!answered[i]) silent += " " + std::to_string(i);
-        std::fprintf(stderr,
-                     "dds_floor: step %d not complete by the time limit; silent agents:%s\n", k + 1,
-                     silent.c_str());
-        return 1;
-      }
-      if (NowSeconds() - sent >
-          t.resend_s) {  // best effort: resend to the silent, as the clock does
-        for (int i = 0; i < o.agents; ++i)
-          if (!answered[i]) {
-            msg::Radio r = RadioOf(i, k);
-            radios[i]->write(&r);
-            ++resends;
-          }
-        sent = NowSeconds();
-      }
-      wait.Wait(t.resend_s);
-    }
+    if (!BarrierStep(o, k, radios, states, wait, limit, &resends)) return 1;
   }
   const double wall = NowSeconds() - start;
   for (int i = 0; i < o.agents; ++i) {
