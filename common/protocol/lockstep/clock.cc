@@ -149,13 +149,7 @@ void LockstepClock::TryStart(double now_s) {
     return;
   }
   for (int id : ready) {
-    const Claim& c = claims_.at(id);
-    Member& m = roster_[id];
-    m.owner = c.from.writer;
-    m.participant = c.from.participant;
-    m.grace_until = t_.startup_grace_steps;
-    states_[id] = initial_[id];
-    last_known_[id] = initial_[id];
+    Admit(id, claims_.at(id), initial_[id], t_.startup_grace_steps);
     claims_.erase(id);
   }
   state_ = RunState::kRunning;
@@ -172,6 +166,15 @@ void LockstepClock::TryStart(double now_s) {
   SendRadios(admitted, now_s);
   tick_sent_s_ = started_s_ = now_s;
   if (s_.steps == 0) state_ = RunState::kDone;
+}
+
+void LockstepClock::Admit(int id, const Claim& c, const UavState& u, int grace_until) {
+  Member& m = roster_[id];
+  m.owner = c.from.writer;
+  m.participant = c.from.participant;
+  m.grace_until = grace_until;
+  states_[id] = u;
+  last_known_[id] = u;
 }
 
 void LockstepClock::PublishBatch() {
@@ -304,12 +307,7 @@ void LockstepClock::Advance(double now_s) {
       u.step = k_;
       Log("uav " + std::to_string(id) + (known != last_known_.end() ? " rejoined" : " joined") +
           " at step " + std::to_string(k_));
-      Member& m = roster_[id];
-      m.owner = it->second.from.writer;
-      m.participant = it->second.from.participant;
-      m.grace_until = k_ + t_.startup_grace_steps;
-      states_[id] = u;
-      last_known_[id] = u;
+      Admit(id, it->second, u, k_ + t_.startup_grace_steps);
       admitted.insert(id);
       it = claims_.erase(it);
     }

@@ -119,6 +119,8 @@ class LockstepClock : public ClockRole {
   void Drop(const std::string& why);
   bool HeardByStations(int id, uint64_t writer) const;
   void TryStart(double now_s);
+  // Enters `id` in the roster for the writer of claim `c`, flying on from `u`.
+  void Admit(int id, const Claim& c, const UavState& u, int grace_until);
   void PublishBatch();
   void Advance(double now_s);
   void SendRadios(const std::set<int>& admitted_now, double now_s);
