@@ -8,10 +8,10 @@
 
 #include "config/flags.h"
 #include "config/mode_flags.h"
-#include "config/timing_flags.h"
 #include "dds/dds_node.h"
 #include "dds/links.h"
 #include "dds/session.h"
+#include "protocol/timing_flags.h"
 #include "util/exit_code.h"
 
 namespace wildfire {

@@ -19,8 +19,8 @@
 #include "config/flags.h"
 #include "config/load_scenario.h"
 #include "config/mode_flags.h"
-#include "config/timing_flags.h"
 #include "invariant.h"
+#include "protocol/timing_flags.h"
 
 namespace {
 
