@@ -110,8 +110,8 @@ int main(int argc, char** argv) {
     std::printf("  agents and fire, 2 threads   %8.1f us/step (%.1f us/step/UAV with the fire)\n",
                 1e6 * t.agents / k, 1e6 * t.agents / k / s.team.uavs);
     std::printf("  metrics                      %8.1f us/step\n", 1e6 * t.metrics / k);
-    std::printf("  agents' half (+ fire), 1 thread %5.3f s; 2 threads %.3f s (%.2fx)\n",
-                one_thread, two_threads, one_thread / two_threads);
+    std::printf("  agents' half (+ fire), 1 thread %5.3f s; 2 threads %.3f s (%.2fx)\n", one_thread,
+                two_threads, one_thread / two_threads);
     std::printf("  output (rows, npy)           %8.1f us/step\n", 1e6 * (t_full - t.world) / k);
     return 0;
   } catch (const std::exception& e) {

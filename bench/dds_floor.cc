@@ -346,8 +346,7 @@ int Run(const Options& o) {
           "exchange agents=%d rate_hz=%g transport=%s wall_s=%.2f deliveries_per_s=%.0f "
           "delivered_of_sent=%.3f cpu_cores=%.2f cpu_us_per_delivery=%.1f late_loops=%.2f%% "
           "loops_run=%.1f%%\n",
-          o.agents, o.rate_hz, Name(o.dds.transport), total.wall_s,
-          total.deliveries / total.wall_s,
+          o.agents, o.rate_hz, Name(o.dds.transport), total.wall_s, total.deliveries / total.wall_s,
           total.sent ? static_cast<double>(total.deliveries) / (total.sent * (o.agents - 1)) : 0,
           total.cpu_s / total.wall_s, 1e6 * total.cpu_s / std::max(1L, total.deliveries),
           100.0 * total.late / std::max(1L, total.loops), 100.0 * total.loops / due);

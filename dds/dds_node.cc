@@ -111,7 +111,8 @@ int ParticipantId(const DdsOptions& o, Role role, int uav_id, int team) {
       if (access(("/dev/shm/fastrtps_port" + std::to_string(port)).c_str(), F_OK) == 0) return true;
     return false;
   };
-  if (role == Role::kAgent && (o.transport == Transport::kUdp || !taken(2 + uav_id))) return 2 + uav_id;
+  if (role == Role::kAgent && (o.transport == Transport::kUdp || !taken(2 + uav_id)))
+    return 2 + uav_id;
   if (o.transport == Transport::kUdp) return -1;
   for (int id = 2 + team; id < 2 + team + 1000; ++id)
     if (!taken(id)) return id;
@@ -293,10 +294,10 @@ void DdsOptions::AddTo(FlagSet* f) {
             "server, so any DDS implementation or tool on the host can discover and read the team",
             [this](const std::string& v) { discovery = Discovery::Parse(v); });
   f->Enum("transport", &transport, {{"udp", Transport::kUdp}, {"shm", Transport::kShm}},
-            "udp: UDPv4 only, shared memory and data sharing off (the default: one host on "
-            "loopback, the network lab, several hosts); shm: Fast DDS shared memory (one host, "
-            "about 4% faster, but a process killed or frozen while it holds a port's lock "
-            "stalls every process that sends to that port: docs/protocol.md, Faults)");
+          "udp: UDPv4 only, shared memory and data sharing off (the default: one host on "
+          "loopback, the network lab, several hosts); shm: Fast DDS shared memory (one host, "
+          "about 4% faster, but a process killed or frozen while it holds a port's lock "
+          "stalls every process that sends to that port: docs/protocol.md, Faults)");
   f->String("interface", &interface, "ADDR",
             "the local IPv4 address UDP uses (default: 127.0.0.1, "
             "or with --transport udp the --discovery address)");
@@ -385,7 +386,7 @@ struct DdsNode::Entities {
   // By Partition: the default one, and uav_<id> (an agent's writers) or uav_* (readers).
   std::array<dds::Publisher*, 2> publishers{};
   std::array<dds::Subscriber*, 2> subscribers{};
-  std::map<std::string, dds::Topic*> topics;  // by name
+  std::map<std::string, dds::Topic*> topics;           // by name
   dds::ContentFilteredTopic* peer_filtered = nullptr;  // an agent's range-filtered peer states
   dds::ContentFilteredTopic* state_joins = nullptr;    // uav_state, joins only
 };
@@ -544,9 +545,9 @@ Qos DdsNode::ProfileQos(Entity* factory, const EndpointRow& row, const char* kin
     else
       return factory->get_datareader_qos_from_profile(profile, q) == ReturnCode_t::RETCODE_OK;
   };
-  if (!(o_.transport == Transport::kShm && load(std::string(row.profile) + "_shm")) && !load(row.profile))
-    throw std::runtime_error(QosProfilePath() + ": no " + kind + " profile '" + row.profile +
-                             "'");
+  if (!(o_.transport == Transport::kShm && load(std::string(row.profile) + "_shm")) &&
+      !load(row.profile))
+    throw std::runtime_error(QosProfilePath() + ": no " + kind + " profile '" + row.profile + "'");
   SizeResources(&q, InstancesOf(row.instances));
   return q;
 }
@@ -588,7 +589,8 @@ dds::DataWriter* DdsNode::Writer(Endpoint e, int receiver) {
   }
   dds::Topic* topic = TopicOf(row.topic, receiver);
   dds::DataWriter* w = pub->create_datawriter(
-      topic, q, tracker, tracker ? dds::StatusMask::publication_matched() : dds::StatusMask::none());
+      topic, q, tracker,
+      tracker ? dds::StatusMask::publication_matched() : dds::StatusMask::none());
   if (!w) {
     dds::PublisherQos pq;
     pub->get_qos(pq);
@@ -624,8 +626,8 @@ dds::DataReader* DdsNode::Reader(Endpoint e, int receiver, const Vec3* centre, d
   if (row.writer) throw std::logic_error(std::string(row.profile) + " is not a reader");
   dds::Subscriber* sub = e_->subscribers[static_cast<size_t>(RowOf(row.topic).partition)];
   const auto q = ProfileQos<dds::DataReaderQos>(sub, row, "data_reader");
-  dds::TopicDescription* topic =
-      row.topic == Topic::kRadio ? TopicOf(row.topic, receiver) : FilteredTopic(row, centre, radius_m);
+  dds::TopicDescription* topic = row.topic == Topic::kRadio ? TopicOf(row.topic, receiver)
+                                                            : FilteredTopic(row, centre, radius_m);
   dds::DataReader* r = sub->create_datareader(topic, q);
   if (!r) {
     dds::SubscriberQos sq;

@@ -171,8 +171,7 @@ class DdsNode {
   struct Entities;
   // The topic of a row (a per-receiver topic is made on first use).
   dds::Topic* TopicOf(Topic t, int receiver);
-  dds::TopicDescription* FilteredTopic(const EndpointRow& row, const Vec3* centre,
-                                       double radius_m);
+  dds::TopicDescription* FilteredTopic(const EndpointRow& row, const Vec3* centre, double radius_m);
   // The QoS profile of an endpoint: "<profile>_shm" on shared memory where there is one.
   template <class Qos, class Entity>
   Qos ProfileQos(Entity* factory, const EndpointRow& row, const char* kind) const;

@@ -146,10 +146,11 @@ ClockLink::ClockLink(DdsNode& node, const Scenario& s, Mode mode)
       tick_writer_(node.Writer(Endpoint::kTickWriter)),
       tile_writer_(node.Writer(Endpoint::kTileWriter)),
       state_reader_(node.Reader(mode == Mode::kFreeRunning ? Endpoint::kJoinReader
-                                                        : Endpoint::kStateReaderClock)),
+                                                           : Endpoint::kStateReaderClock)),
       station_reader_(node.Reader(Endpoint::kStationReader)) {
   if (mode == Mode::kLockstep)  // free-running, the agents talk peer to peer
-    for (int id = 0; id < s.team.uavs; ++id) radio_writers_.push_back(node.Writer(Endpoint::kRadioWriter, id));
+    for (int id = 0; id < s.team.uavs; ++id)
+      radio_writers_.push_back(node.Writer(Endpoint::kRadioWriter, id));
   wait_.Add(state_reader_);
   wait_.Add(station_reader_);
   wait_.Add(node.wake());
@@ -169,12 +170,12 @@ void ClockLink::SendRadio(const RadioMsg& r) {
 void ClockLink::Drain(double now_s) {
   for (ClockEndpoint e : {ClockEndpoint::kTick, ClockEndpoint::kTile, ClockEndpoint::kRadio})
     for (const auto& c : node_.TakeMatches(e)) clock_->OnMatched(e, c.participant, c.matched);
-  in_.Take<Topic::kState>(state_reader_,
-      [&](StateMsg s, const dds::SampleInfo& info) { clock_->OnState(s, SenderOf(info), now_s); });
-  in_.Take<Topic::kStation>(station_reader_,
-                                           [&](StationMsg st, const dds::SampleInfo& info) {
-                                             clock_->OnStation(st, SenderOf(info), now_s);
-                                           });
+  in_.Take<Topic::kState>(state_reader_, [&](StateMsg s, const dds::SampleInfo& info) {
+    clock_->OnState(s, SenderOf(info), now_s);
+  });
+  in_.Take<Topic::kStation>(station_reader_, [&](StationMsg st, const dds::SampleInfo& info) {
+    clock_->OnStation(st, SenderOf(info), now_s);
+  });
 }
 
 void ClockLink::Flush(double timeout_s) {
@@ -195,7 +196,7 @@ AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, Mode mode, bool r
       cam_(Camera::FromConfig(s.camera)),
       in_(node, s, &drops_),
       state_writer_(node.Writer(mode == Mode::kFreeRunning ? Endpoint::kStateWriterFree
-                                                        : Endpoint::kStateWriter)),
+                                                           : Endpoint::kStateWriter)),
       tile_reader_(node.Reader(Endpoint::kTileReader)),
       filter_radius_m_(HearingRangeM(s) + RangeFilterFactory::kMarginM) {
   if (mode == Mode::kFreeRunning) {
@@ -207,9 +208,8 @@ AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, Mode mode, bool r
       filter_centre_ = InitialTeam(s).at(id).p;
       filtered_ = true;
     }
-    peer_reader_ =
-        node.Reader(Endpoint::kPeerReader, -1, range_filter ? &filter_centre_ : nullptr,
-                    filter_radius_m_);
+    peer_reader_ = node.Reader(Endpoint::kPeerReader, -1, range_filter ? &filter_centre_ : nullptr,
+                               filter_radius_m_);
     wait_.Add(tick_reader_);
   } else {
     radio_reader_ = node.Reader(Endpoint::kRadioReader, id);
@@ -260,20 +260,20 @@ void AgentLink::SetNetworkDelay(double delay_s) { net_delay_s_ = delay_s; }
 
 void AgentLink::Drain(double now_s) {
   in_.Take<Topic::kTile>(tile_reader_,
-      [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
+                         [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
   if (radio_reader_)
     in_.Take<Topic::kRadio>(radio_reader_,
-        [&](RadioMsg r, const dds::SampleInfo&) { agent_->OnRadio(r, now_s); });
+                            [&](RadioMsg r, const dds::SampleInfo&) { agent_->OnRadio(r, now_s); });
   if (tick_reader_)
     in_.Take<Topic::kTick>(tick_reader_,
-        [&](TickMsg t, const dds::SampleInfo&) { agent_->OnTick(t, now_s); });
+                           [&](TickMsg t, const dds::SampleInfo&) { agent_->OnTick(t, now_s); });
   if (!peer_reader_) return;
   in_.Take<Topic::kPeer>(peer_reader_, [&](StateMsg s, const dds::SampleInfo& info) {
-        if (net_delay_s_ > 0)
-          delayed_.push_back({now_s + net_delay_s_, now_s - AgeOnArrival(info), s});
-        else
-          agent_->OnPeerState(s, AgeOnArrival(info), now_s);
-      });
+    if (net_delay_s_ > 0)
+      delayed_.push_back({now_s + net_delay_s_, now_s - AgeOnArrival(info), s});
+    else
+      agent_->OnPeerState(s, AgeOnArrival(info), now_s);
+  });
   // The lab's emulated delay: each state is heard net_delay_s_ after it arrived.
   while (!delayed_.empty() && delayed_.front().due_s <= now_s) {
     agent_->OnPeerState(delayed_.front().state, now_s - delayed_.front().sent_s, now_s);
@@ -290,7 +290,7 @@ StationLink::StationLink(DdsNode& node, const Scenario& s, Mode mode)
       // writer): from the agents the station needs only their joins, so an agent
       // sends each state once, to the clock. Free running, every agent's telemetry.
       state_reader_(node.Reader(mode == Mode::kFreeRunning ? Endpoint::kStateReaderFree
-                                                        : Endpoint::kJoinReader)) {
+                                                           : Endpoint::kJoinReader)) {
   wait_.Add(tick_reader_);
   wait_.Add(tile_reader_);
   // Free running, the states are taken when a row is due (the station's own clock).
@@ -321,13 +321,12 @@ void StationLink::Flush(double timeout_s) {
 void StationLink::Drain(double now_s) {
   station_->SetReady(Matched(tick_reader_) && Matched(tile_reader_));
   in_.Take<Topic::kTile>(tile_reader_,
-      [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
+                         [&](TileMsg t, const dds::SampleInfo&) { view_->Offer(std::move(t)); });
   in_.Take<Topic::kTick>(tick_reader_,
-      [&](TickMsg t, const dds::SampleInfo&) { station_->OnTick(t, now_s); });
-  in_.Take<Topic::kState>(state_reader_,
-                                       [&](StateMsg s, const dds::SampleInfo& info) {
-                                         station_->OnState(s, SenderOf(info), now_s);
-                                       });
+                         [&](TickMsg t, const dds::SampleInfo&) { station_->OnTick(t, now_s); });
+  in_.Take<Topic::kState>(state_reader_, [&](StateMsg s, const dds::SampleInfo& info) {
+    station_->OnState(s, SenderOf(info), now_s);
+  });
 }
 
 }  // namespace wildfire

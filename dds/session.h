@@ -119,7 +119,8 @@ class Session {
   // After the run: keeps feeding the role until `done(role)` or timeout_s (bounded).
   void Settle(const std::function<bool(RoleT&)>& done, double timeout_s) {
     const double until = NowSeconds() + timeout_s;
-    while (!done(*parts_.role) && NowSeconds() < until && parts_.link->wait().Wait(o_.timeouts.settle_poll_s))
+    while (!done(*parts_.role) && NowSeconds() < until &&
+           parts_.link->wait().Wait(o_.timeouts.settle_poll_s))
       parts_.link->Drain(NowSeconds());
   }
 

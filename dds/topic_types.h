@@ -43,8 +43,8 @@ struct TopicTypes<Topic::kStation>
 };
 
 // Every topic's types, for what is done for each (DdsNode registers them all).
-using AllTopicTypes = std::tuple<TopicTypes<Topic::kTick>, TopicTypes<Topic::kTile>,
-                                 TopicTypes<Topic::kRadio>, TopicTypes<Topic::kState>,
-                                 TopicTypes<Topic::kPeer>, TopicTypes<Topic::kStation>>;
+using AllTopicTypes =
+    std::tuple<TopicTypes<Topic::kTick>, TopicTypes<Topic::kTile>, TopicTypes<Topic::kRadio>,
+               TopicTypes<Topic::kState>, TopicTypes<Topic::kPeer>, TopicTypes<Topic::kStation>>;
 
 }  // namespace wildfire

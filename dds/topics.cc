@@ -129,10 +129,9 @@ std::string PermissionRules(const std::string& identity) {
         partition = publish ? identity : "uav_*";
       }
       // A per-receiver topic: the fire server writes them all, a UAV reads its own.
-      const std::string name = !row.per_receiver ? row.name
-                               : self == kUav && !publish
-                                   ? TopicName(row.topic, uav_id)
-                                   : std::string(row.name) + "/uav_*";
+      const std::string name = !row.per_receiver          ? row.name
+                               : self == kUav && !publish ? TopicName(row.topic, uav_id)
+                                                          : std::string(row.name) + "/uav_*";
       by_partition[partition].push_back(name);
     }
     for (const auto& [partition, topics] : by_partition)
@@ -144,8 +143,9 @@ std::string PermissionRules(const std::string& identity) {
 std::string TopicTable() {
   auto who = [](unsigned set) {
     std::string s;
-    for (auto [bit, name] : {std::pair{kFireServer, "fire_server"},
-                             std::pair{kGroundStation, "ground_station"}, std::pair{kUav, "uav_<id>"}})
+    for (auto [bit, name] :
+         {std::pair{kFireServer, "fire_server"}, std::pair{kGroundStation, "ground_station"},
+          std::pair{kUav, "uav_<id>"}})
       if (set & bit) s += (s.empty() ? "" : ", ") + std::string(name);
     return s;
   };
@@ -156,7 +156,8 @@ std::string TopicTable() {
     out << "| `" << r.name << (r.per_receiver ? "/uav_<id>" : "") << "` | `" << r.type << "` | "
         << who(r.writers) << " | " << who(r.readers) << (r.per_receiver ? " (its own)" : "")
         << " | "
-        << (r.partition == PartitionRule::kPerUav ? "writer `uav_<id>`, readers `uav_*`" : "default")
+        << (r.partition == PartitionRule::kPerUav ? "writer `uav_<id>`, readers `uav_*`"
+                                                  : "default")
         << " | "
         << (r.origin == Origin::kClock     ? "the fire server's participant"
             : r.origin == Origin::kSpeaker ? "a writer in partition `uav_<id>` of the state's id"

@@ -27,8 +27,8 @@
 #include <thread>
 #include <vector>
 
-#include "config/mode.h"
 #include "config/flags.h"
+#include "config/mode.h"
 #include "config/scenario.h"
 #include "io/run_recorder.h"
 #include "model/coverage.h"

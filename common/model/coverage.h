@@ -333,8 +333,8 @@ AreaSums AreaOfRows(const Camera& cam, const Field& field, const Window& w, doub
                     double inv_fi, const std::vector<Nb>& nb, Scratch<Mask>* s) {
   const GridSpec& g = field.grid();
   const CellBox mine{w.ix0, w.iy0, w.ix0 + w.ncol - 1, w.iy0 + w.nrow - 1};
-  const CellBox act = cam.i_min > 0 ? field.active_box().Intersect(mine)
-                                    : mine;  // (I_min <= 0: zeros count)
+  const CellBox act =
+      cam.i_min > 0 ? field.active_box().Intersect(mine) : mine;  // (I_min <= 0: zeros count)
   if (act.empty()) return {};
   const int c0 = act.x0 - w.ix0, c1 = act.x1 - w.ix0, r0 = act.y0 - w.iy0;
   s->runs.clear();
@@ -398,8 +398,8 @@ AreaSums AreaOfCells(const Camera& cam, const Field& field, const Window& w, dou
 // (whose z starts from the area part, out->grad_z_area).
 template <class Mask, class Field>
 void AddEdgeTerms(const Camera& cam, const Field& field, const Fov& B, const Window& w,
-                  double inv_w, double inv_fi, const std::vector<Nb>& nb,
-                  const Scratch<Mask>& s, CoverageResult* out) {
+                  double inv_w, double inv_fi, const std::vector<Nb>& nb, const Scratch<Mask>& s,
+                  CoverageResult* out) {
   const GridSpec& g = field.grid();
   double gx = 0.0, gy = 0.0, gz = out->grad_z_area;
   // The sum along one edge of (h_N - h_{N\i}) phi times each cell's length on it, over its

@@ -62,8 +62,7 @@ World::World(const Scenario& s, std::vector<double> ros_grid, int threads, RunRe
   Deliver();
   station_.Poll(0);
   clock_.Poll(0);  // the start: frame 0, tick 0, the radios
-  if (clock_.run_state() != RunState::kRunning &&
-      clock_.run_state() != RunState::kDone)
+  if (clock_.run_state() != RunState::kRunning && clock_.run_state() != RunState::kDone)
     throw std::logic_error("in-process world did not start: " + clock_.Why());
   Settle();
 }

@@ -74,9 +74,8 @@ TEST(TopicTable, EveryProfileIsInTheQosFile) {
   // A shared-memory variant replaces a profile of the table, never names a new one.
   for (const auto* set : {&writers, &readers})
     for (const std::string& p : *set) {
-      const std::string base = p.size() > 4 && p.substr(p.size() - 4) == "_shm"
-                                   ? p.substr(0, p.size() - 4)
-                                   : p;
+      const std::string base =
+          p.size() > 4 && p.substr(p.size() - 4) == "_shm" ? p.substr(0, p.size() - 4) : p;
       bool used = false;
       for (const EndpointRow& e : Endpoints()) used = used || base == e.profile;
       EXPECT_TRUE(used) << p << " is in qos.xml but no endpoint of the table uses it";
@@ -90,11 +89,11 @@ TEST(TopicTable, NamesPerReceiverTopics) {
 }
 
 TEST(Permissions, EachIdentityIsGrantedItsTopicsOnly) {
-  EXPECT_EQ(Grants("fire_server"),
-            (std::set<std::string>{"publish wildfire/tick []", "publish wildfire/fire_tile []",
-                                   "publish wildfire/radio/uav_* []",
-                                   "subscribe wildfire/station []",
-                                   "subscribe wildfire/uav_state [uav_*]"}));
+  EXPECT_EQ(
+      Grants("fire_server"),
+      (std::set<std::string>{"publish wildfire/tick []", "publish wildfire/fire_tile []",
+                             "publish wildfire/radio/uav_* []", "subscribe wildfire/station []",
+                             "subscribe wildfire/uav_state [uav_*]"}));
   EXPECT_EQ(Grants("ground_station"),
             (std::set<std::string>{"publish wildfire/station []", "subscribe wildfire/tick []",
                                    "subscribe wildfire/fire_tile []",

@@ -26,7 +26,6 @@ namespace wildfire {
 
 class FreeRunningAgent : public AgentRole {
  public:
-
   FreeRunningAgent(const Scenario& s, int id, double speed, const ProtocolTimeouts& t,
                    ViewAssembler* view, AgentOutbox* out);
   void OnTick(const TickMsg& tick, double now_s) override;

@@ -29,7 +29,6 @@ namespace wildfire {
 
 class FreeRunningClock : public ClockRole {
  public:
-
   FreeRunningClock(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& t,
                    double speed, ClockOutbox* out);
   void OnState(const StateMsg& m, const Sender& from, double now_s) override;

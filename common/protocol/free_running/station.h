@@ -25,7 +25,6 @@ namespace wildfire {
 
 class FreeRunningStation : public StationRole {
  public:
-
   // `rows` may be null (bookkeeping only, nothing written).
   FreeRunningStation(const Scenario& s, double speed, RowSink* rows, ViewAssembler* view,
                      StationOutbox* out, const ProtocolTimeouts& t);

@@ -29,7 +29,6 @@ namespace wildfire {
 
 class LockstepAgent : public AgentRole {
  public:
-
   // `view` assembles the frames (the caller offers it tiles); `self_writer` is
   // how the transport names this agent's state writer (Sender::writer).
   LockstepAgent(const Scenario& s, int id, uint64_t self_writer, const ProtocolTimeouts& t,

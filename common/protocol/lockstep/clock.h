@@ -54,7 +54,6 @@ namespace wildfire {
 
 class LockstepClock : public ClockRole {
  public:
-
   LockstepClock(const Scenario& s, std::vector<double> ros_grid, const ProtocolTimeouts& timeouts,
                 ClockOutbox* out);
 

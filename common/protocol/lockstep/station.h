@@ -32,7 +32,6 @@ namespace wildfire {
 
 class LockstepStation : public StationRole {
  public:
-
   // `view` assembles the frames (the caller offers it tiles); `rows` may be null
   // (bookkeeping only, nothing written).
   LockstepStation(const Scenario& s, RowSink* rows, ViewAssembler* view, StationOutbox* out,
