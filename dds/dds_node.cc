@@ -393,7 +393,7 @@ struct DdsNode::Entities {
 
 DdsNode::DdsNode(const DdsOptions& o, Role role, const std::string& name, const Scenario& s,
                  int uav_id)
-    : s_(s), o_(o), uav_id_(uav_id), e_(std::make_unique<Entities>(&wake_)) {
+    : s_(s), o_(o), e_(std::make_unique<Entities>(&wake_)) {
   SetUpLogging();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   const std::string path = QosProfilePath();

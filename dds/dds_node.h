@@ -185,7 +185,6 @@ class DdsNode {
 
   Scenario s_;
   DdsOptions o_;
-  int uav_id_;
   std::string identity_, permissions_;
   GuidPrefix_t clock_prefix_;
   mutable std::atomic<uint64_t> unverified_{0};
