@@ -4,7 +4,7 @@
 # when the DDS processes are built, the distributed paper scenario in the same run.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-[ -x "$root/build/bin/wildfire_bench" ] || { bash "$root/scripts/setup.sh"; bash "$root/scripts/build.sh"; }
+bash "$root/scripts/build_if_missing.sh" wildfire_bench || exit 1
 echo "== machine: $(nproc) cores, $(uname -m), $(date -u +%F)"
 "$root/build/bin/wildfire_bench" "$@"
 sim_start=$(date +%s.%N)

@@ -27,7 +27,7 @@ cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(10:10 30:2 30:5 30:10 50:2 100:1)
 for c in "${cases[@]}"; do
   [[ "$c" =~ ^[0-9]+:[0-9.]+$ ]] || { echo "bench_capacity: case '$c' is not N:X (agents:speed)" >&2; exit 2; }
 done
-[ -x "$bin/dds_floor" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+bash "$root/scripts/build_if_missing.sh" dds_floor || exit 1
 work="$(mktemp -d /tmp/wildfire_capacity.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 echo "== $(nproc) cores, $(uname -m), $(date -u +%F), Fast DDS $(dpkg-query -W -f='${Version}' libfastrtps2.9 2>/dev/null || echo 2.9)"

@@ -33,7 +33,7 @@ while [ $# -gt 0 ]; do
     *) echo "bench_floor: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-[ -x "$bin/dds_floor" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+bash "$root/scripts/build_if_missing.sh" dds_floor || exit 1
 work="$(mktemp -d /tmp/wildfire_floor.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 domain() { /usr/bin/python3 "$root/scripts/wildfire/supervisor.py" domain --prog bench_floor; }

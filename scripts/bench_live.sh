@@ -17,7 +17,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 rounds=3
 if [ "${1:-}" = --rounds ]; then rounds="$2"; shift 2; fi
 command -v chromium > /dev/null || { echo "bench_live: chromium is missing (scripts/setup.sh installs it)" >&2; exit 2; }
-[ -x "$root/build/bin/ground_station" ] || { bash "$root/scripts/setup.sh"; bash "$root/scripts/build.sh"; }
+bash "$root/scripts/build_if_missing.sh" ground_station || exit 1
 work="$(mktemp -d /tmp/wildfire_bench_live.XXXXXX)"
 trap 'pkill -KILL -f -- "$work/" 2>/dev/null; rm -rf "$work"' EXIT
 port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')

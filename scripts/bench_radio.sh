@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# What the lab's distance radio costs: scripts/lab_radio.py keeping the bridge's
+# What the lab's distance radio costs: scripts/lab_control.py keeping the bridge's
 # per-pair loss at p(d) for N agents that move, at 10 steps a second, for S seconds.
 #
 #   sudo scripts/bench_radio.sh [--seconds S] [--lab L] N...     (default: 10 30 100, 20 s)
@@ -7,7 +7,7 @@
 # No DDS and no agents: a lab of N nodes, and a stand-in station writing uavs.csv
 # (each UAV a random walk at up to 10 m/s over 300 m x 300 m). Prints, per N: the
 # updates a second, the pairs each changed, the time an update takes to be in place
-# (median, p95), and the CPU of lab_radio.py and its nft processes a second of run.
+# (median, p95), and the CPU of lab_control.py and its nft processes a second of run.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds=20 lab=254 sizes=()
@@ -23,18 +23,19 @@ done
 [ "$(id -u)" -eq 0 ] || { echo "bench_radio: needs root (the lab)" >&2; exit 2; }
 work="$(mktemp -d /tmp/wildfire_bench_radio.XXXXXX)"
 trap 'bash "$root/scripts/netlab.sh" down $lab > /dev/null 2>&1; rm -rf "$work"' EXIT
-printf 'network:\n  loss: 0.05\n  radio: {model: distance, loss_at_range: 0.6, exponent: 2}\n' > "$work/radio.yaml"
-echo "lab_radio.py, distance radio, 10 steps/s for $seconds s (machine: $(nproc) cores)"
+printf 'network:\n  loss: 0.05\n  radio: {model: distance, range_m: 100, loss_at_range: 0.6, exponent: 2}\n' > "$work/radio.yaml"
+echo "lab_control.py, distance radio, 10 steps/s for $seconds s (machine: $(nproc) cores)"
 printf '%6s %10s %14s %12s %12s %16s\n' agents updates/s pairs/update median_ms p95_ms cpu_per_s
 for n in "${sizes[@]}"; do
   bash "$root/scripts/netlab.sh" up $lab --agents "$n" --config "$work/radio.yaml" > "$work/up.log" 2>&1 ||
     { cat "$work/up.log" >&2; exit 1; }
   rm -rf "$work/run"; mkdir -p "$work/run"
-  /usr/bin/python3 - "$root" "$work/run" "$lab" "$n" "$seconds" <<'PY'
+  "$root/build/bin/wildfire_sim" --config "$work/radio.yaml" --uavs "$n" --dump-config --json > "$work/scenario.json" || exit 1
+  /usr/bin/python3 - "$root" "$work/run" "$lab" "$n" "$seconds" "$work/scenario.json" <<'PY'
 import csv, os, random, resource, subprocess, sys, time
 root, run, lab, n, seconds = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5])
-radio = subprocess.Popen(["/usr/bin/python3", os.path.join(root, "scripts", "lab_radio.py"), run, lab,
-                          str(n), "0.1", "0.05", "distance/100/0.6/2"], stdout=subprocess.PIPE, text=True)
+radio = subprocess.Popen(["/usr/bin/python3", os.path.join(root, "scripts", "lab_control.py"), run, lab,
+                          sys.argv[6]], stdout=subprocess.PIPE, text=True)
 radio.stdout.readline()  # ready
 rng = random.Random(1)
 pos = [[rng.uniform(0, 300), rng.uniform(0, 300), 60.0] for _ in range(n)]

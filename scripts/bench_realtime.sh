@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(10:10 30:10 30:5 30:2)
-[ -x "$root/build/bin/uav_agent" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+bash "$root/scripts/build_if_missing.sh" uav_agent || exit 1
 work="$(mktemp -d /tmp/wildfire_rt.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 [ -n "$beacon" ] && printf 'comm:\n  beacon_period_s: %s\n' "$beacon" > "$work/beacon.yaml"

@@ -12,7 +12,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 steps=1000
 if [ "${1:-}" = "--steps" ]; then steps="$2"; shift 2; fi
 sizes=("$@"); [ ${#sizes[@]} -gt 0 ] || sizes=(10 30 60 100)
-[ -x "$root/build/bin/fire_server" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+bash "$root/scripts/build_if_missing.sh" fire_server || exit 1
 work="$(mktemp -d /tmp/wildfire_scale.XXXXXX)"
 echo "== $(nproc) cores, $(uname -m), $(date -u +%F), $steps steps per run"
 printf '%6s %10s %10s %9s %9s %13s  %s\n' agents start-up steps/s "fs MiB" "gs MiB" "agent MiB" "fire server time"

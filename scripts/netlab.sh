@@ -2,7 +2,7 @@
 # The network lab: every process of a run in a network namespace of its own, on
 # an isolated bridge, with real packet-level impairments.
 #
-#   scripts/netlab.sh up LAB --agents N [--config FILE] [--books DIR]
+#   scripts/netlab.sh up LAB --agents N [--config FILE | --scenario JSON] [--books DIR]
 #                                                         namespaces, links, rules (DIR: the
 #                                                         delay stages' logs and books)
 #   scripts/netlab.sh cut [--print] LAB 'A,B,..;C,D,..'   a partition: no packet between the groups
@@ -18,7 +18,8 @@
 # clean node for an observer (a DDS tool watching a run started with
 # --discovery simple: scripts/netlab.sh exec LAB watch -- CMD).
 #
-# Addresses (a shared machine: all traffic stays on it). Only 198.18.0.0/15, the
+# Addresses (a shared machine: all traffic stays on it; the plan is written once,
+# in scripts/wildfire/lab.py). Only 198.18.0.0/15, the
 # range reserved for benchmarking (RFC 2544): lab L is 198.18.L.0/24, the fire
 # server .1, the ground station .2, the watcher .3, agent i .(128 + i) (so at most
 # 127 agents).
@@ -33,7 +34,7 @@
 #              so that the distance radio can change it; other packets on the
 #              sender's egress, in steps of 0.001)
 #   radio      model distance: the loss of a pair from the UAVs' distance, and all
-#              of it beyond the range (scripts/lab_radio.py, which run_swarm.sh
+#              of it beyond the range (scripts/lab_control.py, which run_swarm.sh
 #              starts in every lab run: it also writes the network's books)
 #   rate_kbit  the sender's egress rate (htb class for the impaired traffic)
 #   delay_ms, jitter_ms
@@ -62,6 +63,11 @@ for t in ip nft tc; do
 done
 
 lab_ok() { [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -le 255 ] || die "LAB = '$1': must be a number in [0, 255]"; }
+# The plan of names and addresses is written once, in scripts/wildfire/lab.py: its constants.
+lab_py=(/usr/bin/python3 "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/wildfire/lab.py")
+eval "$("${lab_py[@]}" shell)" || die "scripts/wildfire/lab.py shell failed"
+host() { echo "$LAB_PREFIX.$1.$2"; }  # lab host
+agent_addr() { host "$1" $((LAB_AGENT_BASE + $2)); }  # lab id
 ns_of() {  # lab role [id]
   case "$2" in
     fs) echo "wf$1-fs" ;;
@@ -73,12 +79,12 @@ ns_of() {  # lab role [id]
 }
 addr_of() {  # lab role [id]
   case "$2" in
-    fs) echo "198.18.$1.1" ;;
-    gs) echo "198.18.$1.2" ;;
-    watch) echo "198.18.$1.3" ;;
+    fs) host "$1" $LAB_FS ;;
+    gs) host "$1" $LAB_GS ;;
+    watch) host "$1" $LAB_WATCH ;;
     agent)
-      [[ "${3:-}" =~ ^[0-9]+$ ]] && [ "$3" -le 126 ] || die "agent id '${3:-}': must be in [0, 126]"
-      echo "198.18.$1.$((128 + $3))" ;;
+      [[ "${3:-}" =~ ^[0-9]+$ ]] && [ "$3" -lt $LAB_MAX_AGENTS ] || die "agent id '${3:-}': must be in [0, $((LAB_MAX_AGENTS - 1))]"
+      agent_addr "$1" "$3" ;;
     *) die "role '$2': must be fs, gs, agent or watch" ;;
   esac
 }
@@ -106,7 +112,7 @@ table inet wildfire {
   }
   chain in {
     type filter hook input priority 0; policy accept;
-    iifname != "lo" meta l4proto udp ip saddr != 198.18.0.0/15 counter drop
+    iifname != "lo" meta l4proto udp ip saddr != $LAB_NET counter drop
     iifname != "lo" meta nfproto ipv6 counter drop
   }
 }
@@ -121,7 +127,7 @@ delay_method() {
   ip -n "$probe" link set lo up
   if ip netns exec "$probe" tc qdisc add dev lo root netem delay 1ms > /dev/null 2>&1; then m=netem
   elif command -v iptables-legacy > /dev/null &&
-       ip netns exec "$probe" iptables-legacy -t mangle -A POSTROUTING -d 198.18.0.0/15 -j NFQUEUE --queue-num 0 > /dev/null 2>&1; then m=nfqueue
+       ip netns exec "$probe" iptables-legacy -t mangle -A POSTROUTING -d "$LAB_NET" -j NFQUEUE --queue-num 0 > /dev/null 2>&1; then m=nfqueue
   fi
   ip netns del "$probe"
   echo "$m"
@@ -168,12 +174,17 @@ impair() {  # ns dst loss_dst loss rate_kbit [delay_ms jitter_ms method books se
   return 0
 }
 
-# The network: section of a scenario, resolved by the strict loader.
-network_of() {  # config -> "loss rate delay jitter scope"
+# The network: section of a scenario, resolved by the strict loader (or its dump, as the
+# launcher has it: --scenario JSON).
+network_of() {  # config json -> "loss rate delay jitter scope"
   local bin dump
-  bin="${WILDFIRE_BIN:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin}/wildfire_sim"
-  [ -x "$bin" ] || die "build/bin/wildfire_sim is missing (scripts/build.sh)"
-  dump="$("$bin" ${1:+--config "$1"} --dump-config --json)" || exit 2
+  if [ -n "$2" ]; then
+    dump="$(cat "$2")" || die "up: --scenario $2: cannot read it"
+  else
+    bin="${WILDFIRE_BIN:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin}/wildfire_sim"
+    [ -x "$bin" ] || die "build/bin/wildfire_sim is missing (scripts/build.sh)"
+    dump="$("$bin" ${1:+--config "$1"} --dump-config --json)" || exit 2
+  fi
   /usr/bin/python3 -c '
 import json, sys
 n = json.load(sys.stdin)["network"]
@@ -184,19 +195,20 @@ cmd="${1:-}"; shift || true
 case "$cmd" in
   up)
     lab="${1:-}"; shift || true; lab_ok "$lab"
-    agents="" config="" books="/tmp/wildfire_netlab.$lab"
+    agents="" config="" scenario="" books="/tmp/wildfire_netlab.$lab"
     while [ $# -gt 0 ]; do
       case "$1" in
         --agents) agents="${2:-}"; shift 2 ;;
         --config) config="${2:-}"; shift 2 ;;
+        --scenario) scenario="${2:-}"; shift 2 ;;
         --books) books="${2:-}"; shift 2 ;;
         *) die "up: unknown argument '$1'" ;;
       esac
     done
-    [[ "$agents" =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le 127 ] ||
-      die "up: --agents N: N must be in [1, 127] (agent i is 198.18.L.(128 + i))"
+    [[ "$agents" =~ ^[0-9]+$ ]] && [ "$agents" -ge 1 ] && [ "$agents" -le $LAB_MAX_AGENTS ] ||
+      die "up: --agents N: N must be in [1, $LAB_MAX_AGENTS] (agent i is $LAB_PREFIX.L.($LAB_AGENT_BASE + i))"
     [ -z "$(namespaces "$lab")" ] || die "lab $lab exists (scripts/netlab.sh down $lab)"
-    read -r loss rate delay jitter scope < <(network_of "$config") || exit 2
+    read -r loss rate delay jitter scope < <(network_of "$config" "$scenario") || exit 2
     [ -n "${scope:-}" ] || exit 2
     method=none
     if awk -v d="$delay" 'BEGIN { exit !(d > 0) }'; then
@@ -214,7 +226,7 @@ case "$cmd" in
     # loses packets by pair: the map radio sends a pair's packets to the chain of its
     # loss level, l<k> dropping a packet with probability k/200 (k = 200: drop; no
     # element: no loss). network.loss for all pairs here; the distance radio
-    # (scripts/lab_radio.py) rewrites the map from the UAVs' positions.
+    # (scripts/lab_control.py) rewrites the map from the UAVs' positions.
     {
       echo "table bridge wildfire {"
       echo "  set cut { type ipv4_addr . ipv4_addr; }"
@@ -236,8 +248,9 @@ case "$cmd" in
     for ((i = 0; i < agents; i++)); do
       for ((j = 0; j < agents; j++)); do
         [ $i -eq $j ] && continue
-        pairs+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)), "
-        [ "$level" -gt 0 ] && lost+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)) : $verdict, "
+        pair="$(agent_addr "$lab" $i) . $(agent_addr "$lab" $j)"
+        pairs+="$pair, "
+        [ "$level" -gt 0 ] && lost+="$pair : $verdict, "
       done
     done
     if [ -n "$pairs" ]; then
@@ -254,43 +267,29 @@ case "$cmd" in
     # impairs the whole /24, the rest of it on the sender's egress.
     if [ "$scope" = all ]; then
       for ns in "wf$lab-fs" "wf$lab-gs"; do
-        impair "$ns" "198.18.$lab.0/24" "198.18.$lab.0/24" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" 1000 || fail "impairments of $ns"
+        impair "$ns" "$(host "$lab" 0)/24" "$(host "$lab" 0)/24" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" 1000 || fail "impairments of $ns"
       done
-      dst="198.18.$lab.0/24" loss_dst="198.18.$lab.0/25"
+      dst="$(host "$lab" 0)/24" loss_dst="$(host "$lab" 0)/25"
     else
-      dst="198.18.$lab.128/25" loss_dst=-
+      dst="$(agent_addr "$lab" 0)/25" loss_dst=-
     fi
     for ((i = 0; i < agents; i++)); do
       impair "wf$lab-a$i" "$dst" "$loss_dst" "$loss" "$rate" "$delay" "$jitter" "$method" "$books" "$i" || fail "impairments of agent $i"
     done
-    echo "netlab: lab $lab up: $agents agents on 198.18.$lab.0/24 (fire server .1, ground station .2, watcher .3, agents .128+);" \
+    echo "netlab: lab $lab up: $agents agents on $(host "$lab" 0)/24 (fire server .$LAB_FS, ground station .$LAB_GS, watcher .$LAB_WATCH, agents .$LAB_AGENT_BASE+);" \
       "loss $loss, rate ${rate} kbit (0: unlimited), delay ${delay} +- ${jitter} ms ($method), scope $scope"
     ;;
   cut)
-    # --print: the nft statement only, for a caller that fires it on time (lab_schedule.py).
+    # --print: the nft statement only, for a caller that fires it on time.
     print=0; [ "${1:-}" = "--print" ] && { print=1; shift; }
-    lab="${1:-}"; lab_ok "$lab"; spec="${2:-}"
-    [[ "$spec" =~ ^[0-9,]+(\;[0-9,]+)+$ ]] || die "cut: groups '$spec': must be like '0,1,2;3,4'"
-    IFS=';' read -r -a groups <<< "$spec"
-    # The bridge drops every frame between two groups, both ways: one set, one
-    # command, so a cut takes effect everywhere at one moment.
-    elems=""
-    for ((g = 0; g < ${#groups[@]}; g++)); do
-      for ((h = 0; h < ${#groups[@]}; h++)); do
-        [ $h -eq $g ] && continue
-        for i in ${groups[$g]//,/ }; do
-          for j in ${groups[$h]//,/ }; do elems+="198.18.$lab.$((128 + i)) . 198.18.$lab.$((128 + j)), "; done
-        done
-      done
-    done
-    for i in ${spec//[,;]/ }; do [ "$i" -le 126 ] || die "cut: agent id $i: must be in [0, 126]"; done
-    stmt="add element bridge wildfire cut { ${elems%, } }"
+    lab="${1:-}"; lab_ok "$lab"
+    stmt="$("${lab_py[@]}" cut "$lab" "${2:-}")" || exit 2
     if [ $print -eq 1 ]; then echo "$stmt"; else ip netns exec "wf$lab-br" nft "$stmt" || die "cut: the bridge refused the rule"; fi
     ;;
   heal)
     print=0; [ "${1:-}" = "--print" ] && { print=1; shift; }
     lab="${1:-}"; lab_ok "$lab"
-    stmt="flush set bridge wildfire cut"
+    stmt="$("${lab_py[@]}" heal "$lab")" || exit 2
     if [ $print -eq 1 ]; then echo "$stmt"; else ip netns exec "wf$lab-br" nft "$stmt" || die "heal: the bridge refused"; fi
     ;;
   exec)
@@ -311,7 +310,7 @@ case "$cmd" in
     for l in $labs; do
       n="$(namespaces "$l" | grep -cE -- "-a[0-9]+$")"
       cut="$(ip netns exec "wf$l-br" nft list set bridge wildfire cut 2>/dev/null | grep -o '198[0-9.]* \. 198[0-9.]*' | wc -l)"
-      echo "lab $l: $(namespaces "$l" | wc -l) namespaces ($n agents), 198.18.$l.0/24, $cut directed pairs cut"
+      echo "lab $l: $(namespaces "$l" | wc -l) namespaces ($n agents), $(host "$l" 0)/24, $cut directed pairs cut"
     done
     ;;
   down)

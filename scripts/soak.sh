@@ -12,8 +12,6 @@
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 case "${1:-}" in -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
-if [ -z "${WILDFIRE_BIN:-}" ] && [ ! -x "$root/build/bin/uav_agent" ]; then
-  bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1
-fi
+bash "$root/scripts/build_if_missing.sh" uav_agent || exit 1
 cd "$root/scripts" && exec /usr/bin/python3 -c 'import sys; from wildfire import soak; sys.exit(soak.main(sys.argv[1:]))' \
   --root "$root" "$@"

@@ -37,7 +37,7 @@ if [ -n "$test" ]; then
   [[ "$test" =~ ^[A-Za-z0-9_.]+$ ]] || { echo "stress: --test must be a test name, not '$test'" >&2; exit 2; }
   runs=0 suites=0
 fi
-[ -x "$root/build/bin/fire_server" ] || { bash "$root/scripts/setup.sh" && bash "$root/scripts/build.sh" || exit 1; }
+bash "$root/scripts/build_if_missing.sh" fire_server || exit 1
 if [ -n "$test" ] && ! (cd "$root/build" && ctest -N -R "^$test\$" | grep -c "Test *#" > /dev/null); then
   echo "stress: no test named '$test' (ctest -N lists them)" >&2; exit 2
 fi

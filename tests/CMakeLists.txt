@@ -93,8 +93,10 @@ endforeach()
 
 # The Python side (pytest, Debian's python3-pytest): the sweep end to end, the capacity fit, the
 # sums of the agents' closing reports, the supervisor module every script uses (domains,
-# process groups, shm clean-up, exit codes), and the lab controllers' nftables session. No cache and no bytecode is written into the tree.
-foreach(t sweep supervisor capacity agent_reports nft_session)
+# process groups, shm clean-up, exit codes), the run plan (run_swarm.sh's processes, flags and
+# lab addresses) and the lab controller's nftables session. No cache and no bytecode is written
+# into the tree.
+foreach(t sweep supervisor capacity agent_reports nft_session run_plan)
   add_test(NAME ${t} COMMAND ${WILDFIRE_TEST_LAUNCHER} /usr/bin/python3 -m pytest -p no:cacheprovider -q
     ${CMAKE_CURRENT_SOURCE_DIR}/unit/${t}_test.py)
   set_tests_properties(${t} PROPERTIES LABELS unit TIMEOUT ${t180}

@@ -1,5 +1,5 @@
-"""A long-lived nftables session in a namespace, for the lab's controllers (lab_radio.py,
-lab_schedule.py): a statement takes effect in milliseconds, with nothing spawned per
+"""A long-lived nftables session in a namespace, for the lab's controller (lab_control.py:
+its radio, schedule and books share one): a statement takes effect in milliseconds, with nothing spawned per
 statement.
 
 `nft -i` keeps every line it is given in its line editor's history for as long as it runs

@@ -22,7 +22,7 @@ import subprocess
 import sys
 import time
 
-from wildfire import supervisor
+from wildfire import lab, supervisor
 
 DT_S = 0.1  # the paper scenario's step (the soak's scenario keeps it)
 
@@ -108,7 +108,7 @@ def role_of(cmd):
     if exe == "delay_stage":
         return "delay_stage"
     for a in cmd[1:3]:
-        for helper in ("lab_radio.py", "lab_schedule.py"):
+        for helper in ("lab_control.py",):
             if a.endswith(helper):
                 return helper[:-3]
     if exe == "nft":
@@ -127,7 +127,7 @@ class Run:
         lab = set()
         if os.path.isdir(supervisor.NETNS_DIR):
             for n in os.listdir(supervisor.NETNS_DIR):
-                if n.startswith("wf%d-" % self.domain):
+                if n.startswith(lab.prefix(self.domain)):
                     ino = netns_inode(os.path.join(supervisor.NETNS_DIR, n))
                     if ino:
                         lab.add(ino)
@@ -216,8 +216,8 @@ def plot(samples, faults, path):
     by = {}
     for s in samples:
         by.setdefault((s["role"], s["pid"]), []).append(s)
-    colours = {"fire_server": "tab:red", "ground_station": "tab:blue", "lab_radio": "tab:green",
-               "lab_schedule": "tab:olive", "delay_stage": "tab:brown", "nft": "tab:gray"}
+    colours = {"fire_server": "tab:red", "ground_station": "tab:blue", "lab_control": "tab:green",
+               "delay_stage": "tab:brown", "nft": "tab:gray"}
     labelled = set()
     for (role, pid), rows in sorted(by.items()):
         kind = "uav_agent" if role.startswith("uav_agent") else role

@@ -6,7 +6,7 @@ scripts/sweep.py, tests/integration/lib.sh), so that there is one rule for each 
 
 DDS domains. A domain is free when its discovery port (7400 + 250 D + 2, where the fire
 server listens) is bound by no UDP socket of this network namespace and no network lab of
-that number exists (scripts/netlab.sh makes namespaces wf<D>-*). The domains are split in two
+that number exists (namespaces wf<D>-*: scripts/wildfire/lab.py). The domains are split in two
 disjoint ranges:
   AUTO_DOMAINS  [20, 119]   what run_swarm.sh (without --domain) and sweep.py pick themselves:
                             the first free one walking the range from an offset derived from
@@ -16,8 +16,12 @@ disjoint ranges:
                             past 65535 from the 62nd participant, and swarm_100 met it).
 So a test never collides with a run or a sweep that someone starts beside it.
 
-Process groups. Every program is started in a session (and so a process group) of its own;
-stopping it signals the whole group: SIGTERM, then SIGKILL after a bounded grace.
+Process groups. Every program is started in a process group of its own, so that stopping it
+signals all it started: SIGTERM, then SIGKILL after a bounded grace. The programs of a run stay
+in the launcher's session (start(session=False)): a session of its own (setsid) would put each in
+a scheduler autogroup of its own (sched_autogroup_enabled), and the fire server, one group among
+a dozen, would get a twelfth of the cores (measured on the paper run: 1.2x slower stepping). A
+whole run that sweep.py starts gets a session of its own (it is one group there).
 
 Shared memory. Fast DDS leaves files in /dev/shm (fastrtps_*, fastdds_*, fast_datasharing_*,
 sem.*) when a process dies; a run removes the ones that appeared since it started and that no
@@ -38,6 +42,10 @@ import signal
 import subprocess
 import sys
 import time
+
+if __package__ in (None, ""):  # run as a script (the shell scripts do): its package is beside it
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from wildfire import lab  # noqa: E402
 
 AUTO_DOMAINS = (20, 119)
 TEST_DOMAINS = (120, 231)
@@ -95,7 +103,7 @@ def lab_exists(domain):
         names = os.listdir(NETNS_DIR)
     except OSError:
         return False
-    prefix = "wf%d-" % domain
+    prefix = lab.prefix(domain)
     return any(n.startswith(prefix) for n in names)
 
 
@@ -135,9 +143,12 @@ def test_domain(pid):
 # Process groups.
 
 
-def start(cmd, **kwargs):
-    """Starts `cmd` in a session and process group of its own (its pid is the group's id)."""
-    return subprocess.Popen(cmd, start_new_session=True, **kwargs)
+def start(cmd, session=True, **kwargs):
+    """Starts `cmd` in a process group of its own (its pid is the group's id), and in a session
+    of its own unless `session` is False (see the module's doc)."""
+    if session:
+        return subprocess.Popen(cmd, start_new_session=True, **kwargs)
+    return subprocess.Popen(cmd, process_group=0, **kwargs)
 
 
 def group_members(pgid):

@@ -1,36 +1,49 @@
 #!/usr/bin/python3
-"""The network lab's radio and its books (run_swarm.sh --netns runs it in every lab run).
+"""The network lab's controller: its radio, its partition schedule and its books, one process
+with one nftables session (run_swarm.sh --netns runs it in every lab run).
 
-  lab_radio.py RUN_DIR LAB UAVS DT_S LOSS RADIO [BOOKS_DIR [INITIAL_UAVS_CSV]]
+  lab_control.py RUN_DIR LAB SCENARIO_JSON [--books DIR] [--initial UAVS_CSV]
 
-RADIO is "fixed" or "distance/RANGE_M/LOSS_AT_RANGE/EXPONENT" (scenario.py swarm-fields).
+SCENARIO_JSON is the run's scenario as the programs print it (`--dump-config --json`): the team's
+size, dt_s and the network: section are read from it, nothing is re-derived. Addresses and the
+bridge's statements are the lab's plan (scripts/wildfire/lab.py).
 
-The lab's bridge sends a packet from agent A to agent B through the chain of the pair's loss
-level in its map `radio` (level k drops with probability k / 200; scripts/netlab.sh up sets
-every pair to network.loss). With the distance radio this process keeps a pair's level at
-200 p(d), moved when it is HYSTERESIS levels off (or the pair crosses the range), where d is the pair's
-distance in the ground station's latest complete step of RUN_DIR/uavs.csv (complete when
-every UAV has its row, or the next step begins; before the first, the team's start positions,
-step 0 of INITIAL_UAVS_CSV; "lab_radio: ready" on stdout once they are in place) and
+The radio. The lab's bridge sends a packet from agent A to agent B through the chain of the
+pair's loss level in its map `radio` (level k drops with probability k / 200; scripts/netlab.sh
+up sets every pair to network.loss). With network.radio.model = distance this process keeps a
+pair's level at 200 p(d), moved when it is HYSTERESIS levels off (or the pair crosses the
+range), where d is the pair's distance in the ground station's latest complete step of
+RUN_DIR/uavs.csv (complete when every UAV has its row, or the next step begins; before the
+first, the team's start positions, step 0 of UAVS_CSV) and
 
     p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent   for d <= range_m, 1 beyond.
 
-Each update is one nftables transaction (one line to a long-lived `nft -i`, renewed every
-thousand commands: scripts/wildfire/nft_session.py) holding only the
-pairs whose interval changed, so the network always has one consistent picture. Every update
-is a row of RUN_DIR/radio.csv: wall_s, step (of the positions), lag_steps (how many steps the
-station had recorded past them once the update was in place), pairs_changed, apply_ms.
+Each update is one nftables transaction holding only the pairs whose interval changed, so the
+network always has one consistent picture. Every update is a row of RUN_DIR/radio.csv: wall_s,
+step (of the positions), lag_steps (how many steps the station had recorded past them once the
+update was in place), pairs_changed, apply_ms.
 
-Every second of wall time, and once at the end, the bridge's counters (RTPS user-data packets
-per ordered pair, before and after its drops) go to RUN_DIR/network.csv:
-t_s,src,dst,dist_m,packets,dropped,delay_ms_mean, a row for each pair that carried a packet
-in the interval (t_s: the run's simulated time at the sample; dist_m: the pair's mean distance
-over the steps of the interval; delay_ms_mean: what the sender's delay stage, whose books are
-BOOKS_DIR/delay_wf<LAB>-a<i>.csv, held the pair's packets for in its seconds that ended in the
-interval, empty without a stage). In every lab run.
+The schedule. network.partitions, on the run's simulated time (the station's last row of
+RUN_DIR/metrics.csv times dt_s, polled every 5 ms while one is due): each cut at from_s and
+heal at until_s is one statement, written to RUN_DIR/partitions.csv:
+step,t_s,action,groups,in_effect_step (the step it was fired at, and the station's row once nft
+confirmed it).
 
-Ends when the run ends (its summary is written) or on SIGTERM, after the last books; bounded.
+The books. Every second of wall time, and once at the end, the bridge's counters (RTPS user-data
+packets per ordered pair, before and after its drops) go to RUN_DIR/network.csv:
+t_s,src,dst,dist_m,packets,dropped,delay_ms_mean, a row for each pair that carried a packet in
+the interval (t_s: the run's simulated time at the sample; dist_m: the pair's mean distance over
+the steps of the interval; delay_ms_mean: what the sender's delay stage, whose books are
+DIR/delay_wf<LAB>-a<i>.csv, held the pair's packets for in its seconds that ended in the
+interval, empty without a stage).
+
+The session is one long-lived `nft -i` (renewed every thousand commands:
+scripts/wildfire/nft_session.py); "lab_control: ready" on stdout once the start positions are in
+place. Ends when the run ends (its summary is written) or on SIGTERM, after the last books;
+bounded by a day.
 """
+import argparse
+import json
 import math
 import os
 import re
@@ -39,13 +52,15 @@ import signal
 import sys
 import time
 
+from wildfire import lab as lab_plan
 from wildfire.nft_session import NftSession, NftSessionError
 
 POLL_S = 0.02
+SCHEDULE_POLL_S = 0.005  # while a cut or heal is due: it fires within a few ms of its step
 LEVELS = 200  # the bridge's loss levels: level k drops k / LEVELS of the packets
 HYSTERESIS = 2  # a pair's level moves when the wanted one is this far off: p within 0.01
 BOOKS_EVERY_S = 1.0
-COUNTER = re.compile(r"198\.18\.\d+\.(\d+) \. 198\.18\.\d+\.(\d+) counter packets (\d+)")
+COUNTER = re.compile(r"(\d+\.\d+\.\d+\.\d+) \. (\d+\.\d+\.\d+\.\d+) counter packets (\d+)")
 
 
 class Tail:
@@ -115,15 +130,62 @@ def level(d, loss, radio):
     return min(LEVELS - 1, max(0, int(p * LEVELS + 0.5)))  # within range never all
 
 
-class LabRadio:
-    """The radio of one lab run: the nft verdict map from the live positions, and the books."""
+def distance_radio(doc):
+    """(range_m, loss_at_range, exponent) of the scenario's distance radio (range_m 0: the
+    controller's comm.range_m), None for the fixed one."""
+    r = doc["network"]["radio"]
+    if r["model"] != "distance":
+        return None
+    return (r["range_m"] or doc["comm"]["range_m"], r["loss_at_range"], r["exponent"])
 
-    def __init__(self, run, lab, uavs, dt, loss, radio, books_dir):
-        self.run_dir, self.lab, self.uavs, self.dt, self.loss, self.radio = (
-            run, lab, uavs, dt, loss, radio)
-        # Two sessions: an update never waits behind a listing of the books.
-        self.updater = NftSession("wf%d-br" % lab)
-        self.lister = NftSession("wf%d-br" % lab)
+
+class Schedule:
+    """The partitions of network.partitions, fired on the run's simulated time."""
+
+    def __init__(self, run, lab, dt, partitions):
+        self.dt = dt
+        self.events = []  # (at_s, action, "0,1;2,3", statement), in the section's order
+        for part in partitions:
+            spec = ";".join(",".join(str(i) for i in g) for g in part["groups"])
+            self.events.append((part["from_s"], "cut", spec,
+                                lab_plan.cut_statement(lab, part["groups"])))
+            self.events.append((part["until_s"], "heal", spec, lab_plan.heal_statement()))
+        self.metrics = Tail(os.path.join(run, "metrics.csv"))
+        self.rows = -1  # the station's rows past the header
+        self.out = None
+        if self.events:
+            self.out = open(os.path.join(run, "partitions.csv"), "w", buffering=1)
+            self.out.write("step,t_s,action,groups,in_effect_step\n")
+
+    def pending(self):
+        return bool(self.events)
+
+    def poll(self):
+        self.rows += len(self.metrics.lines())
+        return self.rows
+
+    def fire_due(self, nft):
+        """Fires every event whose time the run has reached, each confirmed before the next."""
+        while self.events and self.poll() * self.dt >= self.events[0][0]:
+            _, action, spec, stmt = self.events.pop(0)
+            fired = self.rows
+            # The listing ends with the table's closing brace: the statement before it is in place.
+            nft.run(stmt + "\nlist set bridge wildfire cut")
+            self.out.write("%d,%g,%s,%s,%d\n" % (fired, fired * self.dt, action,
+                                                 spec.replace(",", " "), self.poll()))
+
+
+class LabController:
+    """One lab run's controller: the nft verdict map from the live positions, the partition
+    schedule and the books, through one nftables session."""
+
+    def __init__(self, run, lab, doc, books_dir):
+        net = doc["network"]
+        uavs, dt, loss = doc["team"]["uavs"], doc["dt_s"], net["loss"]
+        self.run_dir, self.lab, self.uavs, self.dt, self.loss = run, lab, uavs, dt, loss
+        self.radio = distance_radio(doc)
+        self.nft = NftSession(lab_plan.bridge(lab))
+        self.schedule = Schedule(run, lab, dt, net["partitions"])
         self.positions = Positions(os.path.join(run, "uavs.csv"), uavs)
         level0 = level(0, loss, None)
         self.current = {(i, j): level0 for i in range(uavs) for j in range(uavs) if i != j}
@@ -134,15 +196,20 @@ class LabRadio:
         self.last_tx, self.last_rx = {}, {}
         self.t0 = time.monotonic()
         self.dist_sum = {}  # by ordered pair: [sum, steps] of its distance over the books' interval
-        self.stages = [(i, Tail(os.path.join(books_dir, "delay_wf%d-a%d.csv" % (lab, i))))
+        self.stages = [(i, Tail(os.path.join(books_dir, "delay_%s.csv"
+                                             % lab_plan.namespace(lab, "agent", i))))
                        for i in range(uavs)] if books_dir else []
 
     def addr(self, i):
-        return "198.18.%d.%d" % (self.lab, 128 + i)
+        return lab_plan.address(self.lab, "agent", i)
 
     def counters(self, name):
-        return {(int(a) - 128, int(b) - 128): int(n) for a, b, n in
-                COUNTER.findall(self.lister.run("list set bridge wildfire " + name))}
+        out = {}
+        for a, b, n in COUNTER.findall(self.nft.run("list set bridge wildfire " + name)):
+            pair = (lab_plan.agent_of(a), lab_plan.agent_of(b))
+            if None not in pair:
+                out[pair] = int(n)
+        return out
 
     def dist(self, i, j):
         a, b = self.positions.pos.get(i), self.positions.pos.get(j)
@@ -167,8 +234,8 @@ class LabRadio:
                 f = line.split(",")
                 if len(f) != 4 or f[0] == "monotonic_s":
                     continue
-                dst = int(f[1].rsplit(".", 1)[1]) - 128
-                if dst < 0:
+                dst = lab_plan.agent_of(f[1])
+                if dst is None:
                     continue  # to the fire server or the station (scope all)
                 acc = out.setdefault((src, dst), [0, 0.0])
                 acc[0] += int(f[2])
@@ -209,10 +276,10 @@ class LabRadio:
         if new:
             stmts.append("add element bridge wildfire radio { %s }" % ", ".join(new))
         # One line, one transaction; the echo after it says the transaction is done.
-        out = self.updater.run("; ".join(stmts) + "\nlist set bridge wildfire cut")
+        out = self.nft.run("; ".join(stmts) + "\nlist set bridge wildfire cut")
         for line in out.splitlines():
             if line.startswith("Error"):
-                print("lab_radio: nft refused an update: %s" % line.strip(), file=sys.stderr)
+                print("lab_control: nft refused an update: %s" % line.strip(), file=sys.stderr)
         apply_ms = 1000 * (time.monotonic() - started)
         self.positions.poll()  # how far the station got meanwhile (a completed step stays fresh)
         self.radio_f.write("%.3f,%d,%d,%d,%.2f\n" % (
@@ -254,6 +321,7 @@ class LabRadio:
         next_books = self.t0 + BOOKS_EVERY_S
         while not stop and time.monotonic() < deadline:
             ended = os.path.exists(os.path.join(self.run_dir, "summary.json"))
+            self.schedule.fire_due(self.nft)
             self.positions.poll()
             if self.positions.take_fresh():
                 self.add_distances()
@@ -265,32 +333,33 @@ class LabRadio:
                 next_books = now + BOOKS_EVERY_S
             if ended:
                 break
-            select.select([], [], [], POLL_S)
+            select.select([], [], [], SCHEDULE_POLL_S if self.schedule.pending() else POLL_S)
         self.positions.close()
         self.take_books()
-        self.updater.close()
-        self.lister.close()
+        self.nft.close()
 
 
-def main():
-    run, lab, uavs, dt, loss, radio_arg = sys.argv[1:7]
-    books_dir = sys.argv[7] if len(sys.argv) > 7 else None
-    initial = sys.argv[8] if len(sys.argv) > 8 else None
-    radio = None
-    if radio_arg != "fixed":
-        _, r, a, e = radio_arg.split("/")
-        radio = (float(r), float(a), float(e))
+def main(argv):
+    ap = argparse.ArgumentParser(prog="lab_control.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("run_dir")
+    ap.add_argument("lab", type=int)
+    ap.add_argument("scenario", help="the run's scenario: --dump-config --json")
+    ap.add_argument("--books", help="the lab's books (the delay stages' CSVs)")
+    ap.add_argument("--initial", help="the team's start positions (uavs.csv's form, step 0)")
+    a = ap.parse_args(argv)
+    with open(a.scenario) as f:
+        doc = json.load(f)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-    lab_radio = LabRadio(run, int(lab), int(uavs), float(dt), float(loss), radio, books_dir)
-    if initial and radio is not None:
-        lab_radio.start_from(initial)
-    print("lab_radio: ready", flush=True)
-    lab_radio.serve(stop)
+    control = LabController(a.run_dir, a.lab, doc, a.books)
+    if a.initial and control.radio is not None:
+        control.start_from(a.initial)
+    print("lab_control: ready", flush=True)
+    control.serve(stop)
 
 
 if __name__ == "__main__":
     try:
-        main()
-    except NftSessionError as e:
-        sys.exit("lab_radio: %s" % e)
+        main(sys.argv[1:])
+    except (NftSessionError, OSError, ValueError, KeyError) as e:
+        sys.exit("lab_control: %s: %s" % (type(e).__name__, e))
