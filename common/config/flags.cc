@@ -187,6 +187,10 @@ std::string FlagSet::Usage() const {
 
 void ScenarioFlags::AddTo(FlagSet* f) {
   f->String("config", &config, "FILE", "scenario YAML overriding the embedded paper scenario");
+  f->Parsed("set", "KEY=VALUE",
+            "one scenario key over --config (repeatable; VALUE in YAML: --set seed=3, --set "
+            "network.radio={model: distance})",
+            [this](const std::string& v) { sets.push_back(ParseKeyValue(v)); });
   f->Int("uavs", &uavs, 1, 1000, "N", "team size (team.uavs)");
   f->Int("steps", &steps, 1, 100000000, "K", "steps to run (steps)");
   f->Uint64("seed", &seed, "S", "scenario seed (seed)");
@@ -231,8 +235,10 @@ int ReportError(const std::string& program, int argc, char** argv, const std::ex
 }
 
 Scenario ScenarioFlags::Resolve() const {
-  return Override(config.empty() ? DefaultScenario() : LoadScenarioFile(config),
-                  config.empty() ? "command line" : config + " + command line");
+  if (config.empty())
+    return Override(sets.empty() ? DefaultScenario() : LoadScenarioFromString("", "--set", sets),
+                    "command line");
+  return Override(LoadScenarioFile(config, sets), config + " + command line");
 }
 
 Scenario ScenarioFlags::Override(Scenario s, const std::string& source) const {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "config/load_scenario.h"
 #include "config/scenario.h"
 
 namespace wildfire {
@@ -82,7 +83,8 @@ class FlagSet {
 // The flags every program takes to choose its scenario: the embedded paper
 // scenario, overridden by --config FILE, overridden by the single-key flags.
 struct ScenarioFlags {
-  std::string config;  // empty: the embedded default
+  std::string config;          // empty: the embedded default
+  std::vector<KeyValue> sets;  // --set KEY=VALUE, over the file, in order
   std::optional<int> uavs, steps;
   std::optional<uint64_t> seed;
   std::optional<double> loss;

@@ -590,7 +590,43 @@ std::string ScenarioWarnings(const Scenario& s) {
   return out.str();
 }
 
-Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source) {
+namespace {
+
+// Each --set over the file's keys: a map is its sub-keys, anything else the key's value.
+void ApplySets(const std::vector<KeyValue>& sets, const std::string& source,
+               std::map<std::string, YAML::Node>* flat) {
+  for (const auto& [key, text] : sets) {
+    YAML::Node value;
+    try {
+      value = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError("--set " + key + "=" + text + ": not valid YAML: " + e.what(), key, text,
+                        "must be valid YAML");
+    }
+    if (value.IsNull())
+      throw ConfigError("--set " + key + "=" + text + ": has no value", key, text, "has no value");
+    if (value.IsMap()) {
+      Flatten(value, key + ".", source, flat);
+    } else {
+      YAML::Node wrapper;
+      wrapper[key] = value;  // the same rule for lists as in a file
+      Flatten(wrapper, "", source, flat);
+    }
+  }
+}
+
+}  // namespace
+
+KeyValue ParseKeyValue(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set " + text + ": must be KEY=VALUE (a scenario key, e.g. seed=3)",
+                      "--set", text, "must be KEY=VALUE");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source,
+                                const std::vector<KeyValue>& sets) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -598,13 +634,15 @@ Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string&
     throw ConfigError(source + ": not valid YAML: " + e.what());
   }
   Scenario s = DefaultScenario();
-  if (root.IsNull()) {
+  if (root.IsNull() && sets.empty()) {
     ValidateScenario(s, source);
     return s;
   }
-  if (!root.IsMap()) throw ConfigError(source + ": the top level must be a map of scenario keys");
+  if (!root.IsNull() && !root.IsMap())
+    throw ConfigError(source + ": the top level must be a map of scenario keys");
   std::map<std::string, YAML::Node> flat;
-  Flatten(root, "", source, &flat);
+  if (!root.IsNull()) Flatten(root, "", source, &flat);
+  ApplySets(sets, source, &flat);
   Loader loader(std::move(flat), source);
   VisitScenario(s, loader);
   loader.CheckAllUsed();
@@ -612,12 +650,12 @@ Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string&
   return s;
 }
 
-Scenario LoadScenarioFile(const std::string& path) {
+Scenario LoadScenarioFile(const std::string& path, const std::vector<KeyValue>& sets) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open scenario file");
   std::stringstream buf;
   buf << in.rdbuf();
-  return LoadScenarioFromString(buf.str(), path);
+  return LoadScenarioFromString(buf.str(), sets.empty() ? path : path + " + --set", sets);
 }
 
 std::string DumpScenario(const Scenario& scenario) {

@@ -8,6 +8,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "config/mode.h"
 #include "config/scenario.h"
@@ -39,10 +41,17 @@ class ConfigError : public std::runtime_error {
 // documented choices.
 Scenario DefaultScenario();
 
-// Default overridden by the YAML text; `source` names it in messages.
-Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source);
-// Default overridden by the file at `path`.
-Scenario LoadScenarioFile(const std::string& path);
+// One key's value given on its own (--set KEY=VALUE): VALUE is YAML (a scalar, a map of the
+// key's sub-keys, or network.partitions' list), read as if it stood at KEY in the file.
+using KeyValue = std::pair<std::string, std::string>;
+
+// Default overridden by the YAML text, then by `sets` in order; `source` names it in messages.
+Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source,
+                                const std::vector<KeyValue>& sets = {});
+// Default overridden by the file at `path`, then by `sets`.
+Scenario LoadScenarioFile(const std::string& path, const std::vector<KeyValue>& sets = {});
+// "KEY=VALUE" as a KeyValue; throws ConfigError (naming --set) without a key or an '='.
+KeyValue ParseKeyValue(const std::string& text);
 
 // Checks every range and cross-field rule; throws ConfigError naming `source`.
 void ValidateScenario(const Scenario& s, const std::string& source);

@@ -153,5 +153,54 @@ TEST(LoadScenarioTest, MissingAndUnparsableFiles) {
   EXPECT_NE(ErrorOf("- 1\n- 2\n").find("top level must be a map"), std::string::npos);
 }
 
+std::string SetErrorOf(const std::string& yaml, const std::vector<KeyValue>& sets) {
+  try {
+    LoadScenarioFromString(yaml, "test.yaml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoadScenarioTest, SetOverridesTheFileKeyByKey) {
+  const Scenario s = LoadScenarioFromString(
+      "seed: 9\ncamera:\n  w: 0.07\n", "test.yaml",
+      {{"seed", "3"},
+       {"camera.w", "0.08"},
+       {"network.radio", "{model: distance, exponent: 3}"},
+       {"network.partitions", "[{from_s: 1, until_s: 2, groups: [[0], [1]]}]"},
+       {"seed", "4"}});
+  EXPECT_EQ(s.seed, 4u);  // the last --set of a key wins
+  EXPECT_DOUBLE_EQ(s.camera.w, 0.08);
+  EXPECT_EQ(s.network.radio.model, "distance");
+  EXPECT_DOUBLE_EQ(s.network.radio.exponent, 3);
+  ASSERT_EQ(s.network.partitions.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.network.partitions[0].until_s, 2);
+  // A --set of every key of a dump gives the dump back: the same loader, the same rules.
+  EXPECT_EQ(DumpScenario(LoadScenarioFromString("", "x", {{"steps", "6000"}})),
+            DumpScenario(DefaultScenario()));
+}
+
+TEST(LoadScenarioTest, SetIsAsStrictAsTheFile) {
+  EXPECT_NE(SetErrorOf("", {{"camera.thetaa_deg", "30"}}).find("unknown key 'camera.thetaa_deg'"),
+            std::string::npos);
+  EXPECT_EQ(SetErrorOf("", {{"camera.theta1_deg", "abc"}}),
+            "test.yaml: camera.theta1_deg = abc: must be a number");
+  EXPECT_NE(SetErrorOf("", {{"seed", ""}}).find("--set seed=: has no value"), std::string::npos);
+  EXPECT_NE(SetErrorOf("", {{"seed", "[1"}}).find("--set seed=[1: not valid YAML"),
+            std::string::npos);
+  EXPECT_NE(SetErrorOf("", {{"camera.w", "[1, 2]"}}).find("must be a scalar or a map"),
+            std::string::npos);
+  EXPECT_EQ(ParseKeyValue("a.b=c=d"), (KeyValue{"a.b", "c=d"}));
+  for (const char* bad : {"seed", "=3"}) {
+    try {
+      ParseKeyValue(bad);
+      FAIL() << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("must be KEY=VALUE"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace wildfire

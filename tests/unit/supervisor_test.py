@@ -1,10 +1,8 @@
 """scripts/wildfire/supervisor.py and scenario.py (pytest): the domain rule skips a bound port
 and keeps runs and tests apart; run_swarm.sh passes a program's exit code through and stops its
 process groups; a process group is killed, even one that ignores SIGTERM; the shared-memory
-clean-up removes only the run's unmapped files; the YAML written from the JSON dump is the
-programs' own, byte for byte.
+clean-up removes only the run's unmapped files; --check --json names the key, value and rule.
 """
-import json
 import mmap
 import os
 import re
@@ -165,22 +163,7 @@ def test_run_swarm_passes_the_exit_code_through(work, who, server, station, code
 
 
 # ---------------------------------------------------------------------------------------------
-# scenario.py: the JSON dump read back, and written as the programs' YAML.
-
-
-def test_yaml_from_the_json_dump_is_the_programs_own(work):
-    cases = [[], ["--uavs", "7", "--loss", "0.3", "--seed", "123456789012345"]]
-    config = os.path.join(work, "awkward.yaml")
-    with open(config, "w") as f:
-        f.write('fire:\n  ros_raster: "a \\"b\\" \\\\ c.npy"\n  wind_dir_mean_rad: 0.1000000000001\n'
-                'network:\n  scope: all\n  partitions: [{from_s: 1.5, until_s: 20, groups: [[0, 1], [2]]}]\n'
-                'team:\n  uavs: 3\n')
-    cases.append(["--config", config])
-    for args in cases:
-        yaml_text = subprocess.run([SIM] + args + ["--dump-config"], capture_output=True,
-                                   text=True, check=True).stdout
-        flat = scenario.dump(SIM, args)
-        assert scenario.to_yaml(flat) == yaml_text, args
+# scenario.py: the program's verdict on a scenario.
 
 
 def test_check_verdicts():
@@ -190,16 +173,3 @@ def test_check_verdicts():
     assert v["rule"] == "must be in [0, 1]"
     p = subprocess.run([SIM, "--json"], capture_output=True, text=True)
     assert p.returncode == 2 and "--json takes effect only with --dump-config or --check" in p.stderr
-
-
-def test_swarm_fields(tmp_path):
-    out = subprocess.run([SIM, "--dump-config", "--json"], capture_output=True, text=True,
-                         check=True).stdout
-    assert scenario.swarm_fields(json.loads(out)) == "10 0.1 0.0 0.0 0.0 0.0 agents fixed -"
-    # The distance radio's range resolves to comm.range_m when it is not given.
-    cfg = tmp_path / "radio.yaml"
-    cfg.write_text("comm: {range_m: 80}\nnetwork: {radio: {model: distance, exponent: 3}}\n")
-    out = subprocess.run([SIM, "--config", str(cfg), "--dump-config", "--json"],
-                         capture_output=True, text=True, check=True).stdout
-    assert scenario.swarm_fields(json.loads(out)) == \
-        "10 0.1 0.0 0.0 0.0 0.0 agents distance/80.0/0.6/3.0 -"

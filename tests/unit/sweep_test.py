@@ -11,6 +11,8 @@
     range, --speed passed to realtime points, a mode run_swarm.sh --help does not list refused.
 """
 import csv
+import hashlib
+import json
 import os
 import re
 import shutil
@@ -277,6 +279,40 @@ def test_resume(work, grid):
     assert ("the spec changes point inprocess__comm.loss=0__seed=1, which already finished"
             in so + se), "the refusal does not name the point: %s" % (so + se)
     assert before == stamps(out), "a refused spec rewrote a run"
+
+
+def test_resume_a_point_written_in_the_old_text_form(work):
+    """Before the program wrote the points' files, a value was written as the spec gave it (an
+    int 0 for comm.loss, where the dump writes 0.0): such a finished point is the same point,
+    and is kept; one whose old file resolves to another scenario is still refused."""
+    spec = write(os.path.join(work, "old.yaml"), """set: {steps: 40, team.uavs: 3, output.fire_every: 0}
+axes:
+  comm.loss: [0]
+""")
+    out = os.path.join(work, "old")
+    rc, so, se = sweep(spec, "--out", out)
+    assert rc == 0, so + se
+    name = "inprocess__comm.loss=0__seed=1"
+    path = os.path.join(out, "points", name + ".yaml")
+    record = os.path.join(out, "points", name + ".json")
+    header, _, body = read(path).partition("\n")
+    comm = body.index("\ncomm:\n")
+    assert body[comm:].index("  loss: 0.0\n") > 0, "the dump writes comm.loss as 0.0"
+    for old_loss, kept in (("0", True), ("0.1", False)):
+        old = body[:comm] + body[comm:].replace("  loss: 0.0\n", "  loss: %s\n" % old_loss, 1)
+        write(path, header + "\n" + old)
+        rec = json.loads(read(record))
+        rec["identity"] = hashlib.sha256(("inprocess\n\n" + old).encode()).hexdigest()
+        write(record, json.dumps(rec))
+        before = stamps(out)
+        rc, so, se = sweep(spec, "--out", out)
+        if kept:
+            assert rc == 0 and "1 finished before, 0 to run" in so + se, so + se
+            assert before == stamps(out), "the point ran again"
+            assert json.loads(read(record))["identity"] == hashlib.sha256(
+                ("inprocess\n\n" + body).encode()).hexdigest(), "the record kept the old identity"
+        else:
+            assert rc == 2 and "the spec changes point %s" % name in so + se, so + se
 
 
 # ---------------------------------------------------------------------------------------------

@@ -73,7 +73,7 @@ def main(argv, root):
         raise SpecError("%s: two points have the same name" % args.spec)
     selected = [p for p in points if p.mode in modes]
     sweep = SweepDir(args.out)
-    todo = sweep.check(selected, args.spec)
+    todo = sweep.check(selected, args.spec, resolve=scenarios.resolve)
     if args.dry_run:
         for p in selected:
             print("%s %s" % ("run " if p in todo else "done", p.name))

@@ -1,8 +1,9 @@
 """Scenarios and points: the base as the real loader resolves it, one complete file per point.
 
-The base scenario comes from `wildfire_sim --dump-config --json`, each point's scenario is
-written in the dump's own YAML form (scripts/wildfire/scenario.py) and checked with
-`wildfire_sim --config POINT --check --json`, whose verdict names the offending key.
+The base scenario comes from `wildfire_sim --dump-config --json`; each point's scenario is what
+`wildfire_sim [--config BASE] --set KEY=VALUE ... --dump-config` writes (the program's own YAML:
+nothing here rebuilds it), and is checked with `wildfire_sim --config POINT --check --json`,
+whose verdict names the offending key.
 """
 import hashlib
 import itertools
@@ -69,10 +70,12 @@ class Scenarios:
             if to not in self.base:
                 raise SpecError("%s: emulate.%s = %s: unknown scenario key%s"
                                 % (spec_path, key, to, suggest(to, self.base)))
+        self.base_args = args
         self._checked = {}
+        self._dumps = {}
 
-    def point(self, params, seed, mode="inprocess"):
-        """The point's complete scenario: (YAML text, steps)."""
+    def values(self, params, seed, mode="inprocess"):
+        """The point's scenario keys over the base, as YAML texts, in order: (texts, steps)."""
         texts = {}
         steps = self.base.get("steps")
         for key, value in list(self.spec["set"].items()) + list(params.items()):
@@ -88,20 +91,39 @@ class Scenarios:
         texts["output.plots"] = "false"
         texts["output.progress"] = "false"
         steps = steps if isinstance(steps, int) and not isinstance(steps, bool) else 0
-        return scenario.to_yaml(self.base, texts), steps
+        return texts, steps
 
-    def point_text(self, params, seed, mode="inprocess"):
-        return self.point(params, seed, mode)[0]
+    def set_args(self, params, seed, mode="inprocess"):
+        """The program's flags for the point's scenario: the base, then --set KEY=VALUE."""
+        texts, _ = self.values(params, seed, mode)
+        return self.base_args + [a for k, v in texts.items() for a in ("--set", "%s=%s" % (k, v))]
+
+    def point(self, params, seed, mode="inprocess"):
+        """The point's complete scenario as the program writes it: (YAML text, steps). The text
+        is None when the program refuses the point's values (validate() says why)."""
+        _, steps = self.values(params, seed, mode)
+        args = tuple(self.set_args(params, seed, mode))
+        if args not in self._dumps:
+            rc, out, _ = scenario.run([self.sim] + list(args) + ["--dump-config"])
+            self._dumps[args] = out if rc == 0 else None
+        return self._dumps[args], steps
+
+    def resolve(self, path):
+        """The program's dump of a scenario file, or None when it refuses it."""
+        rc, out, _ = scenario.run([self.sim, "--config", path, "--dump-config"])
+        return out if rc == 0 else None
 
     def validate(self, point, tmpdir):
         """Loads the point's scenario with the real loader; raises a SpecError naming the spec key."""
-        if point.scenario in self._checked:
+        if point.scenario is not None and point.scenario in self._checked:
             return
-        path = os.path.join(tmpdir, "point.yaml")
-        with open(path, "w") as f:
-            f.write(point.scenario)
+        args = self.set_args(point.params, point.seed, point.mode)
+        if point.scenario is not None:
+            args = ["--config", os.path.join(tmpdir, "point.yaml")]
+            with open(args[1], "w") as f:
+                f.write(point.scenario)
         try:
-            verdict = scenario.check(self.sim, ["--config", path])
+            verdict = scenario.check(self.sim, args)
         except (scenario.ProgramError, subprocess.TimeoutExpired) as e:
             raise SpecError("%s: point %s: %s" % (self.spec_path, point.name, e))
         if not verdict["ok"]:
@@ -118,6 +140,9 @@ class Scenarios:
                 value += ", from the base scenario"
             raise SpecError("%s: %s = %s (point %s): %s"
                             % (self.spec_path, where, value, point.name, rule))
+        if point.scenario is None:  # the dump refused what the check passes: say so, never guess
+            raise SpecError("%s: point %s: wildfire_sim --dump-config refused its scenario (%s)"
+                            % (self.spec_path, point.name, " ".join(args)))
         self._checked[point.scenario] = True
 
 
@@ -144,9 +169,13 @@ class Point:
         return []
 
     def identity(self):
+        return self.identity_of(self.scenario)
+
+    def identity_of(self, scenario_text):
+        """What the point is: its mode, its flags and its scenario's text."""
         h = hashlib.sha256()
         h.update(("%s\n%s\n" % (self.mode, " ".join(self.mode_args()))).encode())
-        h.update(self.scenario.encode())
+        h.update(scenario_text.encode())
         return h.hexdigest()
 
 

@@ -13,7 +13,7 @@ import time
 
 from wildfire import supervisor
 from wildfire.scenario import last_line
-from wildfire.sweep.store import now_text, read_json, write_atomic
+from wildfire.sweep.store import SCENARIO_HEADER, now_text, read_json, write_atomic
 
 # A stopped point's run_swarm.sh stops its own processes first: give it that long.
 STOP_GRACE_S = 15.0
@@ -67,8 +67,8 @@ class Runner:
         if os.path.exists(run_dir):
             shutil.rmtree(run_dir)  # an earlier failed or interrupted attempt
         scenario_path = sweep.path("points", p.name + ".yaml")
-        write_atomic(scenario_path, "# the scenario of sweep point %s (scripts/sweep.py)\n%s"
-                     % (p.name, p.scenario))
+        write_atomic(scenario_path, "%s%s (scripts/sweep.py)\n%s"
+                     % (SCENARIO_HEADER, p.name, p.scenario))
         domain = None
         if p.distributed:
             domain = self.free_domain()

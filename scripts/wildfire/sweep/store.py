@@ -7,6 +7,9 @@ import os
 
 from wildfire.sweep.spec import SpecError
 
+# The first line of a point's scenario file (points/NAME.yaml); the scenario follows it.
+SCENARIO_HEADER = "# the scenario of sweep point "
+
 
 def write_atomic(path, text):
     tmp = path + ".part"
@@ -53,8 +56,28 @@ class SweepDir:
         return (rec is not None and rec.get("identity") == p.identity() and rec.get("status") == "ok"
                 and os.path.isfile(os.path.join(self.run_dir(p), "summary.json")))
 
-    def check(self, points, spec_path):
-        """Refuses an output directory that this spec cannot resume; returns the points to run."""
+    def same_point(self, p, rec, resolve):
+        """A point an older sweep finished, whose scenario file was written in another text form
+        (before the program wrote the points' files: an int 0 where the dump writes 0.0): the same
+        point when its file is the one that ran (the record's identity) and the program resolves
+        it to this point's scenario exactly. Its record then takes the new identity."""
+        path = self.path("points", p.name + ".yaml")
+        try:
+            with open(path) as f:
+                header, _, body = f.read().partition("\n")
+        except OSError:
+            return False
+        if not header.startswith(SCENARIO_HEADER) or p.identity_of(body) != rec.get("identity"):
+            return False
+        if resolve is None or resolve(path) != p.scenario:
+            return False
+        rec["identity"] = p.identity()
+        write_atomic(self.record_path(p), json.dumps(rec, indent=2) + "\n")
+        return True
+
+    def check(self, points, spec_path, resolve=None):
+        """Refuses an output directory that this spec cannot resume; returns the points to run.
+        resolve(path): the program's dump of a scenario file (None when it refuses it)."""
         if os.path.exists(self.out) and not os.path.isdir(self.out):
             raise SpecError("--out %s: exists and is not a directory" % self.out)
         if os.path.isdir(self.out) and os.listdir(self.out) and not os.path.exists(self.path("sweep.json")):
@@ -66,7 +89,8 @@ class SweepDir:
             if rec and rec.get("status") == "running" and pid_runs_point(rec.get("pid"), self.run_dir(p)):
                 raise SpecError("%s: point %s is still running (pid %d) from another sweep"
                                 % (self.out, p.name, rec["pid"]))
-            if rec and rec.get("status") == "ok" and rec.get("identity") != p.identity():
+            if (rec and rec.get("status") == "ok" and rec.get("identity") != p.identity()
+                    and not self.same_point(p, rec, resolve)):
                 raise SpecError(
                     "%s: the spec changes point %s, which already finished with another scenario "
                     "or mode (see %s): use another --out, or delete that point's files to rerun it"
