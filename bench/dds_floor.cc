@@ -66,7 +66,8 @@ msg::StateSample StateOf(int id, int step, const Camera& cam) {
   m.state.id = id;
   m.state.step = step;
   m.state.p = Vec3(500 + id, 500, 60);
-  return ToMsg(m, cam);
+  SetFootprint(cam, &m);
+  return ToMsg(m);
 }
 
 // A radio sample of the paper run's size: the receiver hears its nine peers.

@@ -17,6 +17,7 @@ add_library(wildfire_core STATIC
   model/fire_model.cc
   model/fire_view.cc
   protocol/frame_publisher.cc
+  protocol/messages.cc
   protocol/startup_gate.cc
   protocol/free_running/agent.cc
   protocol/free_running/clock.cc

@@ -100,16 +100,15 @@ bool FromMsg(const msg::FrameRef& m, int step, const GridSpec& grid, FrameRef* o
 
 }  // namespace
 
-msg::StateSample ToMsg(const StateMsg& s, const Camera& cam) {
+msg::StateSample ToMsg(const StateMsg& s) {
   msg::StateSample m;
   m.uav_id(static_cast<uint16_t>(s.state.id));
   m.state(ToMsg(s.state));
   m.view_revision(s.view_revision);
   m.join(s.join);
   m.waiting_view(s.waiting_view);
-  const Fov f = FovOf(cam, s.state.p);
-  m.fov_half_x_m(0.5 * (f.x1 - f.x0));
-  m.fov_half_y_m(0.5 * (f.y1 - f.y0));
+  m.fov_half_x_m(s.fov_half_x_m);
+  m.fov_half_y_m(s.fov_half_y_m);
   for (const LinkStat& l : s.links) {
     msg::LinkStat x;
     x.sender(static_cast<uint16_t>(l.sender));

@@ -12,7 +12,7 @@
 
 namespace wildfire {
 
-msg::StateSample ToMsg(const StateMsg& m, const Camera& cam);
+msg::StateSample ToMsg(const StateMsg& m);
 // Valid: uav_id in [0, team), every value finite, zeta in {0, 1}, a state's step >= 0.
 bool FromMsg(const msg::StateSample& m, int team_size, StateMsg* out, std::string* why);
 

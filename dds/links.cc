@@ -193,7 +193,6 @@ bool ClockLink::Discovered(std::string* missing) const {
 AgentLink::AgentLink(DdsNode& node, const Scenario& s, int id, Mode mode, bool range_filter)
     : node_(node),
       s_(s),
-      cam_(Camera::FromConfig(s.camera)),
       in_(node, s, &drops_),
       state_writer_(node.Writer(mode == Mode::kFreeRunning ? Endpoint::kStateWriterFree
                                                            : Endpoint::kStateWriter)),
@@ -236,10 +235,10 @@ uint64_t AgentLink::self_writer() const { return HashGuid(state_writer_->guid())
 
 void AgentLink::SendState(const StateMsg& m) {
   if (!peer_writer_ || m.join) {  // lockstep, or a join: these must not be lost
-    Write(state_writer_, ToMsg(m, cam_), "uav_state");
+    Write(state_writer_, ToMsg(m), "uav_state");
     if (!peer_writer_) return;
   } else {
-    if (!TryWrite(state_writer_, ToMsg(m, cam_))) ++write_failures_;
+    if (!TryWrite(state_writer_, ToMsg(m))) ++write_failures_;
     if (m.beacon && !TryWrite(peer_writer_, ToPeerMsg(m))) ++write_failures_;
   }
   if (m.join) return;

@@ -139,7 +139,6 @@ class AgentLink : public Link, public AgentOutbox {
  private:
   DdsNode& node_;
   Scenario s_;
-  Camera cam_;
   Inbound in_;
   AgentRole* agent_ = nullptr;
   ViewAssembler* view_ = nullptr;

@@ -105,6 +105,9 @@ struct LinkStat {
 // step k; lockstep only).
 struct StateMsg {
   UavState state;
+  // Its camera's footprint at state.p (half extents on the ground, FovOf), for the state
+  // topic's observers; set by the agent (SetFootprint).
+  double fov_half_x_m = 0, fov_half_y_m = 0;
   int view_revision = -1;
   bool join = false;
   bool waiting_view = false;
@@ -115,6 +118,10 @@ struct StateMsg {
   // Free-running: sent to the peers too (IsBeaconStep, which the station counts by).
   bool beacon = true;
 };
+
+struct Camera;  // model/coverage.h
+// Sets m's footprint from its state's position and the camera.
+void SetFootprint(const Camera& cam, StateMsg* m);
 
 // The ground station's status, sent to the clock when it changes.
 struct StationMsg {

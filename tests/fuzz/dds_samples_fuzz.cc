@@ -136,7 +136,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   size -= 2;
   static const Scenario scenario = DefaultScenario();
   static const GridSpec grid = GridSpec::FromConfig(scenario.field);
-  static const Camera cam = Camera::FromConfig(scenario.camera);
   switch (kind % 9) {
     case 0:
       RoundTrip<msg::TickPubSubType, TickMsg>(
@@ -168,7 +167,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           [&](const msg::StateSample& m, StateMsg* c, std::string* w) {
             return FromMsg(m, team, c, w);
           },
-          [&](const StateMsg& c) { return ToMsg(c, cam); });
+          [&](const StateMsg& c) { return ToMsg(c); });
       break;
     case 4:
       RoundTrip<msg::PeerStatePubSubType, StateMsg>(

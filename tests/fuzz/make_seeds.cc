@@ -104,10 +104,11 @@ void DdsSamples(const std::filesystem::path& dir) {
   st.view_revision = 90;
   st.links = {{0, 50, 1.25, 0.1}, {2, 48, 1.2, 0.2}};
   st.overruns = 3;
-  Write(dir, "seed_state", Sample<msg::StateSamplePubSubType>(3, 9, ToMsg(st, cam)));
+  SetFootprint(cam, &st);
+  Write(dir, "seed_state", Sample<msg::StateSamplePubSubType>(3, 9, ToMsg(st)));
   st.join = true;
   st.links.clear();
-  Write(dir, "seed_state_join", Sample<msg::StateSamplePubSubType>(3, 9, ToMsg(st, cam)));
+  Write(dir, "seed_state_join", Sample<msg::StateSamplePubSubType>(3, 9, ToMsg(st)));
   Write(dir, "seed_peer", Sample<msg::PeerStatePubSubType>(4, 9, ToPeerMsg(st)));
   StationMsg sm;
   sm.ready = true;
@@ -118,7 +119,7 @@ void DdsSamples(const std::filesystem::path& dir) {
   Bytes range = Sample<msg::PeerStatePubSubType>(6, 9, ToPeerMsg(st));
   Write(dir, "seed_range_filter", range);
   st.join = false;
-  Write(dir, "seed_joins_filter", Sample<msg::StateSamplePubSubType>(7, 9, ToMsg(st, cam)));
+  Write(dir, "seed_joins_filter", Sample<msg::StateSamplePubSubType>(7, 9, ToMsg(st)));
   const std::string params[] = {std::string("100.000\0"
                                             "200.000\0"
                                             "50.000\0"

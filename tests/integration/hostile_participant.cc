@@ -140,7 +140,6 @@ int main(int argc, char** argv) {
     if (!flags.Parse(argc, argv)) return 0;
     o.dds.Check(flags);
     const Scenario s = o.scenario.Resolve();
-    const Camera cam = Camera::FromConfig(s.camera);
     const GridSpec g = GridSpec::FromConfig(s.field);
     std::atomic<long> sent{0};
     std::atomic<int> step{0};
@@ -269,13 +268,13 @@ int main(int argc, char** argv) {
       claim.state = InitialTeam(s).at(1);
       claim.join = true;
       claim.view_revision = step.load();
-      msg::StateSample join = ToMsg(claim, cam);
+      msg::StateSample join = ToMsg(claim);
       if (state) state->write(&join);
       StateMsg u;  // what uav 1 will publish next: a plausible impostor
       u.state = InitialTeam(s).at(1);
       u.state.step = step.load() + 1;
       u.state.p = Vec3(1.0, 2.0, 3.0);
-      msg::StateSample m = ToMsg(u, cam);
+      msg::StateSample m = ToMsg(u);
       if (state) state->write(&m);
       m.uav_id(static_cast<uint16_t>(s.team.uavs + 5));  // outside the team
       m.state().uav_id(m.uav_id());
@@ -313,7 +312,7 @@ int main(int argc, char** argv) {
       if (radio) radio->write(&lie_msg);
       sent += 9;
       if (raw_state) {  // a join whose `join` byte is 2; a tick whose `done` byte is 2
-        msg::StateSample yes = ToMsg(claim, cam), no = yes;
+        msg::StateSample yes = ToMsg(claim), no = yes;
         no.join(false);
         RawType::Sample bad_state = WithBadBoolean<msg::StateSamplePubSubType>(yes, no);
         msg::Tick t = ToMsg(fake), t2 = t;

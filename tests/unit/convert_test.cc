@@ -83,7 +83,7 @@ TEST(ConvertTest, StateRoundTripsEveryField) {
   const StateMsg in = SomeStateMsg();
   StateMsg out;
   std::string why;
-  ASSERT_TRUE(FromMsg(ToMsg(in, Camera::FromConfig(CameraConfig{})), kTeam, &out, &why)) << why;
+  ASSERT_TRUE(FromMsg(ToMsg(in), kTeam, &out, &why)) << why;
   ExpectSame(in.state, out.state);
   EXPECT_EQ(out.view_revision, 110);
   EXPECT_TRUE(out.join);
@@ -97,21 +97,33 @@ TEST(ConvertTest, StateRoundTripsEveryField) {
   StateMsg waiting = in;
   waiting.join = false;
   waiting.waiting_view = true;
-  ASSERT_TRUE(FromMsg(ToMsg(waiting, Camera::FromConfig(CameraConfig{})), kTeam, &out, &why))
-      << why;
+  ASSERT_TRUE(FromMsg(ToMsg(waiting), kTeam, &out, &why)) << why;
   EXPECT_TRUE(out.waiting_view);
   EXPECT_FALSE(out.join);
 }
 
-TEST(ConvertTest, StateRejections) {
+TEST(ConvertTest, StateCarriesTheFootprintTheAgentSet) {
   const Camera cam = Camera::FromConfig(CameraConfig{});
+  StateMsg s = SomeStateMsg();
+  EXPECT_EQ(ToMsg(s).fov_half_x_m(), 0.0);  // conversion computes nothing
+  SetFootprint(cam, &s);
+  const Fov f = FovOf(cam, s.state.p);
+  EXPECT_GT(s.fov_half_x_m, 0.0);
+  EXPECT_DOUBLE_EQ(s.fov_half_x_m, 0.5 * (f.x1 - f.x0));
+  EXPECT_DOUBLE_EQ(s.fov_half_y_m, 0.5 * (f.y1 - f.y0));
+  const msg::StateSample m = ToMsg(s);
+  EXPECT_EQ(m.fov_half_x_m(), s.fov_half_x_m);
+  EXPECT_EQ(m.fov_half_y_m(), s.fov_half_y_m);
+}
+
+TEST(ConvertTest, StateRejections) {
   auto refused = [&](msg::StateSample m, const std::string& expect) {
     StateMsg out;
     std::string why;
     EXPECT_FALSE(FromMsg(m, kTeam, &out, &why)) << expect;
     EXPECT_NE(why.find(expect), std::string::npos) << why;
   };
-  msg::StateSample m = ToMsg(SomeStateMsg(), cam);
+  msg::StateSample m = ToMsg(SomeStateMsg());
   msg::StateSample bad = m;
   bad.uav_id(4);  // the key says 4, the state 3
   refused(bad, "keyed 4 holds uav 3");
@@ -465,9 +477,8 @@ TEST(RangeFilterTest, JoinsFilterPassesJoinsAndBadSamples) {
     EXPECT_EQ(create(bad), nullptr) << (bad.empty() ? "no parameter" : bad[0]);
   dds::IContentFilter* filter = create({"10"});
   ASSERT_NE(filter, nullptr);
-  const Camera cam = Camera::FromConfig(CameraConfig{});
   auto passes = [&](const StateMsg& m) {
-    return filter->evaluate(Serialize<msg::StateSamplePubSubType>(ToMsg(m, cam)),
+    return filter->evaluate(Serialize<msg::StateSamplePubSubType>(ToMsg(m)),
                             dds::IContentFilter::FilterSampleInfo(), {});
   };
   StateMsg s = SomeStateMsg();

@@ -76,6 +76,7 @@ void FreeRunningAgent::Step(double now_s) {
   for (const auto& [sender, l] : links_) out.links.push_back(l);
   out.overruns = static_cast<int>(overruns_);
   out.beacon = IsBeaconStep(s_, self_.step);
+  SetFootprint(cam_, &out);
   out_->SendState(out);
   self_.msgs_dropped = 0;  // losses of the next period
   ++steps_;

@@ -63,6 +63,7 @@ void LockstepAgent::StepOn(const RadioMsg& m) {
   last_sent_.state = self_;
   last_sent_.view_revision = m.frame.revision;
   last_sent_.join = false;
+  SetFootprint(cam_, &last_sent_);
   out_->SendState(last_sent_);
   last_sent_s_ = now_s_;
 }
@@ -120,6 +121,7 @@ void LockstepAgent::SayWaitingForView(const RadioMsg& m, double now_s) {
   w.state = self_;
   w.view_revision = m.frame.revision;
   w.waiting_view = true;
+  SetFootprint(cam_, &w);
   out_->SendState(w);
   wait_notice_step_ = m.step;
   wait_notice_s_ = now_s;
@@ -137,6 +139,7 @@ double LockstepAgent::Join(double now_s) {
     join.state.id = id_;
     join.view_revision = view_revision_;
     join.join = true;
+    SetFootprint(cam_, &join);
     out_->SendState(join);
     next_join_s_ = now_s + t_.join_repeat_s;
   }
