@@ -603,7 +603,10 @@ dds::DataWriter* DdsNode::Writer(Endpoint e, int receiver) {
 dds::TopicDescription* DdsNode::FilteredTopic(const EndpointRow& row, const Vec3* centre,
                                               double radius_m) {
   dds::Topic* topic = TopicOf(row.topic, -1);
+  // One filtered topic of each kind per participant, made by its first reader (DDS refuses a
+  // second topic of the same name; the range filter is moved, not remade: MovePeerFilter).
   if (row.filter == Filter::kJoins) {
+    if (e_->state_joins) return e_->state_joins;
     // The joins only, not the team's states: a filter each writer evaluates before it sends.
     e_->state_joins = e_->participant.p->create_contentfilteredtopic(
         topic->get_name() + "/joins", topic, RangeFilterFactory::kJoinsExpression,
@@ -612,6 +615,10 @@ dds::TopicDescription* DdsNode::FilteredTopic(const EndpointRow& row, const Vec3
     return e_->state_joins;
   }
   if (row.filter == Filter::kRange && centre) {
+    if (e_->peer_filtered) {
+      MovePeerFilter(*centre, radius_m);
+      return e_->peer_filtered;
+    }
     e_->peer_filtered = e_->participant.p->create_contentfilteredtopic(
         topic->get_name() + "/in_range", topic, RangeFilterFactory::kExpression,
         RangeFilterFactory::Parameters(*centre, radius_m), RangeFilterFactory::kClassName);
@@ -626,8 +633,9 @@ dds::DataReader* DdsNode::Reader(Endpoint e, int receiver, const Vec3* centre, d
   if (row.writer) throw std::logic_error(std::string(row.profile) + " is not a reader");
   dds::Subscriber* sub = e_->subscribers[static_cast<size_t>(RowOf(row.topic).partition)];
   const auto q = ProfileQos<dds::DataReaderQos>(sub, row, "data_reader");
-  dds::TopicDescription* topic = row.topic == Topic::kRadio ? TopicOf(row.topic, receiver)
-                                                            : FilteredTopic(row, centre, radius_m);
+  dds::TopicDescription* topic = RowOf(row.topic).per_receiver
+                                     ? TopicOf(row.topic, receiver)
+                                     : FilteredTopic(row, centre, radius_m);
   dds::DataReader* r = sub->create_datareader(topic, q);
   if (!r) {
     dds::SubscriberQos sq;
