@@ -1,6 +1,8 @@
 #include "dds/links.h"
 
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include "control/initial_team.h"
 #include "dds/convert.h"
@@ -67,23 +69,32 @@ bool Matched(dds::DataReader* r) {
 Inbound::Inbound(const DdsNode& node, const Scenario& s, DropCount* drops)
     : node_(node), team_(s.team.uavs), grid_(GridSpec::FromConfig(s.field)), drops_(drops) {}
 
-bool Inbound::Decode(const msg::StateSample& m, StateMsg* out, std::string* why) const {
-  return FromMsg(m, team_, out, why);
-}
-bool Inbound::Decode(const msg::PeerState& m, StateMsg* out, std::string* why) const {
-  return FromMsg(m, team_, out, why);
-}
-bool Inbound::Decode(const msg::Tick& m, TickMsg* out, std::string* why) const {
-  return FromMsg(m, team_, grid_, out, why);
-}
-bool Inbound::Decode(const msg::Radio& m, RadioMsg* out, std::string* why) const {
-  return FromMsg(m, team_, grid_, out, why);
-}
-bool Inbound::Decode(const msg::FireTile& m, TileMsg* out, std::string* why) const {
-  return FromMsg(m, grid_, out, why);
-}
-bool Inbound::Decode(const msg::StationStatus& m, StationMsg* out, std::string* why) const {
-  return FromMsg(m, team_, out, why);
+namespace {
+// Which FromMsg a message has: checked against the team's size, the grid, or both.
+template <class Msg, class Core, class = void>
+struct ByTeam : std::false_type {};
+template <class Msg, class Core>
+struct ByTeam<Msg, Core,
+              std::void_t<decltype(FromMsg(std::declval<const Msg&>(), 0, std::declval<Core*>(),
+                                           std::declval<std::string*>()))>> : std::true_type {};
+template <class Msg, class Core, class = void>
+struct ByTeamAndGrid : std::false_type {};
+template <class Msg, class Core>
+struct ByTeamAndGrid<
+    Msg, Core,
+    std::void_t<decltype(FromMsg(std::declval<const Msg&>(), 0, std::declval<const GridSpec&>(),
+                                 std::declval<Core*>(), std::declval<std::string*>()))>>
+    : std::true_type {};
+}  // namespace
+
+template <class Msg, class Core>
+bool Inbound::Decode(const Msg& m, Core* out, std::string* why) const {
+  if constexpr (ByTeam<Msg, Core>::value)
+    return FromMsg(m, team_, out, why);
+  else if constexpr (ByTeamAndGrid<Msg, Core>::value)
+    return FromMsg(m, team_, grid_, out, why);
+  else
+    return FromMsg(m, grid_, out, why);
 }
 
 namespace {

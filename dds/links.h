@@ -50,12 +50,10 @@ class Inbound {
   void Take(dds::DataReader* reader, Deliver deliver);
 
  private:
-  bool Decode(const msg::StateSample& m, StateMsg* out, std::string* why) const;
-  bool Decode(const msg::PeerState& m, StateMsg* out, std::string* why) const;
-  bool Decode(const msg::Tick& m, TickMsg* out, std::string* why) const;
-  bool Decode(const msg::Radio& m, RadioMsg* out, std::string* why) const;
-  bool Decode(const msg::FireTile& m, TileMsg* out, std::string* why) const;
-  bool Decode(const msg::StationStatus& m, StationMsg* out, std::string* why) const;
+  // The topic's FromMsg (dds/convert.h), given what it checks against: the team's size,
+  // the grid, or both.
+  template <class Msg, class Core>
+  bool Decode(const Msg& m, Core* out, std::string* why) const;
   // Whether the sender may send `core`; else *why names the sender's fault.
   template <class Core>
   bool Allowed(Origin origin, const dds::SampleInfo& info, const Core& core,
