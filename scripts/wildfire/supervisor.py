@@ -14,7 +14,10 @@ disjoint ranges:
   TEST_DOMAINS  [120, 231]  the tests' own, one per test derived from its pid (a domain's
                             participant ports are 7400 + 250 D + 10 + 2 id: on 232 they run
                             past 65535 from the 62nd participant, and swarm_100 met it).
-So a test never collides with a run or a sweep that someone starts beside it.
+So a test never collides with a run or a sweep that someone starts beside it. A launcher
+also claims its domain for its lifetime (an flock on /tmp/wildfire-domains/<D>.lock: claim()),
+so that two runs that start at the same moment on one machine (two Slurm tasks on one node)
+never take the same one, though neither has bound its port yet.
 
 Process groups. Every program is started in a process group of its own, so that stopping it
 signals all it started: SIGTERM, then SIGKILL after a bounded grace. The programs of a run stay
@@ -37,6 +40,7 @@ Command line (for the shell scripts):
   supervisor.py exit-name CODE                      print what an exit code means
 """
 import argparse
+import fcntl
 import os
 import signal
 import subprocess
@@ -107,9 +111,42 @@ def lab_exists(domain):
     return any(n.startswith(prefix) for n in names)
 
 
+CLAIM_DIR = "/tmp/wildfire-domains"
+
+
+def claim(domain):
+    """Claims `domain` for as long as the returned file stays open (this process's life, at
+    most), or returns None when another process holds it."""
+    try:
+        os.makedirs(CLAIM_DIR, mode=0o1777, exist_ok=True)
+        f = open(os.path.join(CLAIM_DIR, "%d.lock" % domain), "a")
+    except OSError:
+        return _Unclaimed()  # nowhere to claim: the port rule alone, as before claims
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.close()
+        return None
+    return f
+
+
+class _Unclaimed:
+    def close(self):
+        pass
+
+
+def claimed(domain):
+    """True while some process holds a claim on `domain`."""
+    f = claim(domain)
+    if f is None:
+        return True
+    f.close()
+    return False
+
+
 def domain_free(domain, bound=None):
     bound = bound_udp_ports() if bound is None else bound
-    return discovery_port(domain) not in bound and not lab_exists(domain)
+    return discovery_port(domain) not in bound and not lab_exists(domain) and not claimed(domain)
 
 
 def choose_domain(seed=None, exclude=(), span=AUTO_DOMAINS):
@@ -131,6 +168,26 @@ def check_domain(domain):
     if discovery_port(domain) in bound_udp_ports():
         raise DomainError("--domain %d is in use (UDP port %d is bound); choose another"
                           % (domain, discovery_port(domain)))
+
+
+def claim_domain(domain=None, seed=None):
+    """A launcher's domain: `domain` checked, or the first free automatic one, claimed.
+    Returns (domain, claim): keep the claim open for the run's life."""
+    if domain is not None:
+        check_domain(domain)
+        held = claim(domain)
+        if held is None:
+            raise DomainError("--domain %d is in use by another run on this machine; choose "
+                              "another" % domain)
+        return domain, held
+    tried = set()
+    for _ in range(AUTO_DOMAINS[1] - AUTO_DOMAINS[0] + 1):
+        d = choose_domain(seed=seed, exclude=tried)
+        held = claim(d)
+        if held is not None:
+            return d, held
+        tried.add(d)  # taken between the check and the claim: the next one
+    raise DomainError("no free DDS domain in [%d, %d]" % AUTO_DOMAINS)
 
 
 def test_domain(pid):

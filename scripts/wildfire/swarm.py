@@ -68,6 +68,7 @@ SUMMARY_TEARDOWN_S = 15  # the station wrote its summary: this long to exit on i
 SETTLE_S = 5.0  # a completed run: this long for the others to exit on their own
 LAB_READY_S = 10.0  # the lab's controller: this long to put the start positions in place
 WAVE, WAVE_PAUSE_S = 10, 0.2  # a big team (over 30) starts in waves
+CLAIMS = []  # this run's claim on its DDS domain (supervisor.claim_domain)
 
 
 class Failure(Exception):
@@ -370,11 +371,9 @@ def prepare(argv):
     # A domain whose discovery port is free and that has no network lab (the supervisor's rule;
     # it checks a --domain given too).
     try:
-        if opts.domain is None:
-            domain = supervisor.choose_domain()
-        else:
-            domain = int(opts.domain)
-            supervisor.check_domain(domain)
+        domain, held = supervisor.claim_domain(
+            None if opts.domain is None else int(opts.domain))
+        CLAIMS.append(held)  # held until this process exits
     except supervisor.DomainError as e:
         raise Failure(str(e), supervisor.EXIT_BAD_INPUT if opts.domain is not None
                       else supervisor.EXIT_FAILURE)

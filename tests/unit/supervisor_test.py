@@ -56,6 +56,34 @@ def test_domain_choice_skips_a_bound_port():
         supervisor.choose_domain(seed=seed, exclude=set(range(lo, hi + 1)))
 
 
+def test_a_claimed_domain_is_not_free_until_its_claim_ends():
+    """Two launchers that start at once (Slurm tasks on one node) never take one domain: the
+    first claims it (an flock, held by another process here), the second skips it."""
+    seed = os.getpid() + 1
+    first = supervisor.choose_domain(seed=seed)
+    holder = subprocess.Popen(
+        ["/usr/bin/python3", "-c", "import sys, time; sys.path.insert(0, %r); "
+         "from wildfire import supervisor; d, c = supervisor.claim_domain(%d); "
+         "print(d, flush=True); time.sleep(60)" % (os.path.join(ROOT, "scripts"), first)],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        assert int(holder.stdout.readline()) == first
+        assert supervisor.claimed(first)
+        assert supervisor.choose_domain(seed=seed) != first
+        with pytest.raises(supervisor.DomainError, match="in use by another run"):
+            supervisor.claim_domain(first)
+        d, held = supervisor.claim_domain(seed=seed)
+        assert d != first
+        held.close()
+    finally:
+        holder.kill()
+        holder.wait()
+    assert not supervisor.claimed(first)
+    d, held = supervisor.claim_domain(first)
+    assert d == first
+    held.close()
+
+
 def wait_gone(marker, timeout_s=10.0):
     deadline = time.monotonic() + timeout_s
     while processes_with(marker) and time.monotonic() < deadline:
