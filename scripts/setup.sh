@@ -14,6 +14,7 @@ packages=(
   python3-numpy python3-matplotlib python3-yaml python3-pytest
   procps bc curl
   iproute2 nftables iputils-ping iptables libnetfilter-queue-dev
+  munge slurmctld slurmd slurm-client
 )
 missing=()
 for p in "${packages[@]}"; do

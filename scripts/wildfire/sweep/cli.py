@@ -1,6 +1,7 @@
 """Runs a parameter sweep: a grid of scenarios x seeds x modes, each point a normal run directory.
 
 usage: scripts/sweep.py SPEC.yaml --out DIR [--jobs J] [--modes M1,M2] [--dry-run]
+                        [--backend local|slurm [--partition P] [--slurm-arg ARG ...]]
 
 The spec (see README, "Parameter sweeps"):
   title: "..."                       optional, shown in sweep.md and on the plots
@@ -28,6 +29,7 @@ from wildfire.sweep.points import Scenarios, check_modes, make_points
 from wildfire.sweep.progress import Reporter
 from wildfire.sweep.report import rows_for, write_csv, write_markdown, write_plots
 from wildfire.sweep.runner import Runner, signal_name
+from wildfire.sweep.slurm import SlurmBackend, task_main
 from wildfire.sweep.spec import EXIT_FAILED_POINTS, EXIT_USAGE, SpecError, load_spec
 from wildfire.sweep.store import SweepDir
 
@@ -43,9 +45,26 @@ def parse_args(argv):
                     help="run only these of the spec's modes (comma-separated)")
     ap.add_argument("--dry-run", action="store_true",
                     help="check the spec and every point, list what would run, and stop")
+    ap.add_argument("--backend", choices=("local", "slurm"), default="local",
+                    help="run the points here (default), or submit them to Slurm as a job array "
+                         "(DIR on a file system the nodes share; --jobs J: at most J at once)")
+    ap.add_argument("--partition", default=None, help="--backend slurm: the partition")
+    ap.add_argument("--slurm-cpus", type=int, default=None, metavar="N",
+                    help="--backend slurm: CPUs for each distributed point (default 2; an "
+                         "in-process point takes 1)")
+    ap.add_argument("--slurm-arg", action="append", default=[], metavar="ARG",
+                    help="--backend slurm: one more sbatch argument (repeatable), e.g. "
+                         "--slurm-arg=--mem=4G")
     a = ap.parse_args(argv)
     if a.jobs is not None and a.jobs < 1:
         raise SpecError("--jobs = %d: must be >= 1" % a.jobs)
+    if a.backend != "slurm" and (a.partition is not None or a.slurm_arg
+                                 or a.slurm_cpus is not None):
+        raise SpecError("--partition, --slurm-cpus and --slurm-arg take effect only with "
+                        "--backend slurm")
+    if a.slurm_cpus is not None and a.slurm_cpus < 1:
+        raise SpecError("--slurm-cpus = %d: must be >= 1" % a.slurm_cpus)
+    a.slurm_cpus = a.slurm_cpus or 2
     return a
 
 
@@ -98,8 +117,14 @@ def main(argv, root):
 
     # The tables are rewritten after every point, so even a sweep killed by SIGKILL leaves them.
     reporter = Reporter(sweep, selected, todo)
-    runner = Runner(root, sweep, sim, todo, jobs, args.jobs is not None, reporter, write_tables)
-    runner.run(spec["timeout_s"])
+    if args.backend == "slurm":
+        runner = SlurmBackend(root, sweep, sim, todo, reporter, write_tables, args,
+                              spec["timeout_s"])
+        runner.run()
+    else:
+        runner = Runner(root, sweep, sim, todo, jobs, args.jobs is not None, reporter,
+                        write_tables)
+        runner.run(spec["timeout_s"])
     rows = write_tables()
     failed = [r for r in rows if r["status"] != "ok" and r["mode"] in modes]
     if runner.stop_signal is not None:
@@ -124,6 +149,8 @@ def main(argv, root):
 
 def run(argv, root):
     """main() with its errors as exit statuses: what scripts/sweep.py exits with."""
+    if argv[:1] == ["--slurm-task"]:  # one point of a Slurm array, on a node
+        return task_main(argv[1:])
     try:
         return main(argv, root)
     except SpecError as e:

@@ -46,9 +46,10 @@ class Reporter:
     def note(self, line):
         self.write("sweep: " + line)
 
-    def started(self, p, domain):
+    def started(self, p, domain=None, node=None):
         if not self.tty:
-            self.write("sweep: start %s%s" % (p.name, "" if domain is None else " (domain %d)" % domain))
+            self.write("sweep: start %s%s%s" % (p.name, "" if domain is None else " (domain %d)" % domain,
+                                                "" if node is None else " on node %s" % node))
 
     def finished(self, p, rec):
         self.done += 1
@@ -97,8 +98,9 @@ class Reporter:
         if not force and now - self.last_draw < 0.25:
             return
         self.last_draw = now
-        line = "sweep: %d/%d done, %d running, %d failed, %s" % (
-            self.done, self.total, len(runner.running), self.failed, self.time_left(runner))
+        line = "sweep: %d/%d done, %d pending, %d running, %d failed, %s" % (
+            self.done, self.total, len(runner.pending), len(runner.running), self.failed,
+            self.time_left(runner))
         self.stream.write("\r\x1b[K" + line)
         self.stream.flush()
         self.drawn = True

@@ -19,6 +19,17 @@ from wildfire.sweep.store import SCENARIO_HEADER, now_text, read_json, write_ato
 STOP_GRACE_S = 15.0
 
 
+def write_record(sweep, p, fields):
+    """Point p's record (points/NAME.json): what it is, and `fields` (its status, result)."""
+    rec = {"name": p.name, "mode": p.mode, "params": p.params, "seed": p.seed,
+           "identity": p.identity(), "steps": p.steps,
+           "run_dir": os.path.relpath(sweep.run_dir(p), sweep.out),
+           "logs": os.path.relpath(sweep.path("logs", p.name + ".err"), sweep.out)}
+    rec.update(fields)
+    write_atomic(sweep.record_path(p), json.dumps(rec, indent=2) + "\n")
+    return rec
+
+
 class Running:
     def __init__(self, point, proc, domain, started, deadline, out_f, err_f):
         self.point, self.proc, self.domain, self.started = point, proc, domain, started
@@ -32,6 +43,49 @@ def signal_name(n):
         return signal.Signals(n).name
     except ValueError:
         return "signal %d" % n
+
+
+def write_scenario(sweep, p):
+    """The point's scenario file (points/NAME.yaml), as it runs; returns its path."""
+    path = sweep.path("points", p.name + ".yaml")
+    write_atomic(path, "%s%s (scripts/sweep.py)\n%s" % (SCENARIO_HEADER, p.name, p.scenario))
+    return path
+
+
+def point_command(root, sim, p, scenario_path, run_dir, domain=None):
+    """The command that runs point p: wildfire_sim, or run_swarm.sh for a distributed mode (on
+    `domain`, or one run_swarm.sh takes itself when None)."""
+    if not p.distributed:
+        return [sim, "--config", scenario_path, "--out", run_dir, "--no-plots", "--quiet"]
+    cmd = ["bash", os.path.join(root, "scripts", "run_swarm.sh"), "--config", scenario_path,
+           "--out", run_dir]
+    if domain is not None:
+        cmd += ["--domain", str(domain)]
+    return cmd + ["--no-plots", "--quiet"] + p.mode_args()
+
+
+def outcome(rc, run_dir, err_path, stop_reason=None):
+    """A finished point's (status, error): from its exit status, its summary and the last line
+    of its stderr."""
+    try:
+        with open(err_path, errors="replace") as f:
+            err = last_line(f.read())
+    except OSError:
+        err = ""
+    summary = read_json(os.path.join(run_dir, "summary.json"))
+    status, error = "ok", ""
+    if stop_reason:
+        status, error = stop_reason
+    elif rc != 0:
+        status = "failed"
+        error = ("exit %d" % rc) if rc > 0 else ("killed by %s" % signal_name(-rc))
+    elif summary is None:
+        status, error = "failed", "exit 0 but no summary.json"
+    elif summary.get("completed") is False:
+        status, error = "failed", "exit 0 but summary.json says completed: false"
+    if status != "ok" and err:
+        error += ": " + err
+    return status, error
 
 
 class Runner:
@@ -66,16 +120,9 @@ class Runner:
         run_dir = sweep.run_dir(p)
         if os.path.exists(run_dir):
             shutil.rmtree(run_dir)  # an earlier failed or interrupted attempt
-        scenario_path = sweep.path("points", p.name + ".yaml")
-        write_atomic(scenario_path, "%s%s (scripts/sweep.py)\n%s"
-                     % (SCENARIO_HEADER, p.name, p.scenario))
-        domain = None
-        if p.distributed:
-            domain = self.free_domain()
-            cmd = ["bash", os.path.join(self.root, "scripts", "run_swarm.sh"), "--config", scenario_path,
-                   "--out", run_dir, "--domain", str(domain), "--no-plots", "--quiet"] + p.mode_args()
-        else:
-            cmd = [self.sim, "--config", scenario_path, "--out", run_dir, "--no-plots", "--quiet"]
+        scenario_path = write_scenario(sweep, p)
+        domain = self.free_domain() if p.distributed else None
+        cmd = point_command(self.root, self.sim, p, scenario_path, run_dir, domain)
         out_f = open(sweep.path("logs", p.name + ".out"), "w")
         err_f = open(sweep.path("logs", p.name + ".err"), "w")
         shm_before = supervisor.shm_files() if p.distributed else None
@@ -99,13 +146,7 @@ class Runner:
         self.reporter.started(p, domain)
 
     def write_record(self, p, fields):
-        rec = {"name": p.name, "mode": p.mode, "params": p.params, "seed": p.seed,
-               "identity": p.identity(), "steps": p.steps,
-               "run_dir": os.path.relpath(self.sweep.run_dir(p), self.sweep.out),
-               "logs": os.path.relpath(self.sweep.path("logs", p.name + ".err"), self.sweep.out)}
-        rec.update(fields)
-        write_atomic(self.sweep.record_path(p), json.dumps(rec, indent=2) + "\n")
-        return rec
+        return write_record(self.sweep, p, fields)
 
     def finish(self, r):
         p, rc = r.point, r.proc.returncode
@@ -118,21 +159,8 @@ class Runner:
             supervisor.stop_groups([r.proc], grace_s=2.0)
         if r.shm_before is not None:  # nor its Fast DDS files (run_swarm.sh removes them too)
             supervisor.clean_shm(r.shm_before)
-        with open(self.sweep.path("logs", p.name + ".err")) as f:
-            err = last_line(f.read())
-        summary = read_json(os.path.join(self.sweep.run_dir(p), "summary.json"))
-        status, error = "ok", ""
-        if r.stop_reason:
-            status, error = r.stop_reason
-        elif rc != 0:
-            status = "failed"
-            error = ("exit %d" % rc) if rc > 0 else ("killed by %s" % signal_name(-rc))
-        elif summary is None:
-            status, error = "failed", "exit 0 but no summary.json"
-        elif summary.get("completed") is False:
-            status, error = "failed", "exit 0 but summary.json says completed: false"
-        if status != "ok" and err:
-            error += ": " + err
+        status, error = outcome(rc, self.sweep.run_dir(p), self.sweep.path("logs", p.name + ".err"),
+                                r.stop_reason)
         if leftovers:
             error = (error + "; " if error else "") + "%d leftover processes killed" % len(leftovers)
         rec = self.write_record(p, {"status": status, "exit_status": rc, "error": error,
