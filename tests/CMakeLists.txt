@@ -56,7 +56,7 @@ if(WILDFIRE_WITH_DDS)
   add_executable(cyclone_watch integration/cyclone_watch.c)
   target_link_libraries(cyclone_watch PRIVATE wildfire_cyclone_types CycloneDDS::ddsc)
   foreach(t distributed_equals_inprocess agent_killed agent_rejoin late_joiner late_start hostile_participant secure_team paper_smoke realtime_paper netns_lab swarm_30 swarm_100
-            swarm_failures disk_full dds_floor watch_cyclone live_view netns_delay netns_radio slurm_sweep)
+            swarm_failures disk_full dds_floor watch_cyclone live_view netns_delay netns_radio slurm_sweep slurm_team)
     add_test(NAME ${t} COMMAND ${WILDFIRE_TEST_LAUNCHER} bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/${t}.sh)
     set_tests_properties(${t} PROPERTIES LABELS integration TIMEOUT ${t240} RUN_SERIAL TRUE
       SKIP_RETURN_CODE 77

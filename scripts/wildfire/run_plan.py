@@ -27,7 +27,7 @@ VALUE_FLAGS = {
     "--pace": ("pace", "text"), "--interest": ("interest", "text"),
     "--transport": ("transport", "text"), "--discovery": ("discovery", "text"),
     "--keystore": ("keystore", "text"), "--live": ("live", "text"),
-    "--live-bind": ("live_bind", "text"),
+    "--live-bind": ("live_bind", "text"), "--launcher": ("launcher", "text"),
 }
 SWITCHES = {"--realtime": "realtime", "--netns": "netns", "--secure": "secure",
             "--live-hold": "live_hold", "--no-plots": "no_plots", "--quiet": "quiet"}
@@ -63,6 +63,7 @@ class Options:
     keystore: str = None
     live: str = None
     live_bind: str = None
+    launcher: str = "local"
     realtime: bool = False
     netns: bool = False
     secure: bool = False
@@ -123,6 +124,16 @@ class Options:
             raise PlanError("--interest %s: must be range or none" % self.interest)
         if self.transport not in (None, "shm", "udp"):
             raise PlanError("--transport %s: must be shm or udp" % self.transport)
+        if self.launcher not in ("local", "srun"):
+            raise PlanError("--launcher %s: must be local or srun" % self.launcher)
+        if self.launcher == "srun":
+            for flag, given in (("--netns", self.netns), ("--live", self.live is not None)):
+                if given:
+                    raise PlanError("--launcher srun: %s is for one machine (the lab and the "
+                                    "live view's relay are this host's)" % flag)
+            if self.transport not in (None, "udp"):
+                raise PlanError("--launcher srun runs Fast DDS over UDPv4 between the nodes "
+                                "(no --transport %s)" % self.transport)
 
 
 @dataclasses.dataclass
@@ -132,6 +143,7 @@ class Process:
     uav: int
     argv: list
     netns: str = None
+    node: str = None  # --launcher srun: the allocation's node it runs on
 
     @property
     def name(self):
@@ -153,13 +165,21 @@ class Plan:
     """The run of `opts` on the scenario `doc` (the programs' --dump-config --json), in DDS
     domain `domain`, with the programs of `bin_dir`, writing `out`."""
 
-    def __init__(self, opts, doc, domain, bin_dir, out):
+    def __init__(self, opts, doc, domain, bin_dir, out, nodes=None):
+        """nodes: --launcher srun, the allocation's [(name, address)], the first for the fire
+        server and the station, the agents spread over the others (or all, with one)."""
         self.opts, self.doc, self.domain, self.bin, self.out = opts, doc, domain, bin_dir, out
+        self.nodes = nodes or []
         self.uavs, self.dt = doc["team"]["uavs"], doc["dt_s"]
         self.net = doc["network"]
         self.keystore = None
         opts.check_combinations()
         self.transport = opts.transport
+        if opts.launcher == "srun":
+            if not self.nodes:
+                raise PlanError("--launcher srun: no nodes (run it inside an allocation: salloc "
+                                "-N K, or an sbatch script)")
+            self.transport = "udp"
         self._check_network()
         self._check_live()
 
@@ -246,14 +266,32 @@ class Plan:
             return ["--id", str(uav)]
         return self.station_live(for_check) if role == "ground_station" else []
 
+    def node_of(self, role, uav=0):
+        """--launcher srun: (name, address) of the node a process runs on. The fire server and
+        the station share the first; the agents take the others in turn (all, with one)."""
+        if role != "uav_agent":
+            return self.nodes[0]
+        rest = self.nodes[1:] or self.nodes
+        return rest[uav % len(rest)]
+
+    def address_of(self, role, uav=0):
+        """Where a process's Fast DDS listens: its lab address, or its node's; None on one
+        machine's loopback."""
+        if self.opts.netns:
+            return lab.address(self.domain, role, uav)
+        if self.nodes:
+            return self.node_of(role, uav)[1]
+        return None
+
     def net_args(self, role, uav=0):
-        """Where a process's Fast DDS listens, in the lab: its address, and the fire server's
-        as the discovery server unless discovery is simple."""
-        if not self.opts.netns:
+        """Where a process's Fast DDS listens (in the lab, or on its node): its address, and
+        the fire server's as the discovery server unless discovery is simple."""
+        here = self.address_of(role, uav)
+        if here is None:
             return []
         server = [] if self.opts.discovery == "simple" else [
-            "--discovery", lab.address(self.domain, "fire_server")]
-        return server + ["--interface", lab.address(self.domain, role, uav)]
+            "--discovery", self.address_of("fire_server")]
+        return server + ["--interface", here]
 
     def checks(self):
         """(program, argv): every value passed on, checked by the programs themselves
@@ -271,7 +309,8 @@ class Plan:
         argv = ([os.path.join(self.bin, role)] + self.common() + self.role_args(role, uav)
                 + self.net_args(role, uav) + self.tail_args(role, uav))
         netns = lab.namespace(self.domain, role, uav) if self.opts.netns else None
-        return Process(role, uav, argv, netns)
+        node = self.node_of(role, uav)[0] if self.nodes else None
+        return Process(role, uav, argv, netns, node)
 
     def processes(self):
         """In start order: the fire server first (it runs discovery; the clients retry until

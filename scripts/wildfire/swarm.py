@@ -9,7 +9,7 @@ talking over Fast DDS, in lockstep. Builds first if needed.
                        [--transport shm|udp] [--discovery server|simple] [--netns]
                        [--secure [--keystore DIR]]
                        [--live PORT [--live-bind ADDR] [--live-hold]]
-                       [--no-plots] [--quiet]
+                       [--launcher local|srun] [--no-plots] [--quiet]
 
 --set KEY=VALUE (repeatable): one scenario key over --config, VALUE in YAML (--set seed=3,
 --set 'network.radio={model: distance}'); every program takes it alike.
@@ -35,6 +35,14 @@ simulated seconds per wall second, default 10) in place of lockstep. There an
 agent is sent only the peers' states it could hear (within comm.range_m plus a
 margin, filtered by the sender); --interest none sends it every state (to
 measure what the filter saves).
+--launcher srun (inside a Slurm allocation: salloc -N K, or an sbatch script) starts each
+process as a step of the allocation with srun: the fire server and the ground station on the
+first node, the agents over the others in turn (over all, with one node), every process's log
+in the run directory (logs/placement.txt: which node, which address). Fast DDS over UDPv4,
+each process on its node's address, the fire server's as the discovery server (or simple
+discovery); the domain follows from the job id unless --domain, the run directory is
+runs/swarm-<job id> unless --out (a file system every node shares). A node lost is a lost
+agent, as a killed one is; the fire server's or the station's, a failed run.
 --netns runs every process in a network namespace of its own on an isolated
 bridge (scripts/netlab.sh; lab = the DDS domain, 198.18.D.0/24), Fast DDS over
 UDPv4 only, with the scenario's network: section applied to real packets (loss,
@@ -52,6 +60,7 @@ by scripts/wildfire/supervisor.py, the same rules as every other script's.
 import json
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -115,6 +124,36 @@ def resolve(opts, bin_dir):
     return json.loads(p.stdout)
 
 
+def allocation():
+    """--launcher srun: the allocation's nodes [(name, IPv4 address)] and its job id."""
+    job = os.environ.get("SLURM_JOB_ID")
+    nodelist = os.environ.get("SLURM_JOB_NODELIST") or os.environ.get("SLURM_NODELIST")
+    if not job or not nodelist:
+        raise PlanError("--launcher srun runs inside a Slurm allocation (salloc -N K "
+                        "scripts/run_swarm.sh --launcher srun ..., or an sbatch script): no "
+                        "SLURM_JOB_ID here")
+
+    def scontrol(*args):
+        try:
+            p = subprocess.run(["scontrol"] + list(args), stdin=subprocess.DEVNULL,
+                               capture_output=True, text=True, timeout=30)
+        except (OSError, subprocess.TimeoutExpired) as e:
+            raise Failure("--launcher srun: scontrol: %s" % e)
+        if p.returncode != 0:
+            raise Failure("--launcher srun: scontrol %s: %s" % (" ".join(args), p.stderr.strip()))
+        return p.stdout
+    nodes = []
+    for name in scontrol("show", "hostnames", nodelist).split():
+        fields = dict(kv.split("=", 1) for kv in scontrol("-o", "show", "node", name).split()
+                      if "=" in kv)
+        host = fields.get("NodeAddr") or name
+        try:
+            nodes.append((name, socket.gethostbyname(host)))
+        except OSError as e:
+            raise Failure("--launcher srun: node %s: cannot resolve %s: %s" % (name, host, e))
+    return nodes, job
+
+
 def check_programs(plan):
     """Every value passed on, checked by the programs themselves before anything starts."""
     for role, argv in plan.checks():
@@ -161,12 +200,19 @@ class Run:
 
     def start(self, proc):
         wrap = ["ip", "netns", "exec", proc.netns] if proc.netns else []
+        if proc.node:  # a step of the allocation on its node; its output comes back here
+            wrap = ["srun", "--overlap", "--nodes=1", "--ntasks=1", "--nodelist=" + proc.node,
+                    "--kill-on-bad-exit=0", "--quiet", "--job-name=" + proc.name]
         with open(os.path.join(self.logs, proc.name + ".log"), "w") as log:
             p = supervisor.start(wrap + self.cap + proc.argv, session=False, env=self.env,
                                  stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
         self.procs.append((proc, p))
         with open(os.path.join(self.out, "processes.txt"), "a") as f:
             f.write("%s %d %d\n" % (proc.role, proc.uav, p.pid))
+        if proc.node:
+            with open(os.path.join(self.logs, "placement.txt"), "a") as f:
+                f.write("%s %d %s %s\n" % (proc.role, proc.uav, proc.node,
+                                          self.plan.address_of(proc.role, proc.uav)))
         return p
 
     def helper(self, name, argv, log):
@@ -368,17 +414,26 @@ def prepare(argv):
         return opts, None
     bin_dir = os.environ.get("WILDFIRE_BIN") or os.path.join(ROOT, "build", "bin")
     ensure_built()
-    # A domain whose discovery port is free and that has no network lab (the supervisor's rule;
-    # it checks a --domain given too).
-    try:
-        domain, held = supervisor.claim_domain(
-            None if opts.domain is None else int(opts.domain))
-        CLAIMS.append(held)  # held until this process exits
-    except supervisor.DomainError as e:
-        raise Failure(str(e), supervisor.EXIT_BAD_INPUT if opts.domain is not None
-                      else supervisor.EXIT_FAILURE)
-    out = opts.out or os.path.join(ROOT, "runs", "swarm-" + time.strftime("%Y%m%d-%H%M%S"))
-    plan = Plan(opts, resolve(opts, bin_dir), domain, bin_dir, out)
+    nodes, job = [], None
+    if opts.launcher == "srun":
+        nodes, job = allocation()
+        # The domain follows from the allocation (the machine's port rule says nothing of the
+        # other nodes): one per job id, in the automatic range.
+        lo, hi = supervisor.AUTO_DOMAINS
+        domain = int(opts.domain) if opts.domain is not None else lo + int(job) % (hi - lo + 1)
+    else:
+        # A domain whose discovery port is free and that has no network lab (the supervisor's
+        # rule; it checks a --domain given too), claimed for this process's life.
+        try:
+            domain, held = supervisor.claim_domain(
+                None if opts.domain is None else int(opts.domain))
+            CLAIMS.append(held)
+        except supervisor.DomainError as e:
+            raise Failure(str(e), supervisor.EXIT_BAD_INPUT if opts.domain is not None
+                          else supervisor.EXIT_FAILURE)
+    name = "swarm-" + (job or time.strftime("%Y%m%d-%H%M%S"))
+    out = opts.out or os.path.join(ROOT, "runs", name)
+    plan = Plan(opts, resolve(opts, bin_dir), domain, bin_dir, out, nodes)
     check_programs(plan)
     return opts, plan
 

@@ -8,6 +8,8 @@
    lockstep, a lab of more than 127 agents.
 4. The lab's plan: addresses, namespaces, the partition statement (netlab.sh prints the same).
 5. The lab controller's reading of the dump: the distance radio's range resolved.
+6. --launcher srun: the fire server and the station on the first node, the agents over the
+   others, each on its node's address; what srun refuses.
 """
 import json
 import os
@@ -193,3 +195,35 @@ def test_controller_resolves_the_radio(tmp_path):
     cfg = tmp_path / "radio.yaml"
     cfg.write_text("comm: {range_m: 80}\nnetwork: {radio: {model: distance, exponent: 3}}\n")
     assert control.distance_radio(dump("--config", str(cfg))) == (80.0, 0.6, 3.0)
+
+
+# 6. --launcher srun: the processes over an allocation's nodes.
+
+def test_srun_places_the_team_over_the_nodes():
+    nodes = [("n0", "10.0.0.1"), ("n1", "10.0.0.2"), ("n2", "10.0.0.3")]
+    opts = Options.parse(["--uavs", "5", "--launcher", "srun"])
+    p = Plan(opts, dump("--uavs", "5"), 42, "/b", "/o", nodes)
+    procs = p.processes()
+    assert [(q.role, q.uav, q.node) for q in procs] == [
+        ("fire_server", 0, "n0"), ("ground_station", 0, "n0"), ("uav_agent", 0, "n1"),
+        ("uav_agent", 1, "n2"), ("uav_agent", 2, "n1"), ("uav_agent", 3, "n2"),
+        ("uav_agent", 4, "n1")]
+    a3 = procs[5].argv
+    assert a3[-6:] == ["--discovery", "10.0.0.1", "--interface", "10.0.0.3", "--id", "3"]
+    assert a3[a3.index("--transport") + 1] == "udp"
+    one = Plan(opts, dump("--uavs", "5"), 42, "/b", "/o", nodes[:1]).processes()
+    assert {q.node for q in one} == {"n0"}  # one node: everything on it
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["--launcher", "ssh"], "--launcher ssh: must be local or srun"),
+    (["--launcher", "srun", "--netns"], "--launcher srun: --netns is for one machine"),
+    (["--launcher", "srun", "--live", "8080"], "--launcher srun: --live is for one machine"),
+    (["--launcher", "srun", "--transport", "shm"], "--launcher srun runs Fast DDS over UDPv4"),
+])
+def test_srun_refusals(argv, message):
+    with pytest.raises(PlanError) as e:
+        Plan(Options.parse(argv), dump(), 42, "/b", "/o", [("n0", "10.0.0.1")])
+    assert str(e.value).startswith(message)
+    with pytest.raises(PlanError, match="inside an allocation"):
+        Plan(Options.parse(["--launcher", "srun"]), dump(), 42, "/b", "/o", [])
