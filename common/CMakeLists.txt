@@ -4,6 +4,7 @@ add_library(wildfire_core STATIC
   comm/link_model.cc
   config/flags.cc
   config/load_scenario.cc
+  control/baselines.cc
   control/controller.cc
   control/initial_team.cc
   io/console.cc

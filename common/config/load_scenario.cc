@@ -122,6 +122,15 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("control.z_max_m", s.control.z_max_m, Positive());
   v.Double("control.max_pd_step_m", s.control.max_pd_step_m, Positive());
   v.Double("control.max_pd_lead_m", s.control.max_pd_lead_m, Positive());
+  v.Choice("control.kind", s.control.kind, {"paper", "lawnmower", "border"});
+  v.Double("control.lawnmower.x0_m", s.control.lawnmower.x0_m, NonNegative());
+  v.Double("control.lawnmower.y0_m", s.control.lawnmower.y0_m, NonNegative());
+  v.Double("control.lawnmower.x1_m", s.control.lawnmower.x1_m, NonNegative());
+  v.Double("control.lawnmower.y1_m", s.control.lawnmower.y1_m, NonNegative());
+  v.Double("control.lawnmower.z_m", s.control.lawnmower.z_m, Positive());
+  v.Double("control.lawnmower.speed_mps", s.control.lawnmower.speed_mps, Positive());
+  v.Double("control.border.z_m", s.control.border.z_m, Positive());
+  v.Double("control.border.k_b", s.control.border.k_b, NonNegative());
   v.Double("comm.range_m", s.comm.range_m, Positive());
   v.Double("comm.loss", s.comm.loss, Closed(0, 1));
   v.Int("comm.delay_steps", s.comm.delay_steps, Closed(0, 1000));
@@ -494,6 +503,28 @@ void CheckGeometry(const Scenario& s, Validator& v) {
         "must be > f(z_max) = " + FormatDouble(f_top) + " so that covering a point always helps");
 }
 
+// The baseline controllers' box, altitudes and speed.
+void CheckBaselines(const Scenario& s, Validator& v) {
+  const auto& m = s.control.lawnmower;
+  const double x1 = m.x1_m > 0 ? m.x1_m : s.field.size_x_m;
+  const double y1 = m.y1_m > 0 ? m.y1_m : s.field.size_y_m;
+  if (x1 > s.field.size_x_m || x1 <= m.x0_m)
+    v.Fail("control.lawnmower.x1_m", FormatDouble(m.x1_m),
+           "must be in (control.lawnmower.x0_m, field.size_x_m] (0: the field's edge)");
+  if (y1 > s.field.size_y_m || y1 <= m.y0_m)
+    v.Fail("control.lawnmower.y1_m", FormatDouble(m.y1_m),
+           "must be in (control.lawnmower.y0_m, field.size_y_m] (0: the field's edge)");
+  const auto in_band = [&](const char* key, double z) {
+    if (z < s.control.z_min_m || z > s.control.z_max_m)
+      v.Fail(key, FormatDouble(z), "must be in [control.z_min_m, control.z_max_m]");
+  };
+  in_band("control.lawnmower.z_m", m.z_m);
+  in_band("control.border.z_m", s.control.border.z_m);
+  if (m.speed_mps > s.control.max_speed_mps)
+    v.Fail("control.lawnmower.speed_mps", FormatDouble(m.speed_mps),
+           "must be <= control.max_speed_mps (the UAVs could not keep to the timetable)");
+}
+
 // Where the fire starts, the team gathers and starts: over the field.
 void CheckPlaces(const Scenario& s, Validator& v) {
   auto inside = [&](double x, double y) {
@@ -511,6 +542,7 @@ void CheckPlaces(const Scenario& s, Validator& v) {
   if (!inside(s.team.start_x_m, s.team.start_y_m))
     v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m),
            "team start must lie inside the field");
+  CheckBaselines(s, v);
 }
 
 // The radio, the beacons and the network lab's delay and partitions.

@@ -73,6 +73,25 @@ struct ControlConfig {
   double z_max_m = 150.0;
   double max_pd_step_m = 0.5;  // |p_d(k+1) - p_d(k)| saturation per step
   double max_pd_lead_m = 5.0;  // |p_d - p| saturation (p_d stays reachable)
+  // Which controller flies the team (common/control/controller.h): "paper" (eqs. 16-24), or a
+  // baseline to compare it with: "lawnmower" (a fixed sweep of a box, blind to the fire) or
+  // "border" (to the nearest fire border cell its camera sees, by potential fields, with no
+  // coverage gradient). Every mode runs each with the same messages.
+  std::string kind = "paper";
+  // The lawnmower: UAV i of N sweeps the i-th of N strips of [x0, x1] x [y0, y1] (x1, y1 = 0:
+  // the field's far edges) in lanes one footprint wide at z_m, back and forth along its path
+  // at speed_mps (its target moves on a fixed timetable: no state beyond the step).
+  struct Lawnmower {
+    double x0_m = 0, y0_m = 0, x1_m = 0, y1_m = 0;
+    double z_m = 60.0;
+    double speed_mps = 5.0;
+  } lawnmower;
+  // The border follower: attraction k_b to the nearest border cell (I_min <= I < I_max) in its
+  // FOV, altitude held at z_m, the repulsion of eq. 22; seeing no border, it flies to p_r (k_r).
+  struct Border {
+    double z_m = 60.0;
+    double k_b = 0.5;
+  } border;
 };
 
 struct CommConfig {

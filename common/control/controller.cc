@@ -41,12 +41,10 @@ void Integrate(const Scenario& s, const Vec3& u_raw, UavState* st) {
   st->p = p;
 }
 
-UavState StepUav(const Scenario& s, const Camera& cam, const UavState& self,
-                 const std::vector<NeighborPose>& neighbors, const FireView& view) {
-  const ControlConfig& c = s.control;
-  UavState next = self;
-  next.step = self.step + 1;
-  next.neighbors = static_cast<int>(neighbors.size());
+CoverageResult Sense(const Camera& cam, const FireView& view, const UavState& self,
+                     const std::vector<NeighborPose>& neighbors, UavState* next) {
+  next->step = self.step + 1;
+  next->neighbors = static_cast<int>(neighbors.size());
   CoverageResult cov;
   if (self.airborne) {
     std::vector<Vec3> poses;
@@ -54,10 +52,20 @@ UavState StepUav(const Scenario& s, const Camera& cam, const UavState& self,
     for (const auto& n : neighbors) poses.push_back(n.p);
     cov = EvaluateCoverage(cam, view, self.p, poses);
   }
-  next.zeta = cov.sees_fire ? 1 : 0;
-  next.sensing_neighbors = cov.sensing_neighbors;
-  next.local_cost = cov.local_cost;
-  next.grad = cov.grad;
+  next->zeta = cov.sees_fire ? 1 : 0;
+  next->sensing_neighbors = cov.sensing_neighbors;
+  next->local_cost = cov.local_cost;
+  next->grad = cov.grad;
+  return cov;
+}
+
+UavState StepUav(const Scenario& s, const Camera& cam, const UavState& self,
+                 const std::vector<NeighborPose>& neighbors, const FireView& view) {
+  if (s.control.kind == "lawnmower") return StepLawnmower(s, cam, self, neighbors, view);
+  if (s.control.kind == "border") return StepBorder(s, cam, self, neighbors, view);
+  const ControlConfig& c = s.control;
+  UavState next = self;
+  const CoverageResult cov = Sense(cam, view, self, neighbors, &next);
   if (next.zeta) {
     if (!next.has_pd) {
       next.has_pd = true;

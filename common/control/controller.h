@@ -29,10 +29,29 @@ Vec3 Repulsion(const Vec3& p, const std::vector<NeighborPose>& neighbors, double
 // Saturates u to max_speed and integrates one step; applies altitude and field limits.
 void Integrate(const Scenario& s, const Vec3& u, UavState* state);
 
+// What a UAV's camera and radio tell it at step k, into its state of k + 1: the step, the
+// neighbour count, zeta, the sensing neighbours, its local cost and the gradient (eq. 18; zero
+// on the ground). Every controller records them alike.
+CoverageResult Sense(const Camera& cam, const FireView& view, const UavState& self,
+                     const std::vector<NeighborPose>& neighbors, UavState* next);
+
 // The whole step k -> k+1 of one UAV: its inputs are its own state at k, the
 // neighbour poses that passed the link model for step k, and the published
-// fire view at step k (read only under its FOV). Returns its state at k+1.
+// fire view at step k (read only under its FOV). Returns its state at k+1. The controller is
+// s.control.kind's: the paper's (above), or a baseline (common/control/baselines.h).
 UavState StepUav(const Scenario& s, const Camera& cam, const UavState& self,
                  const std::vector<NeighborPose>& neighbors, const FireView& view);
+
+// The baselines, with StepUav's inputs and output.
+UavState StepLawnmower(const Scenario& s, const Camera& cam, const UavState& self,
+                       const std::vector<NeighborPose>& neighbors, const FireView& view);
+UavState StepBorder(const Scenario& s, const Camera& cam, const UavState& self,
+                    const std::vector<NeighborPose>& neighbors, const FireView& view);
+// The lawnmower's target of UAV `id` (of s.team.uavs) at step `step`: a point of its strip's
+// path on the timetable (ping-pong along the path at speed_mps).
+Vec3 LawnmowerTarget(const Scenario& s, const Camera& cam, int id, int step);
+// The centre of the border cell (I_min <= I < I_max) nearest to p among the cells whose centre
+// the FOV at p covers; false when it covers none.
+bool NearestBorder(const Camera& cam, const FireView& view, const Vec3& p, Vec3* cell_centre);
 
 }  // namespace wildfire

@@ -16,3 +16,16 @@ for loss in 0 0.2; do
 done
 dropped=$(awk -F, 'NR>1{s+=$16} END{print s}' "$WORK/dds_0.2/metrics.csv")
 [ "$dropped" -gt 0 ] || fail "the lossy run dropped no message"
+# Each baseline controller (control.kind) too: the same messages, the same bytes. 600 steps:
+# the team is airborne and the border follower has met the fire.
+for kind in lawnmower border; do
+  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 600 --set control.kind=$kind --domain $DOMAIN --out "$WORK/dds_$kind" --no-plots --quiet \
+    > "$WORK/swarm_$kind.log" 2>&1 || { cat "$WORK/swarm_$kind.log"; fail "run_swarm.sh failed (control.kind $kind)"; }
+  "$BIN/wildfire_sim" --uavs 4 --steps 600 --set control.kind=$kind --out "$WORK/sim_$kind" --no-plots --quiet || fail "wildfire_sim failed ($kind)"
+  for f in uavs.csv metrics.csv; do
+    cmp "$WORK/sim_$kind/$f" "$WORK/dds_$kind/$f" || fail "$f differs (control.kind $kind)"
+  done
+  # Steps 0-250 of the paper's run (lossless) are in sim_0: the baseline must not fly them alike.
+  cmp -s <(head -n 1005 "$WORK/sim_$kind/uavs.csv") "$WORK/sim_0/uavs.csv" && fail "control.kind $kind flew as the paper's controller"
+  ok "control.kind $kind: identical uavs.csv and metrics.csv"
+done
