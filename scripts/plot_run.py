@@ -40,7 +40,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np
 import yaml  # noqa: E402
 from matplotlib import animation, colors  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
+from matplotlib.patches import Polygon, Rectangle  # noqa: E402
 
 
 def fail(msg):
@@ -164,10 +164,26 @@ def uav_color(i, ids):
     return plt.cm.tab10(ids.index(i) % 10) if len(ids) <= 10 else plt.cm.turbo(ids.index(i) / max(1, len(ids) - 1))
 
 
+def draw_breaks(ax, run):
+    """The firebreaks (fire.breaks: a river, a road, a lake) in blue-grey: strips that never burn."""
+    for b in run.cfg.get("fire.breaks") or []:
+        dx, dy = b["x1_m"] - b["x0_m"], b["y1_m"] - b["y0_m"]
+        n = math.hypot(dx, dy)
+        half = 0.5 * b["width_m"]
+        # The strip's corners (a square cap of half its width at each end when it has a length).
+        ux, uy = (dx / n, dy / n) if n > 0 else (1.0, 0.0)
+        px, py = -uy * half, ux * half
+        x0, y0 = b["x0_m"] - ux * (half if n == 0 else 0), b["y0_m"] - uy * (half if n == 0 else 0)
+        x1, y1 = b["x1_m"] + ux * (half if n == 0 else 0), b["y1_m"] + uy * (half if n == 0 else 0)
+        ax.add_patch(Polygon([(x0 + px, y0 + py), (x1 + px, y1 + py), (x1 - px, y1 - py),
+                              (x0 - px, y0 - py)], closed=True, color="#6b8fb3", zorder=0.5))
+
+
 def draw_fire(ax, run, img, downsample=1):
     """Forest green outside Q, fire shaded by intensity (light near the border, dark in the core)."""
     w, h = run.size
     ax.add_patch(Rectangle((0, 0), w, h, color="#5a8f3c", zorder=0))
+    draw_breaks(ax, run)
     if img is not None:
         a = img[::downsample, ::downsample]
         fire = np.ma.masked_less(a, run.i_min)

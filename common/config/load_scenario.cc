@@ -69,6 +69,42 @@ std::string FormatDouble(double v) {
   return s;
 }
 
+// The list-valued keys of flat numeric records (fire.ignitions, ...): every visitor sees
+// them as rows of numbers under the fields' names, each field's default a missing one's value.
+using Rows = std::vector<std::vector<double>>;
+template <class T>
+using RecordFields = std::vector<std::pair<std::string, double T::*>>;
+
+template <class V, class T>
+void VisitRecords(V& v, const std::string& key, std::vector<T>& list,
+                  const RecordFields<T>& fields) {
+  std::vector<std::string> names;
+  std::vector<double> defaults;
+  const T fresh{};
+  for (const auto& [name, member] : fields) {
+    names.push_back(name);
+    defaults.push_back(fresh.*member);
+  }
+  Rows rows;
+  for (const T& e : list) {
+    rows.emplace_back();
+    for (const auto& f : fields) rows.back().push_back(e.*(f.second));
+  }
+  v.Records(key, rows, names, defaults);
+  list.clear();
+  for (const auto& r : rows) {
+    T e{};
+    for (size_t i = 0; i < fields.size(); ++i) e.*(fields[i].second) = r[i];
+    list.push_back(e);
+  }
+}
+
+// The keys whose value is a list (the rest are scalars or maps).
+bool ListKey(const std::string& key) {
+  return key == "network.partitions" || key == "fire.ignitions" || key == "fire.wind_schedule" ||
+         key == "fire.breaks";
+}
+
 // Visits every field of a scenario with its key path and rule. Load, validate
 // and dump all go through this one list, so they cannot disagree.
 template <class V>
@@ -96,6 +132,22 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("fire.ignition.y_m", s.fire.ignition.y_m, Any());
   v.Int("fire.ignition.points", s.fire.ignition.points, Closed(1, 10000));
   v.Double("fire.ignition.radius_m", s.fire.ignition.radius_m, NonNegative());
+  VisitRecords(v, "fire.ignitions", s.fire.ignitions,
+               {{"x_m", &Ignition::x_m},
+                {"y_m", &Ignition::y_m},
+                {"t_s", &Ignition::t_s},
+                {"points", &Ignition::points},
+                {"radius_m", &Ignition::radius_m}});
+  VisitRecords(v, "fire.wind_schedule", s.fire.wind_schedule,
+               {{"t_s", &WindChange::t_s},
+                {"speed_mean", &WindChange::speed_mean},
+                {"dir_mean_rad", &WindChange::dir_mean_rad}});
+  VisitRecords(v, "fire.breaks", s.fire.breaks,
+               {{"x0_m", &Firebreak::x0_m},
+                {"y0_m", &Firebreak::y0_m},
+                {"x1_m", &Firebreak::x1_m},
+                {"y1_m", &Firebreak::y1_m},
+                {"width_m", &Firebreak::width_m}});
   v.Double("camera.focal_b", s.camera.focal_b, Positive());
   v.Double("camera.pixel_area_s1", s.camera.pixel_area_s1, Positive());
   v.Double("camera.theta1_deg", s.camera.theta1_deg, Open(0, 90));
@@ -226,6 +278,39 @@ class Loader {
       Fail(key, *n, "must be one of " + Join(choices));
     field = n->Scalar();
   }
+  // A list of maps of numbers under `names`; a name left out takes its default.
+  void Records(const std::string& key, Rows& rows, const std::vector<std::string>& names,
+               const std::vector<double>& defaults) {
+    const YAML::Node* n = Take(key);
+    if (!n) return;
+    const std::string known = Join(names);
+    if (!n->IsSequence()) Fail(key, *n, "must be a list of {" + known + "}");
+    rows.clear();
+    for (size_t i = 0; i < n->size(); ++i) {
+      const YAML::Node& e = (*n)[i];
+      const std::string at = key + "[" + std::to_string(i) + "]";
+      if (!e.IsMap())
+        throw ConfigError(source_ + ": " + at + ": must be a map {" + known + "}", at);
+      std::vector<double> row = defaults;
+      for (const auto& kv : e) {
+        const std::string k = kv.first.Scalar();
+        const auto it = std::find(names.begin(), names.end(), k);
+        if (it == names.end())
+          throw ConfigError(
+              source_ + ": unknown key '" + at + "." + k + "' (known keys: " + known + ")",
+              at + "." + k);
+        double v;
+        if (!kv.second.IsScalar() || !YAML::convert<double>::decode(kv.second, v) ||
+            !std::isfinite(v) || IsBool(kv.second))
+          throw ConfigError(source_ + ": " + at + "." + k + " = " +
+                                (kv.second.IsScalar() ? kv.second.Scalar() : "?") +
+                                ": must be a number",
+                            at + "." + k);
+        row[it - names.begin()] = v;
+      }
+      rows.push_back(row);
+    }
+  }
   // A list of {from_s, until_s, groups: [[ids], ...]}; the ids are checked by ValidateScenario.
   void Partitions(const std::string& key, std::vector<Partition>& field) {
     const YAML::Node* n = Take(key);
@@ -348,6 +433,8 @@ class Validator {
       Fail(key, v, "is not a choice");
   }
   void Partitions(const std::string&, std::vector<Partition>&) {}  // checked against the team below
+  void Records(const std::string&, Rows&, const std::vector<std::string>&,
+               const std::vector<double>&) {}  // checked against the field below (CheckFire)
   [[noreturn]] void Fail(const std::string& key, const std::string& value,
                          const std::string& rule) const {
     throw ConfigError(source_ + ": " + key + " = " + value + ": " + rule, key, value, rule);
@@ -380,6 +467,17 @@ class Dumper {
         text += "]";
       }
       text += "]}";
+    }
+    Emit(key, text + "]");
+  }
+  void Records(const std::string& key, Rows& rows, const std::vector<std::string>& names,
+               const std::vector<double>&) {
+    std::string text = "[";
+    for (size_t i = 0; i < rows.size(); ++i) {
+      text += std::string(i ? ", " : "") + "{";
+      for (size_t k = 0; k < names.size(); ++k)
+        text += std::string(k ? ", " : "") + names[k] + ": " + FormatDouble(rows[i][k]);
+      text += "}";
     }
     Emit(key, text + "]");
   }
@@ -427,6 +525,16 @@ class JsonDumper {
     }
     At(key) = list;
   }
+  void Records(const std::string& key, Rows& rows, const std::vector<std::string>& names,
+               const std::vector<double>&) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& r : rows) {
+      nlohmann::ordered_json e;
+      for (size_t k = 0; k < names.size(); ++k) e[names[k]] = r[k];
+      list.push_back(e);
+    }
+    At(key) = list;
+  }
   std::string Text() const {
     return root_.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   }
@@ -446,14 +554,17 @@ void Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
   for (const auto& kv : node) {
     const std::string key = prefix + kv.first.Scalar();
     const YAML::Node& value = kv.second;
-    if (value.IsMap()) {
+    if (value.IsMap() && ListKey(key)) {
+      throw ConfigError(source + ": " + key + " = <map>: must be a list ([{...}, ...])", key,
+                        "<map>", "must be a list");
+    } else if (value.IsMap()) {
       Flatten(value, key + ".", source, flat);
     } else if (value.IsScalar()) {
       (*flat)[key] = value;
     } else if (value.IsNull()) {
       throw ConfigError(source + ": " + key + " has no value", key);
-    } else if (key == "network.partitions") {
-      (*flat)[key] = value;  // the one list-valued key
+    } else if (ListKey(key)) {
+      (*flat)[key] = value;
     } else {
       throw ConfigError(source + ": " + key + " = <sequence>: must be a scalar or a map", key,
                         "<sequence>", "must be a scalar or a map");
@@ -503,6 +614,41 @@ void CheckGeometry(const Scenario& s, Validator& v) {
         "must be > f(z_max) = " + FormatDouble(f_top) + " so that covering a point always helps");
 }
 
+// The ignitions, the wind's schedule and the firebreaks.
+void CheckFire(const Scenario& s, Validator& v) {
+  const auto at = [](const char* key, size_t i, const char* field) {
+    return std::string(key) + "[" + std::to_string(i) + "]." + field;
+  };
+  for (size_t i = 0; i < s.fire.ignitions.size(); ++i) {
+    const Ignition& g = s.fire.ignitions[i];
+    if (g.x_m < 0 || g.x_m > s.field.size_x_m || g.y_m < 0 || g.y_m > s.field.size_y_m)
+      v.Fail(at("fire.ignitions", i, "x_m"), FormatDouble(g.x_m) + ", " + FormatDouble(g.y_m),
+             "the ignition must lie inside the field");
+    if (g.t_s < 0) v.Fail(at("fire.ignitions", i, "t_s"), FormatDouble(g.t_s), "must be >= 0");
+    if (g.points != std::floor(g.points) || g.points < 1 || g.points > 10000)
+      v.Fail(at("fire.ignitions", i, "points"), FormatDouble(g.points),
+             "must be a whole number in [1, 10000]");
+    if (g.radius_m < 0)
+      v.Fail(at("fire.ignitions", i, "radius_m"), FormatDouble(g.radius_m), "must be >= 0");
+  }
+  for (size_t i = 0; i < s.fire.wind_schedule.size(); ++i) {
+    const WindChange& w = s.fire.wind_schedule[i];
+    if (w.t_s < 0 || (i > 0 && w.t_s <= s.fire.wind_schedule[i - 1].t_s))
+      v.Fail(at("fire.wind_schedule", i, "t_s"), FormatDouble(w.t_s),
+             i ? "must be later than the change before it (the schedule in time order)"
+               : "must be >= 0");
+    if (w.speed_mean < 0)
+      v.Fail(at("fire.wind_schedule", i, "speed_mean"), FormatDouble(w.speed_mean), "must be >= 0");
+    if (std::fabs(w.dir_mean_rad) > 2 * M_PI)
+      v.Fail(at("fire.wind_schedule", i, "dir_mean_rad"), FormatDouble(w.dir_mean_rad),
+             "must be in [-2 pi, 2 pi]");
+  }
+  for (size_t i = 0; i < s.fire.breaks.size(); ++i)
+    if (s.fire.breaks[i].width_m <= 0)
+      v.Fail(at("fire.breaks", i, "width_m"), FormatDouble(s.fire.breaks[i].width_m),
+             "must be > 0");
+}
+
 // The baseline controllers' box, altitudes and speed.
 void CheckBaselines(const Scenario& s, Validator& v) {
   const auto& m = s.control.lawnmower;
@@ -543,6 +689,7 @@ void CheckPlaces(const Scenario& s, Validator& v) {
     v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m),
            "team start must lie inside the field");
   CheckBaselines(s, v);
+  CheckFire(s, v);
 }
 
 // The radio, the beacons and the network lab's delay and partitions.

@@ -26,6 +26,25 @@ struct IgnitionConfig {
   double radius_m = 5.0;  // front points drawn uniformly in this disc
 };
 
+// One of several ignitions (fire.ignitions): where, when (simulated s) and how big.
+struct Ignition {
+  double x_m = 500.0, y_m = 500.0, t_s = 0.0;
+  double points = 5;  // a whole number: front points drawn in the disc
+  double radius_m = 5.0;
+};
+
+// The wind's means from t_s on (fire.wind_schedule), each step's draw around them with the
+// fire's wind_speed_sd and wind_dir_sd_rad.
+struct WindChange {
+  double t_s = 0.0, speed_mean = 5.0, dir_mean_rad = 0.0;
+};
+
+// A strip that does not burn (fire.breaks): the cells whose centre lies within width_m / 2 of
+// the segment from (x0_m, y0_m) to (x1_m, y1_m): a river, a road; a lake is a wide short one.
+struct Firebreak {
+  double x0_m = 0, y0_m = 0, x1_m = 0, y1_m = 0, width_m = 10.0;
+};
+
 struct FireConfig {
   double ros_mps = 2.0;          // uniform steady-state rate of spread R
   std::string ros_raster;        // optional .npy (float, shape ny x nx, row = y) of R in m/s
@@ -40,6 +59,12 @@ struct FireConfig {
   double truncate_sigmas = 3.0;  // Gaussian stamp cut at this many sigma
   int publish_every = 10;        // steps between published fire views (camera frames)
   IgnitionConfig ignition;
+  // Several ignitions, each with its place, time and size; empty: the one fire.ignition at 0 s.
+  std::vector<Ignition> ignitions;
+  // The wind's means changing during the run, in time order; before the first change (or
+  // without any) wind_speed_mean and wind_dir_mean_rad.
+  std::vector<WindChange> wind_schedule;
+  std::vector<Firebreak> breaks;
 };
 
 struct CameraConfig {

@@ -3,7 +3,13 @@
 // Front points move by eq. 4 with their own wind draw each step; a front point
 // entering an unburned cell ignites it: the cell becomes a heat source at the
 // point's position and a new front point is born there. A front point retires
-// when its 3x3 neighbourhood has burned or it leaves the field.
+// when its 3x3 neighbourhood has burned (or cannot) or it leaves the field.
+//
+// Harder fires (docs/model.md, section 2.5): several ignitions, each lit at its time
+// (fire.ignitions; the front points of all are drawn at the start, in order, so the draws do
+// not depend on when the others light); the wind's means changing on a schedule
+// (fire.wind_schedule); cells that do not burn (fire.breaks): a front point does not enter
+// one (it stays where it was for that step), and none ignites there.
 //
 // Intensity (eq. 5, with the amplitude A the paper omits):
 //   I(q, t) = sum_i A / (2 pi sx sy) exp(-(dx^2/2sx^2 + dy^2/2sy^2)) e^{-lambda (t - t_i)}
@@ -49,6 +55,14 @@ class FireModel {
   const std::vector<FireSource>& sources() const { return sources_; }
   size_t front_points() const { return front_.size(); }
   bool Burned(int ix, int iy) const { return burned_[grid_.Index(ix, iy)] != 0; }
+  // A cell of a firebreak (fire.breaks): it never burns.
+  bool Unburnable(int ix, int iy) const {
+    return !unburnable_.empty() && unburnable_[grid_.Index(ix, iy)] != 0;
+  }
+  // Ignitions that have not lit yet.
+  size_t pending_ignitions() const { return pending_.size(); }
+  // The wind's means at simulated time t (the schedule's latest change at or before t).
+  void WindMeans(double t, double* speed, double* dir_rad) const;
   // Cells that can hold non-zero intensity (the union of every stamp window).
   const CellBox& active_box() const { return active_; }
 
@@ -62,6 +76,12 @@ class FireModel {
   struct FrontPoint {
     double x, y;
   };
+  struct Pending {
+    double t_s;
+    std::vector<FrontPoint> points;
+  };
+  void Light(const std::vector<FrontPoint>& points, double t);
+  void MarkBreaks(const std::vector<Firebreak>& breaks);
   void Ignite(double x, double y, double t);
   void MarkDirty(const CellBox& box);
   void Rebase();
@@ -78,6 +98,8 @@ class FireModel {
   std::vector<double> undecayed_;
   std::vector<uint8_t> burned_;
   std::vector<uint8_t> dirty_;
+  std::vector<uint8_t> unburnable_;  // per cell, or empty: no firebreak
+  std::vector<Pending> pending_;     // ignitions still to light, in time order
   std::vector<FrontPoint> front_;
   std::vector<FireSource> sources_;
   CellBox active_;

@@ -29,3 +29,15 @@ for kind in lawnmower border; do
   cmp -s <(head -n 1005 "$WORK/sim_$kind/uavs.csv") "$WORK/sim_0/uavs.csv" && fail "control.kind $kind flew as the paper's controller"
   ok "control.kind $kind: identical uavs.csv and metrics.csv"
 done
+# A harder fire (docs/model.md 2.5): a second ignition at 10 s, a wind change at 5 s, a
+# firebreak; the fire server runs it, the cameras see it: the same bytes.
+hard=(--set 'fire.ignitions=[{x_m: 450, y_m: 450}, {x_m: 560, y_m: 560, t_s: 10}]'
+      --set 'fire.wind_schedule=[{t_s: 5, speed_mean: 8, dir_mean_rad: 1.57}]'
+      --set 'fire.breaks=[{x0_m: 400, y0_m: 480, x1_m: 600, y1_m: 480, width_m: 6}]')
+"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 300 "${hard[@]}" --domain $DOMAIN --out "$WORK/dds_hard" --no-plots --quiet \
+  > "$WORK/swarm_hard.log" 2>&1 || { cat "$WORK/swarm_hard.log"; fail "run_swarm.sh failed (a harder fire)"; }
+"$BIN/wildfire_sim" --uavs 4 --steps 300 "${hard[@]}" --out "$WORK/sim_hard" --no-plots --quiet || fail "wildfire_sim failed (a harder fire)"
+for f in uavs.csv metrics.csv fire/300.npy; do
+  cmp "$WORK/sim_hard/$f" "$WORK/dds_hard/$f" || fail "$f differs (a harder fire)"
+done
+ok "a harder fire (two ignitions, a wind change, a firebreak): identical uavs.csv, metrics.csv and fire"

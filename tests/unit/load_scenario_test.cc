@@ -202,5 +202,42 @@ TEST(LoadScenarioTest, SetIsAsStrictAsTheFile) {
   }
 }
 
+TEST(LoadScenarioTest, HarderFiresLoadDumpAndRefuse) {
+  const Scenario s = LoadScenarioFromString(
+      "fire:\n  ignitions: [{x_m: 300, y_m: 400, t_s: 0}, {x_m: 700, y_m: 600, t_s: 120, points: "
+      "8}]\n"
+      "  wind_schedule: [{t_s: 60, speed_mean: 8, dir_mean_rad: 1.5}]\n"
+      "  breaks: [{x0_m: 0, y0_m: 650, x1_m: 1000, y1_m: 650, width_m: 12}]\n",
+      "test.yaml");
+  ASSERT_EQ(s.fire.ignitions.size(), 2u);
+  EXPECT_EQ(s.fire.ignitions[1].t_s, 120);
+  EXPECT_EQ(s.fire.ignitions[1].points, 8);
+  EXPECT_EQ(s.fire.ignitions[0].points, 5) << "a field left out takes its default";
+  EXPECT_EQ(s.fire.wind_schedule.at(0).speed_mean, 8);
+  EXPECT_EQ(s.fire.breaks.at(0).width_m, 12);
+  const std::string text = DumpScenario(s);
+  EXPECT_EQ(DumpScenario(LoadScenarioFromString(text, "dump")), text) << "loads back";
+  EXPECT_NE(text.find("ignitions: [{x_m: 300.0, y_m: 400.0, t_s: 0.0, points: 5.0, radius_m: 5.0}"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(ErrorOf("fire:\n  ignitions: [{x_m: 1300, y_m: 400}]\n"),
+            "test.yaml: fire.ignitions[0].x_m = 1300.0, 400.0: the ignition must lie inside the "
+            "field");
+  EXPECT_NE(ErrorOf("fire:\n  wind_schedule: [{t_s: 60}, {t_s: 30}]\n")
+                .find("fire.wind_schedule[1].t_s = 30.0: must be later than the change before it"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("fire:\n  ignitions: [{x_m: 1, y_m: 1, points: 2.5}]\n")
+                .find("fire.ignitions[0].points = 2.5: must be a whole number"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("fire:\n  breaks: [{x0_m: 1, wide: 3}]\n").find("unknown key 'fire.breaks[0].wide'"),
+      std::string::npos);
+  EXPECT_NE(
+      ErrorOf("fire:\n  ignitions: {x_m: 1}\n").find("fire.ignitions = <map>: must be a list"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf("fire:\n  ignitions: 3\n").find("must be a list of {x_m, y_m, t_s"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace wildfire
