@@ -105,17 +105,9 @@ bool ListKey(const std::string& key) {
          key == "fire.breaks";
 }
 
-// Visits every field of a scenario with its key path and rule. Load, validate
-// and dump all go through this one list, so they cannot disagree.
+// The fire's keys (VisitScenario's order).
 template <class V>
-void VisitScenario(Scenario& s, V& v) {
-  v.Uint("seed", s.seed);
-  v.Int("steps", s.steps, AtLeast(1));
-  v.Double("dt_s", s.dt_s, Open(0, 10));
-  v.Double("field.size_x_m", s.field.size_x_m, Open(0, 1e5));
-  v.Double("field.size_y_m", s.field.size_y_m, Open(0, 1e5));
-  v.Double("field.cell_m", s.field.cell_m, Open(0, 1e3));
-  v.Int("field.tile_cells", s.field.tile_cells, Closed(4, 256));
+void VisitFire(Scenario& s, V& v) {
   v.Double("fire.ros_mps", s.fire.ros_mps, NonNegative());
   v.String("fire.ros_raster", s.fire.ros_raster);
   v.Double("fire.wind_speed_mean", s.fire.wind_speed_mean, NonNegative());
@@ -148,19 +140,11 @@ void VisitScenario(Scenario& s, V& v) {
                 {"x1_m", &Firebreak::x1_m},
                 {"y1_m", &Firebreak::y1_m},
                 {"width_m", &Firebreak::width_m}});
-  v.Double("camera.focal_b", s.camera.focal_b, Positive());
-  v.Double("camera.pixel_area_s1", s.camera.pixel_area_s1, Positive());
-  v.Double("camera.theta1_deg", s.camera.theta1_deg, Open(0, 90));
-  v.Double("camera.theta2_deg", s.camera.theta2_deg, Open(0, 90));
-  v.Double("camera.i_min", s.camera.i_min, Positive());
-  v.Double("camera.i_max", s.camera.i_max, Positive());
-  v.Double("camera.kappa", s.camera.kappa, Positive());
-  v.Double("camera.w", s.camera.w, Positive());
-  v.Int("team.uavs", s.team.uavs, Closed(1, 1000));
-  v.Double("team.start_x_m", s.team.start_x_m, Any());
-  v.Double("team.start_y_m", s.team.start_y_m, Any());
-  v.Double("team.start_radius_m", s.team.start_radius_m, NonNegative());
-  v.Double("team.start_min_spacing_m", s.team.start_min_spacing_m, NonNegative());
+}
+
+// The controllers' keys (VisitScenario's order).
+template <class V>
+void VisitControl(Scenario& s, V& v) {
   v.Double("control.rendezvous.x_m", s.control.rendezvous.x(), Any());
   v.Double("control.rendezvous.y_m", s.control.rendezvous.y(), Any());
   v.Double("control.rendezvous.z_m", s.control.rendezvous.z(), Any());
@@ -183,6 +167,34 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("control.lawnmower.speed_mps", s.control.lawnmower.speed_mps, Positive());
   v.Double("control.border.z_m", s.control.border.z_m, Positive());
   v.Double("control.border.k_b", s.control.border.k_b, NonNegative());
+}
+
+// Visits every field of a scenario with its key path and rule. Load, validate
+// and dump all go through this one list, so they cannot disagree.
+template <class V>
+void VisitScenario(Scenario& s, V& v) {
+  v.Uint("seed", s.seed);
+  v.Int("steps", s.steps, AtLeast(1));
+  v.Double("dt_s", s.dt_s, Open(0, 10));
+  v.Double("field.size_x_m", s.field.size_x_m, Open(0, 1e5));
+  v.Double("field.size_y_m", s.field.size_y_m, Open(0, 1e5));
+  v.Double("field.cell_m", s.field.cell_m, Open(0, 1e3));
+  v.Int("field.tile_cells", s.field.tile_cells, Closed(4, 256));
+  VisitFire(s, v);
+  v.Double("camera.focal_b", s.camera.focal_b, Positive());
+  v.Double("camera.pixel_area_s1", s.camera.pixel_area_s1, Positive());
+  v.Double("camera.theta1_deg", s.camera.theta1_deg, Open(0, 90));
+  v.Double("camera.theta2_deg", s.camera.theta2_deg, Open(0, 90));
+  v.Double("camera.i_min", s.camera.i_min, Positive());
+  v.Double("camera.i_max", s.camera.i_max, Positive());
+  v.Double("camera.kappa", s.camera.kappa, Positive());
+  v.Double("camera.w", s.camera.w, Positive());
+  v.Int("team.uavs", s.team.uavs, Closed(1, 1000));
+  v.Double("team.start_x_m", s.team.start_x_m, Any());
+  v.Double("team.start_y_m", s.team.start_y_m, Any());
+  v.Double("team.start_radius_m", s.team.start_radius_m, NonNegative());
+  v.Double("team.start_min_spacing_m", s.team.start_min_spacing_m, NonNegative());
+  VisitControl(s, v);
   v.Double("comm.range_m", s.comm.range_m, Positive());
   v.Double("comm.loss", s.comm.loss, Closed(0, 1));
   v.Int("comm.delay_steps", s.comm.delay_steps, Closed(0, 1000));
