@@ -46,8 +46,21 @@ LAB=$DOMAIN
 nl() { bash "$ROOT/scripts/netlab.sh" "$@"; }
 lab_cleanup() { local rc=$?; nl down "$LAB" > /dev/null 2>&1; (exit $rc); cleanup; }
 use_lab() {
+  LAB_USED=1
   trap lab_cleanup EXIT
   [ "$(id -u)" -eq 0 ] || { echo "SKIP: the network lab needs root"; exit 0; }
+}
+# A test of the Slurm paths: a private Slurm (scripts/slurm_here.sh, its ports below the DDS
+# range, a pair per test domain) under $WORK/slurm, SLURM_CONF exported; stopped on exit, even
+# on failure, before the lab if the test has one. Skipped unless root. ARGS go to its `up`.
+SLURM_DIR="$WORK/slurm"
+slurm_down() { local rc=$?; bash "$ROOT/scripts/slurm_here.sh" down "$SLURM_DIR" > /dev/null 2>&1; (exit $rc); "$1"; }
+use_slurm() {
+  if [ "${LAB_USED:-0}" = 1 ]; then trap 'slurm_down lab_cleanup' EXIT; else trap 'slurm_down cleanup' EXIT; fi
+  [ "$(id -u)" -eq 0 ] || { echo "SKIP: the Slurm daemons run as root"; exit 77; }
+  bash "$ROOT/scripts/slurm_here.sh" up "$SLURM_DIR" --port $((6400 + 2 * (DOMAIN - 120))) "$@" \
+    > "$WORK/slurm_up.log" 2>&1 || { cat "$WORK/slurm_up.log"; fail "the private Slurm did not start"; }
+  export SLURM_CONF="$SLURM_DIR/slurm.conf"
 }
 # Rows (steps) the ground station has written so far.
 rows() { local n; n=$(cat "$1/metrics.csv" 2>/dev/null | wc -l); echo $(( n > 0 ? n - 1 : 0 )); }

@@ -8,19 +8,7 @@
 #  3. Ctrl-C cancels what the sweep submitted (scancel: nothing of it left in the queue, no
 #     process of it left), and the same command then submits only the points not finished.
 source "$(dirname "$0")/lib.sh"
-[ "$(id -u)" -eq 0 ] || { echo "SKIP: the Slurm daemons run as root"; exit 77; }
-SLURM_DIR="$WORK/slurm"
-slurm_cleanup() {
-  local rc=$?
-  bash "$ROOT/scripts/slurm_here.sh" down "$SLURM_DIR" > /dev/null 2>&1
-  (exit $rc)
-  cleanup
-}
-trap slurm_cleanup EXIT
-# Ports below the DDS range, one pair per test domain.
-bash "$ROOT/scripts/slurm_here.sh" up "$SLURM_DIR" --port $((6400 + 2 * (DOMAIN - 120))) --cpus 2 \
-  > "$WORK/slurm_up.log" 2>&1 || { cat "$WORK/slurm_up.log"; fail "the private Slurm did not start"; }
-export SLURM_CONF="$SLURM_DIR/slurm.conf"
+use_slurm --cpus 2
 sweep() { /usr/bin/python3 "$ROOT/scripts/sweep.py" "$@"; }
 
 # 1. Six points, both backends.

@@ -9,18 +9,8 @@
 #     as killed ones are: the run completes without them and says so.
 source "$(dirname "$0")/lib.sh"
 use_lab
-SLURM_DIR="$WORK/slurm"
-team_cleanup() {
-  local rc=$?
-  bash "$ROOT/scripts/slurm_here.sh" down "$SLURM_DIR" > /dev/null 2>&1
-  (exit $rc)
-  lab_cleanup
-}
-trap team_cleanup EXIT
 nl up "$LAB" --agents 2 > "$WORK/lab.log" 2>&1 || { cat "$WORK/lab.log"; fail "no lab"; }
-bash "$ROOT/scripts/slurm_here.sh" up "$SLURM_DIR" --lab "$LAB" --nodes 3 --cpus 2 --port $((6400 + 2 * (DOMAIN - 120))) \
-  > "$WORK/slurm_up.log" 2>&1 || { cat "$WORK/slurm_up.log"; fail "the private Slurm did not start"; }
-export SLURM_CONF="$SLURM_DIR/slurm.conf"
+use_slurm --lab "$LAB" --nodes 3 --cpus 2
 in_lab() { nl exec "$LAB" watch -- "$@"; }
 
 # 1. Ten agents over three nodes equal wildfire_sim.

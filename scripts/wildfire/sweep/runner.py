@@ -30,6 +30,40 @@ def write_record(sweep, p, fields):
     return rec
 
 
+class SignalWakeup:
+    """SIGINT and SIGTERM to `handler` for the block, and a wait that any signal ends at once
+    (`extra`: more signals that only wake it, as SIGCHLD for a child's exit)."""
+
+    def __init__(self, handler, extra=()):
+        self.handler, self.extra = handler, extra
+
+    def __enter__(self):
+        self.wake_r, self.wake_w = os.pipe()
+        os.set_blocking(self.wake_w, False)
+        os.set_blocking(self.wake_r, False)
+        self.old = {s: signal.signal(s, self.handler) for s in (signal.SIGINT, signal.SIGTERM)}
+        for s in self.extra:
+            self.old[s] = signal.signal(s, lambda *_: None)
+        self.old_fd = signal.set_wakeup_fd(self.wake_w, warn_on_full_buffer=False)
+        return self
+
+    def wait(self, timeout_s):
+        select.select([self.wake_r], [], [], timeout_s)
+        try:
+            while os.read(self.wake_r, 512):
+                pass
+        except BlockingIOError:
+            pass
+
+    def __exit__(self, *_):
+        signal.set_wakeup_fd(self.old_fd)
+        for s, h in self.old.items():
+            signal.signal(s, h)
+        os.close(self.wake_r)
+        os.close(self.wake_w)
+        return False
+
+
 class Running:
     def __init__(self, point, proc, domain, started, deadline, out_f, err_f):
         self.point, self.proc, self.domain, self.started = point, proc, domain, started
@@ -182,39 +216,26 @@ class Runner:
             self.stop_signal = signum
 
     def run(self, timeout_s):
-        wake_r, wake_w = os.pipe()
-        os.set_blocking(wake_w, False)
-        os.set_blocking(wake_r, False)
-        old = {s: signal.signal(s, self.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-        old[signal.SIGCHLD] = signal.signal(signal.SIGCHLD, lambda *_: None)
-        old_fd = signal.set_wakeup_fd(wake_w, warn_on_full_buffer=False)
-        try:
-            while (self.pending or self.running) and self.stop_signal is None:
-                for r in list(self.running):
-                    if r.proc.poll() is not None:
-                        self.finish(r)
-                while self.pending and self.can_start(self.pending[0]) and self.stop_signal is None:
-                    self.start(self.pending.pop(0), timeout_s)
-                late = [r for r in self.running if time.monotonic() > r.deadline]
-                if late:
-                    self.stop(late, lambda r: ("failed", "timed out after %g s" % timeout_s))
-                self.reporter.tick(self)
-                if self.running and not any(r.proc.poll() is not None for r in self.running):
-                    select.select([wake_r], [], [], 0.5)
-                    try:
-                        while os.read(wake_r, 512):
-                            pass
-                    except BlockingIOError:
-                        pass
-            if self.stop_signal is not None and self.running:
-                name = signal_name(self.stop_signal)
-                self.reporter.note("%s: stopping %d running point(s)" % (name, len(self.running)))
-                self.stop(self.running, lambda r: ("interrupted", "stopped by the sweep's " + name))
-        finally:
-            signal.set_wakeup_fd(old_fd)
-            for s, h in old.items():
-                signal.signal(s, h)
-            os.close(wake_r)
-            os.close(wake_w)
-            self.reporter.close()
+        with SignalWakeup(self.on_signal, extra=(signal.SIGCHLD,)) as wake:
+            try:
+                while (self.pending or self.running) and self.stop_signal is None:
+                    for r in list(self.running):
+                        if r.proc.poll() is not None:
+                            self.finish(r)
+                    while (self.pending and self.can_start(self.pending[0])
+                           and self.stop_signal is None):
+                        self.start(self.pending.pop(0), timeout_s)
+                    late = [r for r in self.running if time.monotonic() > r.deadline]
+                    if late:
+                        self.stop(late, lambda r: ("failed", "timed out after %g s" % timeout_s))
+                    self.reporter.tick(self)
+                    if self.running and not any(r.proc.poll() is not None for r in self.running):
+                        wake.wait(0.5)
+                if self.stop_signal is not None and self.running:
+                    name = signal_name(self.stop_signal)
+                    self.reporter.note("%s: stopping %d running point(s)" % (name, len(self.running)))
+                    self.stop(self.running,
+                              lambda r: ("interrupted", "stopped by the sweep's " + name))
+            finally:
+                self.reporter.close()
 

@@ -19,7 +19,6 @@ that ended without one (a node lost, a task killed before it could write).
 import json
 import math
 import os
-import select
 import signal
 import socket
 import subprocess
@@ -27,7 +26,8 @@ import sys
 import time
 
 from wildfire import supervisor
-from wildfire.sweep.runner import outcome, point_command, signal_name, write_record, write_scenario
+from wildfire.sweep.runner import (SignalWakeup, outcome, point_command, signal_name, write_record,
+                                   write_scenario)
 from wildfire.sweep.spec import SpecError
 from wildfire.sweep.store import now_text, read_json, write_atomic
 
@@ -238,34 +238,24 @@ class SlurmBackend:
                                                  finished=now_text()))
 
     def run(self):
-        wake_r, wake_w = os.pipe()
-        os.set_blocking(wake_w, False)
-        os.set_blocking(wake_r, False)
-        old = {s: signal.signal(s, self.on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-        old_fd = signal.set_wakeup_fd(wake_w, warn_on_full_buffer=False)
         view = View(self.throttle or len(self.todo))
         absent = {}
-        try:
-            self.submit()
-            while self.stop_signal is None and len(self.seen_final) < len(self.where):
-                tasks = queue(self.jobs)
-                if tasks is not None:
-                    self.collect(tasks, view)
-                    self.orphans(tasks, absent)
-                    self.collect(tasks, view)
-                self.reporter.tick(view, force=True)
-                if len(self.seen_final) < len(self.where):
-                    select.select([wake_r], [], [], POLL_S)
-                    drain(wake_r)
-            if self.stop_signal is not None:
-                self.stop(view)
-        finally:
-            signal.set_wakeup_fd(old_fd)
-            for s, h in old.items():
-                signal.signal(s, h)
-            os.close(wake_r)
-            os.close(wake_w)
-            self.reporter.close()
+        with SignalWakeup(self.on_signal) as wake:
+            try:
+                self.submit()
+                while self.stop_signal is None and len(self.seen_final) < len(self.where):
+                    tasks = queue(self.jobs)
+                    if tasks is not None:
+                        self.collect(tasks, view)
+                        self.orphans(tasks, absent)
+                        self.collect(tasks, view)
+                    self.reporter.tick(view, force=True)
+                    if len(self.seen_final) < len(self.where):
+                        wake.wait(POLL_S)
+                if self.stop_signal is not None:
+                    self.stop(view)
+            finally:
+                self.reporter.close()
 
     def stop(self, view):
         name = signal_name(self.stop_signal)
@@ -286,14 +276,6 @@ class SlurmBackend:
                                                      error="cancelled by the sweep's " + name,
                                                      finished=now_text()))
         self.collect({}, view)
-
-
-def drain(fd):
-    try:
-        while os.read(fd, 512):
-            pass
-    except BlockingIOError:
-        pass
 
 
 def shell_quote(a):
