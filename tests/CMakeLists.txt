@@ -5,9 +5,14 @@ include(GoogleTest)
 # A C++ unit test's registration: its gtest cases as ctest tests, labelled unit and cpp (the
 # tests CI runs again under AddressSanitizer: scripts/test.sh), and its target in the build of
 # them (the cpp_unit_tests target).
+# The labels are joined into one (unit_cpp, unit_cpp_slow): gtest_discover_tests writes a list
+# of labels as separate words (CMake issue 17812), so that only "unit" was set and `ctest -L cpp`
+# found no gtest case at all. ctest -L takes a regular expression: -L unit, -L cpp and -L slow
+# each still select them.
 function(wildfire_gtest target)
   set(labels unit cpp ${ARGN})
-  gtest_discover_tests(${target} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT ${t60})
+  list(JOIN labels "_" label)
+  gtest_discover_tests(${target} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT ${t60})
   set_property(GLOBAL APPEND PROPERTY WILDFIRE_CPP_TESTS ${target})
 endfunction()
 
