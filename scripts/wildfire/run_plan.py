@@ -199,12 +199,20 @@ class Plan:
             # Lockstep runs its radio in software (comm.range_m, comm.loss) and needs every
             # state delivered; the distance radio drops what the range cuts, for ever.
             if radio != "fixed" and not o.realtime:
-                raise PlanError("network.radio.model = distance needs --realtime (lockstep "
-                                "applies its own radio and waits for every state)")
-        elif any(net[k] != v for k, v in NETWORK_OFF.items()) or radio != "fixed" \
-                or net["partitions"]:
-            raise PlanError("the scenario's network: section (%s) takes effect only with --netns"
-                            % network_summary(net, radio))
+                raise PlanError("network.radio.model = distance needs --realtime over --netns "
+                                "(lockstep waits for every state: without --netns it runs the "
+                                "distance radio in software)")
+            return
+        # Lockstep runs the distance radio and the partitions in its software radio (the
+        # clock's, as wildfire_sim does; network.loss is then the radio's loss at 0 m); the
+        # rest of the section is real packets', and free running has no software copy of it.
+        lab_only = [k for k, v in NETWORK_OFF.items() if net[k] != v
+                    and not (k == "loss" and radio != "fixed" and not o.realtime)]
+        if lab_only or (o.realtime and (radio != "fixed" or net["partitions"])):
+            raise PlanError("the scenario's network: section (%s) takes effect only with --netns%s"
+                            % (network_summary(net, radio), "" if o.realtime else
+                               " (lockstep runs network.radio and network.partitions alone "
+                               "in software)"))
 
     def _check_live(self):
         o = self.opts

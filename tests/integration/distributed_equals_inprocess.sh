@@ -41,3 +41,19 @@ for f in uavs.csv metrics.csv fire/300.npy; do
   cmp "$WORK/sim_hard/$f" "$WORK/dds_hard/$f" || fail "$f differs (a harder fire)"
 done
 ok "a harder fire (two ignitions, a wind change, a firebreak): identical uavs.csv, metrics.csv and fire"
+# The software radio (docs/model.md 6): the distance radio and a partition, applied by the
+# lockstep clock as by wildfire_sim: the same bytes, and the radio did drop states.
+soft=(--set network.radio.model=distance --set network.loss=0.05 --set network.radio.loss_at_range=0.8
+      --set 'network.partitions=[{from_s: 5, until_s: 20, groups: [[0, 1], [2, 3]]}]')
+"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 250 "${soft[@]}" --domain $DOMAIN --out "$WORK/dds_soft" --no-plots --quiet \
+  > "$WORK/swarm_soft.log" 2>&1 || { cat "$WORK/swarm_soft.log"; fail "run_swarm.sh failed (the software radio)"; }
+"$BIN/wildfire_sim" --uavs 4 --steps 250 "${soft[@]}" --out "$WORK/sim_soft" --no-plots --quiet || fail "wildfire_sim failed (the software radio)"
+for f in uavs.csv metrics.csv; do
+  cmp "$WORK/sim_soft/$f" "$WORK/dds_soft/$f" || fail "$f differs (the software radio)"
+done
+# During the cut (steps 50-199) no state crosses it: 0 and 1 hear at most each other.
+cut_heard=$(awk -F, 'NR>1 && $1>=51 && $1<=199 && $10>1' "$WORK/sim_soft/uavs.csv" | wc -l)
+[ "$cut_heard" -eq 0 ] || fail "$cut_heard UAV rows heard more than their side of the cut"
+soft_dropped=$(awk -F, 'NR>1{s+=$16} END{print s}' "$WORK/sim_soft/metrics.csv")
+[ "$soft_dropped" -gt 0 ] || fail "the distance radio dropped no state"
+ok "the software radio (distance, a partition): identical uavs.csv and metrics.csv, $soft_dropped states dropped"

@@ -132,8 +132,23 @@ def test_network_section_needs_the_lab(tmp_path):
         plan(["--config", str(cfg)])
     assert str(e.value) == (
         "the scenario's network: section (loss 0.1, rate_kbit 0.0, delay_ms 0.0, jitter_ms 0.0, "
-        "scope agents, radio fixed, partitions 1.5/20.0/0,1|2) takes effect only with --netns")
+        "scope agents, radio fixed, partitions 1.5/20.0/0,1|2) takes effect only with --netns "
+        "(lockstep runs network.radio and network.partitions alone in software)")
     assert plan(["--config", str(cfg), "--netns"]).opts.netns
+
+
+def test_lockstep_runs_the_distance_radio_and_the_partitions_in_software(tmp_path):
+    cfg = tmp_path / "soft.yaml"
+    cfg.write_text("network:\n  loss: 0.1\n  radio: {model: distance}\n  partitions: [{from_s: 1, "
+                   "until_s: 2, groups: [[0], [1]]}]\nteam: {uavs: 3}\n")
+    assert not plan(["--config", str(cfg)]).opts.netns  # network.loss: the radio's at 0 m
+    with pytest.raises(PlanError) as e:
+        plan(["--config", str(cfg), "--realtime"])
+    assert str(e.value).endswith("takes effect only with --netns")
+    cfg.write_text("network:\n  delay_ms: 5\n  radio: {model: distance}\n")
+    with pytest.raises(PlanError) as e:  # real packets' delay: the lab's alone
+        plan(["--config", str(cfg)])
+    assert "takes effect only with --netns (lockstep" in str(e.value)
 
 
 def test_distance_radio_needs_free_running(tmp_path):

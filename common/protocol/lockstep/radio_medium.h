@@ -2,7 +2,7 @@
 // one place for both transports: the clock records the roster's states of each
 // step and hands every receiver exactly what its link delivers. A state UAV j
 // published for step k reaches UAV i at step k + delay_steps when
-// |p_j(k) - p_i(k)| <= r and the seeded link model does not lose it.
+// |p_j(k) - p_i(k)| <= r and the seeded link model does not lose it (nor cut it).
 #pragma once
 
 #include <cstdint>
@@ -19,6 +19,8 @@ namespace wildfire {
 class RadioMedium {
  public:
   RadioMedium(uint64_t seed, const CommConfig& comm);
+  // The scenario's whole software radio (LinkModel(s)): the clock's.
+  explicit RadioMedium(const LinkModel& link) : link_(link) {}
 
   // The roster's states of `step` (every member's state of that step).
   void Record(int step, std::vector<UavState> states);
