@@ -12,6 +12,7 @@ add_library(wildfire_core STATIC
   io/npy.cc
   io/run_recorder.cc
   io/run_writer.cc
+  metrics/fire_watch.cc
   metrics/run_summary.cc
   metrics/team_metrics.cc
   model/coverage.cc

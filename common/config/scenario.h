@@ -67,6 +67,13 @@ struct FireConfig {
   std::vector<Firebreak> breaks;
 };
 
+// The run's ignitions in order: fire.ignitions, or the one fire.ignition at 0 s.
+inline std::vector<Ignition> IgnitionsOf(const FireConfig& f) {
+  if (!f.ignitions.empty()) return f.ignitions;
+  return {{f.ignition.x_m, f.ignition.y_m, 0.0, static_cast<double>(f.ignition.points),
+           f.ignition.radius_m}};
+}
+
 struct CameraConfig {
   double focal_b = 10.0;        // b
   double pixel_area_s1 = 1e-4;  // S1

@@ -6,6 +6,7 @@ RunRecorder::RunRecorder(const std::string& dir, const Scenario& s, Mode mode)
     : s_(s),
       cam_(Camera::FromConfig(s.camera)),
       grid_(GridSpec::FromConfig(s.field)),
+      watch_(s, cam_, grid_),
       writer_(dir, s, mode) {}
 
 void RunRecorder::WriteHeard(int step, const std::vector<HeardRow>& rows) {
@@ -14,14 +15,18 @@ void RunRecorder::WriteHeard(int step, const std::vector<HeardRow>& rows) {
 
 void RunRecorder::Record(int step, const FireView& view, const std::vector<UavState>& alive,
                          const FreeRunningColumns* extra) {
+  std::vector<Vec3> poses;
+  poses.reserve(alive.size());
+  for (const auto& u : alive) poses.push_back(u.p);
   if (view.revision() != stats_revision_ || view.epoch() != stats_epoch_) {
     stats_.Rebuild(cam_, view);  // once per published revision
     stats_revision_ = view.revision();
     stats_epoch_ = view.epoch();
+    watch_.OnFrame(step, view, poses);
+    summary_.fire_cells_ever = watch_.fire_cells_ever();
+    summary_.fire_cells_never_covered = watch_.never_covered();
+    summary_.ignitions_seen_s = watch_.seen_s();
   }
-  std::vector<Vec3> poses;
-  poses.reserve(alive.size());
-  for (const auto& u : alive) poses.push_back(u.p);
   TeamMetrics m = ComputeTeamMetrics(s_, cam_, grid_, stats_, poses);
   for (const auto& u : alive) {
     m.msgs_delivered += u.msgs_delivered;

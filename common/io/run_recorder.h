@@ -10,6 +10,7 @@
 #include "config/mode.h"
 #include "config/scenario.h"
 #include "io/run_writer.h"
+#include "metrics/fire_watch.h"
 #include "metrics/run_summary.h"
 #include "metrics/team_metrics.h"
 #include "protocol/row_sink.h"
@@ -42,6 +43,7 @@ class RunRecorder : public RowSink {
   Scenario s_;
   Camera cam_;
   GridSpec grid_;
+  FireWatch watch_;
   RunWriter writer_;
   RunSummary summary_;
   FireStats stats_;

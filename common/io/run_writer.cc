@@ -221,6 +221,20 @@ nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s) {
   j["all_see_fire_step"] = measured(sum.all_see_fire_step);
   j["msgs_delivered"] = sum.msgs_delivered;
   j["msgs_dropped"] = sum.msgs_dropped;
+  // Neighbour states heard per UAV and simulated second (the radio's load as the team used it).
+  j["msgs_delivered_per_uav_s"] =
+      sum.uav_steps ? nlohmann::ordered_json(sum.msgs_delivered / (sum.uav_steps * s.dt_s))
+                    : nlohmann::ordered_json();
+  j["fire_cells_ever"] = sum.fire_cells_ever;
+  j["fire_cells_never_covered"] = sum.fire_cells_never_covered;
+  nlohmann::ordered_json seen = nlohmann::ordered_json::array();
+  double all_seen = 0;
+  for (double t : sum.ignitions_seen_s) {
+    seen.push_back(t >= 0 ? nlohmann::ordered_json(t) : nlohmann::ordered_json());
+    all_seen = (t < 0 || all_seen < 0) ? -1 : std::max(all_seen, t);
+  }
+  j["ignitions_seen_s"] = seen;
+  j["all_ignitions_seen_s"] = seen.empty() ? nlohmann::ordered_json() : measured(all_seen);
   nlohmann::ordered_json alt = nlohmann::ordered_json::object();
   for (const auto& [step, r] : sum.altitude_at) alt[std::to_string(step)] = {r.min_m, r.max_m};
   j["altitude_range_m"] = alt;

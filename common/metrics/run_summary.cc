@@ -43,6 +43,7 @@ void RunSummary::AddStep(int step, const TeamMetrics& m, const std::vector<UavSt
   }
   msgs_delivered += m.msgs_delivered;
   msgs_dropped += m.msgs_dropped;
+  uav_steps += static_cast<long>(alive.size());
   if (all_see_fire_step < 0 && !alive.empty() &&
       std::all_of(alive.begin(), alive.end(), [](const UavState& u) { return u.zeta == 1; }))
     all_see_fire_step = step;

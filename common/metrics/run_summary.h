@@ -37,6 +37,11 @@ class RunSummary {
   double min_sep_m = -1, min_sep_after_m = -1;
   int all_see_fire_step = -1;
   long msgs_delivered = 0, msgs_dropped = 0;
+  long uav_steps = 0;  // UAVs in the roster, summed over the steps added
+  // From the camera frames (FireWatch): cells ever in Q, those never in a FOV while in Q,
+  // and per ignition the time it was first seen (-1: never).
+  int fire_cells_ever = 0, fire_cells_never_covered = 0;
+  std::vector<double> ignitions_seen_s;
   std::map<int, AltitudeRange> altitude_at;  // every 1000 steps
   std::vector<Loss> losses;
   int last_step = -1;

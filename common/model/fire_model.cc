@@ -31,12 +31,8 @@ FireModel::FireModel(const Scenario& s, std::vector<double> ros_grid)
   MarkBreaks(cfg_.breaks);
   // The ignitions: fire.ignitions, or the one fire.ignition at 0 s. Every one's points are
   // drawn now, in order; those due at 0 s light now, the others when their time comes.
-  std::vector<Ignition> all = cfg_.ignitions;
-  if (all.empty())
-    all.push_back({cfg_.ignition.x_m, cfg_.ignition.y_m, 0.0,
-                   static_cast<double>(cfg_.ignition.points), cfg_.ignition.radius_m});
   Rng ignition(s.seed, Stream::kIgnition);
-  for (const Ignition& g : all) {
+  for (const Ignition& g : IgnitionsOf(cfg_)) {
     Pending lit{g.t_s, {}};
     for (int i = 0; i < static_cast<int>(g.points); ++i) {
       const double r = g.radius_m * std::sqrt(ignition.Uniform());

@@ -115,6 +115,14 @@ BAD_SPECS = [
      "emulate.comm.loss: only realtime-netns points use it"),
     ("axes:\n  comm.loss: [0]\nmodes: [realtime-netns]\nemulate: {comm.loss: network.los}\n",
      "emulate.comm.loss = network.los: unknown scenario key"),
+    ("variants:\n  net: {lossy: {comm.lss: 0.3}}\n", "variants.net.lossy.comm.lss: unknown scenario key"),
+    ("axes:\n  comm.loss: [0]\nvariants:\n  net: {lossy: {comm.loss: 0.3}}\n",
+     "variants.net.lossy.comm.loss: is also an axis"),
+    ("variants:\n  net: {bad: {comm.loss: 1.5}}\n",
+     "variants.net.bad.comm.loss = 1.5 (point inprocess__net=bad__seed=1): must be in [0, 1]"),
+    ("variants:\n  net: []\n", "variants.net = []: must be a non-empty map"),
+    ("variants:\n  a: {x: {comm.loss: 0.1}}\n  b: {y: {comm.loss: 0.2}}\n",
+     "variants.b.y.comm.loss: is also set by variants.a"),
 ]
 
 
@@ -237,6 +245,31 @@ figures: [msgs_delivered]
     import matplotlib.image as mpimg
     img = mpimg.imread(os.path.join(work, "heat", "msgs_delivered.png"))
     assert img.shape[1] > 300 and img[..., :3].std() > 0.01, "no heat map"
+
+
+def test_variant_axis_sets_its_named_keys(work):
+    spec = write(os.path.join(work, "variants.yaml"), """set: {steps: 200, team.uavs: 4, output.fire_every: 0}
+axes:
+  comm.range_m: [100]
+variants:
+  network:
+    ideal: {}
+    lossy: {comm.loss: 0.3}
+    cut: {network.partitions: [{from_s: 5, until_s: 15, groups: [[0, 1], [2, 3]]}]}
+""")
+    out = os.path.join(work, "variants")
+    rc, so, se = sweep(spec, "--out", out)
+    assert rc == 0, "variant sweep failed: %s%s" % (so, se)
+    rows = {r["network"]: r for r in rows_of(os.path.join(out, "sweep.csv"))}
+    assert sorted(rows) == ["cut", "ideal", "lossy"], rows
+    for name, r in rows.items():
+        assert r["point"] == "inprocess__comm.range_m=100__network=%s__seed=1" % name, r["point"]
+        dump = yaml.safe_load(read(os.path.join(out, "points", r["point"] + ".yaml")))
+        assert dump["comm"]["loss"] == (0.3 if name == "lossy" else 0.0), (name, dump["comm"])
+        assert bool(dump["network"]["partitions"]) == (name == "cut"), (name, dump["network"])
+        # A partition's cut and a loss are dropped states; the ideal network drops none.
+        assert (int(r["msgs_dropped"]) == 0) == (name == "ideal"), (name, r["msgs_dropped"])
+        assert float(r["msgs_delivered_per_uav_s"]) > 0, r
 
 
 # ---------------------------------------------------------------------------------------------

@@ -8,6 +8,8 @@ The spec (see README, "Parameter sweeps"):
   base: default                      the embedded scenario, or a scenario file (relative to the spec)
   set: {steps: 3000, ...}            scenario keys fixed for every point
   axes: {comm.loss: [0, 0.1, 0.3]}   scenario keys to vary; the grid is their product (in this order)
+  variants: {network: {ideal: {}, lossy: {comm.loss: 0.3}}}
+                                     axes of named sets of keys (after the axes; the csv shows the name)
   seeds: [1, 2, 3]                   the scenario seed of each replica
   modes: [inprocess, lockstep]       inprocess, lockstep, realtime, realtime-netns
   speed: 10                          realtime modes only: run_swarm.sh --speed

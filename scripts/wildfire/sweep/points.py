@@ -63,9 +63,17 @@ class Scenarios:
             raise SpecError("%s: base = %s: %s" % (spec_path, base, e))
         for where in ("set", "axes"):
             for key in spec[where]:
+                if where == "axes" and key in spec["variants"]:
+                    continue  # a named variant: its keys are checked below
                 if key not in self.base:
                     raise SpecError("%s: %s.%s: unknown scenario key%s"
                                     % (spec_path, where, key, suggest(key, self.base)))
+        for axis, named in spec["variants"].items():
+            for name, keys in named.items():
+                for key in keys:
+                    if key not in self.base:
+                        raise SpecError("%s: variants.%s.%s.%s: unknown scenario key%s"
+                                        % (spec_path, axis, name, key, suggest(key, self.base)))
         for key, to in spec["emulate"].items():
             if to not in self.base:
                 raise SpecError("%s: emulate.%s = %s: unknown scenario key%s"
@@ -78,7 +86,7 @@ class Scenarios:
         """The point's scenario keys over the base, as YAML texts, in order: (texts, steps)."""
         texts = {}
         steps = self.base.get("steps")
-        for key, value in list(self.spec["set"].items()) + list(params.items()):
+        for key, value in list(self.spec["set"].items()) + self.expand(params):
             # Over the emulated network, the value goes to the network's key (say
             # network.loss for comm.loss: real packets lost, not the link model's).
             if mode == "realtime-netns" and key in self.spec["emulate"]:
@@ -92,6 +100,16 @@ class Scenarios:
         texts["output.progress"] = "false"
         steps = steps if isinstance(steps, int) and not isinstance(steps, bool) else 0
         return texts, steps
+
+    def expand(self, params):
+        """The point's (key, value) pairs: an axis's value, or the keys of a named variant."""
+        pairs = []
+        for key, value in params.items():
+            if key in self.spec["variants"]:
+                pairs += list(self.spec["variants"][key][value].items())
+            else:
+                pairs.append((key, value))
+        return pairs
 
     def set_args(self, params, seed, mode="inprocess"):
         """The program's flags for the point's scenario: the base, then --set KEY=VALUE."""
@@ -131,7 +149,11 @@ class Scenarios:
             if key not in self.base or value is None or rule is None:  # not one scenario key's value
                 raise SpecError("%s: point %s: wildfire_sim: %s"
                                 % (self.spec_path, point.name, verdict.get("message")))
-            if key in point.params:
+            in_variant = [(a, point.params[a]) for a in self.spec["variants"]
+                          if key in self.spec["variants"][a][point.params[a]]]
+            if in_variant:
+                where = "variants.%s.%s.%s" % (in_variant[0][0], in_variant[0][1], key)
+            elif key in point.params:
                 where = "axes." + key
             elif key in self.spec["set"]:
                 where = "set." + key

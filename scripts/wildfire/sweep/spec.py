@@ -17,18 +17,25 @@ MODES = ("inprocess", "lockstep", "realtime", "realtime-netns")
 DISTRIBUTED = ("lockstep", "realtime", "realtime-netns")
 REALTIME = ("realtime", "realtime-netns")
 # The summary.json fields a row reports, in column order (their names are the csv's).
-SUMMARY_FIELDS = ("mean_cost", "mean_border_covered_frac_from_1500", "mean_border_covered_frac",
-                  "min_sep_after_500_m", "all_see_fire_step", "agents_lost", "msgs_delivered",
-                  "msgs_dropped", "wall_s")
+SUMMARY_FIELDS = ("final_cost", "mean_cost", "mean_border_covered_frac_from_1500",
+                  "mean_border_covered_frac", "min_sep_m", "min_sep_after_500_m",
+                  "all_see_fire_step", "all_ignitions_seen_s", "fire_cells_never_covered",
+                  "agents_lost", "msgs_delivered", "msgs_dropped", "msgs_delivered_per_uav_s",
+                  "wall_s")
 FIGURES = SUMMARY_FIELDS + ("wall_time_s",)
 DEFAULT_FIGURES = ["mean_border_covered_frac_from_1500", "min_sep_after_500_m", "mean_cost"]
 # Shown for a figure whose runs are all too short to have it.
 FIGURE_FALLBACK = {"mean_border_covered_frac_from_1500": "mean_border_covered_frac"}
 FIGURE_LABELS = {
+    "final_cost": "final coverage cost (eq. 10)",
     "mean_cost": "mean coverage cost (eq. 10)",
     "mean_border_covered_frac_from_1500": "border covered, mean from step 1500",
     "mean_border_covered_frac": "border covered, mean over the run",
+    "min_sep_m": "min separation [m]",
     "min_sep_after_500_m": "min separation after step 500 [m]",
+    "all_ignitions_seen_s": "time until every ignition is seen [s]",
+    "fire_cells_never_covered": "fire cells never covered",
+    "msgs_delivered_per_uav_s": "messages delivered per UAV-second",
     "all_see_fire_step": "first step all UAVs see fire",
     "agents_lost": "agents lost",
     "msgs_delivered": "messages delivered",
@@ -155,6 +162,40 @@ def _axes(v, source):
     return True, flatten(v, "", source, "axes", leaf)
 
 
+AXIS_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _variants(v, source):
+    """{axis: {variant name: {scenario key: value}}}: an axis whose values are named sets of
+    keys (say network: {ideal: {}, lossy: {comm.loss: 0.3}}); nested maps become dotted keys,
+    and a value may be a list (network.partitions)."""
+    if not isinstance(v, dict):
+        return False, None
+    out = {}
+    for axis, named in v.items():
+        where = "%s: variants.%s" % (source, axis)
+        if not isinstance(axis, str) or not AXIS_NAME.match(axis):
+            raise SpecError("%s: must be a name of letters, digits and '_' (a column of the table)"
+                            % where)
+        if not isinstance(named, dict) or not named:
+            raise SpecError("%s = %s: must be a non-empty map of variant names to maps of "
+                            "scenario keys" % (where, show(named)))
+        out[axis] = {}
+        for name, keys in named.items():
+            if not isinstance(name, str) or not AXIS_NAME.match(name):
+                raise SpecError("%s: variant %s: must be a name of letters, digits and '_'"
+                                % (where, show(name)))
+            if keys is None:
+                keys = {}
+
+            def leaf(key, x, name=name):
+                if x is None:
+                    raise SpecError("%s.%s.%s = null: give a value" % (where, name, key))
+                return x
+            out[axis][name] = flatten(keys, "", source, "variants.%s.%s" % (axis, name), leaf)
+    return True, out
+
+
 def _seeds(v, _):
     ok = (isinstance(v, list) and v and len(set(map(str, v))) == len(v) and
           all(isinstance(s, int) and not isinstance(s, bool) and 0 <= s < 2 ** 62 for s in v))
@@ -186,6 +227,8 @@ SPEC_FIELDS = [
     Field("base", "default", _str, "must be 'default' or a scenario file path"),
     Field("set", {}, _set, "must be a map of scenario keys to values"),
     Field("axes", {}, _axes, "must be a map of scenario keys to lists of values"),
+    Field("variants", {}, _variants,
+          "must be a map of axis names to maps of variant names to maps of scenario keys"),
     Field("seeds", [1], _seeds, "must be a non-empty list of distinct integers in [0, 2^62)"),
     Field("modes", ["inprocess"], lambda v, s: _names(MODES, "mode")(v, s, "modes"),
           "must be a non-empty list of distinct modes from: " + ", ".join(MODES)),
@@ -195,6 +238,34 @@ SPEC_FIELDS = [
     Field("timeout_s", 3600.0, _positive, "must be a number > 0"),
     Field("emulate", {}, lambda v, s: _emulate(v, s), "must be a map of scenario keys to scenario keys"),
 ]
+
+
+def variant_keys(spec):
+    """{scenario key: axis} of the keys the variant axes set."""
+    return {k: axis for axis, named in spec["variants"].items()
+            for keys in named.values() for k in keys}
+
+
+def _merge_variants(path, spec):
+    """Checks the variant axes against set and axes and joins them to the axes (after them, in
+    the spec's order) as lists of names: the table, the names and the plots treat them alike."""
+    owner = {}
+    for axis, named in spec["variants"].items():
+        if axis in spec["axes"]:
+            raise SpecError("%s: variants.%s: is also an axis" % (path, axis))
+        for name, keys in named.items():
+            for key in keys:
+                where = "%s: variants.%s.%s.%s" % (path, axis, name, key)
+                if key in spec["set"]:
+                    raise SpecError(where + ": is also fixed in set")
+                if key in spec["axes"]:
+                    raise SpecError(where + ": is also an axis")
+                if owner.setdefault(key, axis) != axis:
+                    raise SpecError(where + ": is also set by variants.%s" % owner[key])
+                if key in SWEEP_OWNED:
+                    raise SpecError(where + ": " + SWEEP_OWNED[key])
+    for axis, named in spec["variants"].items():
+        spec["axes"][axis] = list(named)
 
 
 def load_spec(path):
@@ -227,8 +298,9 @@ def load_spec(path):
         for key, why in SWEEP_OWNED.items():
             if key in spec[where]:
                 raise SpecError("%s: %s.%s = %s: %s" % (path, where, key, show(spec[where][key]), why))
+    _merge_variants(path, spec)
     for key, to in spec["emulate"].items():
-        if key not in spec["set"] and key not in spec["axes"]:
+        if key not in spec["set"] and key not in spec["axes"] and key not in variant_keys(spec):
             raise SpecError("%s: emulate.%s: the key is neither in set nor in axes" % (path, key))
         if "realtime-netns" not in spec["modes"]:
             raise SpecError("%s: emulate.%s: only realtime-netns points use it (modes: %s)"

@@ -1,0 +1,91 @@
+#include "metrics/fire_watch.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <vector>
+
+namespace wildfire {
+namespace {
+
+// A 100 m field (1 m cells) whose cells burn (I = 200) where `burning(ix, iy)`, else I = 0.
+FireView MakeView(const Scenario& s, int revision, const std::function<bool(int, int)>& burning) {
+  FireView v(GridSpec::FromConfig(s.field));
+  const GridSpec& g = v.grid();
+  std::vector<float> tile(g.tile_cells * g.tile_cells);
+  for (int t = 0; t < g.tiles(); ++t) {
+    const CellBox b = v.TileBox(t);
+    for (int j = b.y0; j <= b.y1; ++j)
+      for (int i = b.x0; i <= b.x1; ++i)
+        tile[(j - b.y0) * g.tile_cells + (i - b.x0)] = burning(i, j) ? 200.0f : 0.0f;
+    v.SetTile(t, tile.data());
+  }
+  v.SetRevision(revision, 0, 1.0);
+  return v;
+}
+
+// Two ignitions: A at (20, 50) from 0 s, B at (80, 50) from 5 s.
+Scenario TwoIgnitions() {
+  Scenario s;
+  s.field.size_x_m = s.field.size_y_m = 100;
+  s.camera.theta1_deg = s.camera.theta2_deg = 45;
+  s.fire.ignitions = {{20, 50, 0.0, 5, 5}, {80, 50, 5.0, 5, 5}};
+  return s;
+}
+
+TEST(FireWatchTest, CountsCellsEverBurningAndNeverSeenByCellCentres) {
+  const Scenario s = TwoIgnitions();
+  const Camera cam = Camera::FromConfig(s.camera);
+  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+  auto west = [](int i, int) { return i < 40; };
+  auto both = [](int i, int) { return i < 40 || i >= 60; };
+  // z = 10 at 45 degrees: the FOV [10, 30] x [40, 60] holds 20 x 20 cell centres.
+  w.OnFrame(0, MakeView(s, 0, west), {{20, 50, 10}});
+  EXPECT_EQ(w.fire_cells_ever(), 4000);
+  EXPECT_EQ(w.never_covered(), 4000 - 400);
+  // The same cells seen again are not counted twice; a UAV on the ground sees nothing.
+  w.OnFrame(100, MakeView(s, 100, both), {{20, 50, 10}, {70, 50, 0}});
+  EXPECT_EQ(w.fire_cells_ever(), 8000);
+  EXPECT_EQ(w.never_covered(), 8000 - 400);
+  // A cell that stops burning stays counted as having burned.
+  w.OnFrame(200, MakeView(s, 200, [](int i, int) { return i >= 60; }), {{70, 50, 10}});
+  EXPECT_EQ(w.fire_cells_ever(), 8000);
+  EXPECT_EQ(w.never_covered(), 8000 - 800);
+}
+
+TEST(FireWatchTest, AnIgnitionIsSeenOnlyOnceLitByTheFireNearestIt) {
+  const Scenario s = TwoIgnitions();
+  const Camera cam = Camera::FromConfig(s.camera);
+  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+  auto both = [](int i, int) { return i < 40 || i >= 60; };
+  ASSERT_EQ(w.seen_s().size(), 2u);
+  // Fire under the UAV near B at 3 s, before B is lit: it is A's (the only one lit).
+  w.OnFrame(30, MakeView(s, 30, both), {{70, 50, 10}});
+  EXPECT_DOUBLE_EQ(w.seen_s()[0], 30 * s.dt_s);
+  EXPECT_LT(w.seen_s()[1], 0);
+  // At 10 s B is lit and the same cells are nearer B than A.
+  w.OnFrame(100, MakeView(s, 100, both), {{70, 50, 10}});
+  EXPECT_DOUBLE_EQ(w.seen_s()[0], 30 * s.dt_s);
+  EXPECT_DOUBLE_EQ(w.seen_s()[1], 100 * s.dt_s);
+}
+
+TEST(FireWatchTest, AFireNoUavSawLeavesItsIgnitionUnseen) {
+  const Scenario s = TwoIgnitions();
+  const Camera cam = Camera::FromConfig(s.camera);
+  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+  // The UAV looks at unburnt ground between the fires; the cells under it never burn.
+  for (int k = 0; k <= 300; k += 100)
+    w.OnFrame(k, MakeView(s, k, [](int i, int) { return i < 30 || i >= 70; }), {{50, 50, 5}});
+  EXPECT_LT(w.seen_s()[0], 0);
+  EXPECT_LT(w.seen_s()[1], 0);
+  EXPECT_EQ(w.never_covered(), w.fire_cells_ever());
+  // The single fire.ignition is a list of one, lit at 0 s.
+  Scenario one;
+  one.field.size_x_m = one.field.size_y_m = 100;
+  FireWatch w1(one, cam, GridSpec::FromConfig(one.field));
+  ASSERT_EQ(w1.ignitions().size(), 1u);
+  EXPECT_EQ(w1.ignitions()[0].t_s, 0.0);
+}
+
+}  // namespace
+}  // namespace wildfire
