@@ -11,7 +11,7 @@ packages=(
   libssl-dev openssl
   pkgconf libcpp-httplib-dev chromium
   cyclonedds-dev cyclonedds-tools
-  python3-numpy python3-matplotlib python3-yaml python3-pytest
+  python3-numpy python3-matplotlib python3-yaml python3-pytest python3-scipy
   procps bc curl
   iproute2 nftables iputils-ping iptables libnetfilter-queue-dev
   munge slurmctld slurmd slurm-client

@@ -103,7 +103,7 @@ endforeach()
 # process groups, shm clean-up, exit codes), the run plan (run_swarm.sh's processes, flags and
 # lab addresses) and the lab controller's nftables session. No cache and no bytecode is written
 # into the tree.
-foreach(t sweep supervisor capacity agent_reports nft_session run_plan)
+foreach(t sweep supervisor capacity agent_reports nft_session run_plan metrics_recompute benchmark)
   add_test(NAME ${t} COMMAND ${WILDFIRE_TEST_LAUNCHER} /usr/bin/python3 -m pytest -p no:cacheprovider -q
     ${CMAKE_CURRENT_SOURCE_DIR}/unit/${t}_test.py)
   set_tests_properties(${t} PROPERTIES LABELS unit TIMEOUT ${t180}

@@ -14,26 +14,84 @@ FireWatch::FireWatch(const Scenario& s, const Camera& cam, const GridSpec& grid)
       dt_s_(s.dt_s),
       i_min_(s.camera.i_min),
       ignitions_(IgnitionsOf(s.fire)),
+      joined_(ignitions_.size(), false),
       seen_s_(ignitions_.size(), -1.0),
-      unseen_(static_cast<int>(ignitions_.size())),
-      mark_(static_cast<size_t>(grid.cells()), 0) {}
+      mark_(static_cast<size_t>(grid.cells()), 0),
+      tags_(static_cast<size_t>(grid.cells()), 0) {
+  for (const Ignition& g : ignitions_) {
+    const int ix = std::clamp(static_cast<int>(std::floor(g.x_m / grid.cell_m)), 0, grid.nx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor(g.y_m / grid.cell_m)), 0, grid.ny - 1);
+    ignition_cell_.push_back(grid.Index(ix, iy));
+  }
+}
 
-void FireWatch::Attribute(double t, double x, double y) {
-  int best = -1;
-  double best_d = INFINITY;
-  for (size_t i = 0; i < ignitions_.size(); ++i) {
-    const Ignition& g = ignitions_[i];
-    if (g.t_s > t + 1e-9) continue;  // not lit yet
-    const double d = (g.x_m - x) * (g.x_m - x) + (g.y_m - y) * (g.y_m - y);
-    if (d < best_d) {  // strictly nearer: the first listed wins a tie
-      best_d = d;
-      best = static_cast<int>(i);
+int FireWatch::Root(int i) {
+  while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+  return i;
+}
+
+void FireWatch::Follow(double t, const CellBox& box, const FireView& view) {
+  const int w = box.x1 - box.x0 + 1, h = box.y1 - box.y0 + 1;
+  parent_.assign(static_cast<size_t>(w) * h, -1);
+  piece_.assign(parent_.size(), 0);
+  auto join = [&](int a, int b) {
+    a = Root(a), b = Root(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  };
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      if (view.Intensity(box.x0 + i, box.y0 + j) < i_min_) continue;
+      const int k = j * w + i;
+      parent_[k] = k;
+      if (i > 0 && parent_[k - 1] >= 0) join(k, k - 1);
+      if (j == 0) continue;
+      for (int di = -1; di <= 1; ++di)  // the row below: 8-connected
+        if (i + di >= 0 && i + di < w && parent_[k - w + di] >= 0) join(k, k - w + di);
     }
+  auto local = [&](int cell) {
+    const int ix = cell % grid_.nx, iy = cell / grid_.nx;
+    if (ix < box.x0 || ix > box.x1 || iy < box.y0 || iy > box.y1) return -1;
+    return (iy - box.y0) * w + (ix - box.x0);
+  };
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      if (parent_[j * w + i] >= 0)
+        piece_[Root(j * w + i)] |= tags_[grid_.Index(box.x0 + i, box.y0 + j)];
+  for (size_t g = 0; g < ignitions_.size(); ++g) {
+    if (joined_[g] || ignitions_[g].t_s > t + 1e-9) continue;
+    const int k = local(ignition_cell_[g]);
+    if (k < 0 || parent_[k] < 0) continue;  // its cell is not burning yet
+    piece_[Root(k)] |= uint64_t{1} << g;
+    joined_[g] = true;
   }
-  if (best >= 0 && seen_s_[best] < 0) {
-    seen_s_[best] = t;
-    --unseen_;
-  }
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const int k = j * w + i;
+      tags_[grid_.Index(box.x0 + i, box.y0 + j)] = parent_[k] >= 0 ? piece_[Root(k)] : 0;
+    }
+}
+
+void FireWatch::See(double t, const CellBox& box, const FireView& view, const Vec3& p) {
+  const Fov f = FovOf(cam_, p);
+  const double c = grid_.cell_m;
+  // The cells whose centre lies in the FOV (edges belong to it), clipped to the box.
+  const int x0 = std::max(box.x0, static_cast<int>(std::ceil(f.x0 / c - 0.5)));
+  const int x1 = std::min(box.x1, static_cast<int>(std::floor(f.x1 / c - 0.5)));
+  const int y0 = std::max(box.y0, static_cast<int>(std::ceil(f.y0 / c - 0.5)));
+  const int y1 = std::min(box.y1, static_cast<int>(std::floor(f.y1 / c - 0.5)));
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix) {
+      if (view.Intensity(ix, iy) < i_min_) continue;
+      const int cell = grid_.Index(ix, iy);
+      if (!(mark_[cell] & kSeen)) {
+        mark_[cell] |= kSeen;
+        ++covered_;
+      }
+      uint64_t fresh = tags_[cell] & ~seen_bits_;
+      seen_bits_ |= fresh;
+      for (size_t g = 0; fresh; ++g, fresh >>= 1)
+        if (fresh & 1) seen_s_[g] = t;
+    }
 }
 
 void FireWatch::OnFrame(int step, const FireView& view, const std::vector<Vec3>& alive) {
@@ -47,26 +105,10 @@ void FireWatch::OnFrame(int step, const FireView& view, const std::vector<Vec3>&
         ++ever_;
       }
     }
-  const double t = step * dt_s_, c = grid_.cell_m;
-  for (const Vec3& p : alive) {
-    if (p.z() <= 0) continue;
-    const Fov f = FovOf(cam_, p);
-    // The cells whose centre lies in the FOV (edges belong to it), clipped to the box.
-    const int x0 = std::max(box.x0, static_cast<int>(std::ceil(f.x0 / c - 0.5)));
-    const int x1 = std::min(box.x1, static_cast<int>(std::floor(f.x1 / c - 0.5)));
-    const int y0 = std::max(box.y0, static_cast<int>(std::ceil(f.y0 / c - 0.5)));
-    const int y1 = std::min(box.y1, static_cast<int>(std::floor(f.y1 / c - 0.5)));
-    for (int iy = y0; iy <= y1; ++iy)
-      for (int ix = x0; ix <= x1; ++ix) {
-        if (view.Intensity(ix, iy) < i_min_) continue;
-        uint8_t& m = mark_[grid_.Index(ix, iy)];
-        if (!(m & kSeen)) {
-          m |= kSeen;
-          ++covered_;
-        }
-        if (unseen_ > 0) Attribute(t, (ix + 0.5) * c, (iy + 0.5) * c);
-      }
-  }
+  const double t = step * dt_s_;
+  Follow(t, box, view);
+  for (const Vec3& p : alive)
+    if (p.z() > 0) See(t, box, view, p);
 }
 
 }  // namespace wildfire

@@ -1,8 +1,12 @@
-// What the team saw of the fire over a run, for the benchmark (docs/model.md section 7):
-// at each camera frame (the first step that uses it, with the team's positions then), the
-// cells in Q are marked as having burned, and those whose centre lies in some UAV's FOV
-// (z > 0) as seen while burning; each ignition is seen at the first frame where a seen cell
-// in Q lies nearer to it than to any other ignition lit by then.
+// What the team saw of the fire over a run, for the benchmark (docs/model.md section 7). At
+// each camera frame (the first step that uses it, with the team's positions then):
+// - the cells in Q are marked as having burned, and those whose centre lies in some UAV's FOV
+//   (z > 0) as seen while burning;
+// - each ignition's fire is followed by continuity: Q's 8-connected pieces inherit the
+//   ignitions of the previous frame's burning cells they hold, and an ignition joins the piece
+//   over its own cell at the first frame (at or after its time) where that cell is in Q. An
+//   ignition is seen at the first frame where a covered cell of Q belongs to a piece that
+//   carries it (two fires grown into one piece are seen together).
 #pragma once
 
 #include <cstdint>
@@ -16,6 +20,9 @@ namespace wildfire {
 
 class FireWatch {
  public:
+  // At most kMaxIgnitions ignitions (the loader's limit): a cell's fires are one bit mask.
+  static constexpr int kMaxIgnitions = 64;
+
   FireWatch(const Scenario& s, const Camera& cam, const GridSpec& grid);
 
   // A new frame, first used at `step`, with the positions of the UAVs in the roster then.
@@ -28,15 +35,23 @@ class FireWatch {
   const std::vector<Ignition>& ignitions() const { return ignitions_; }
 
  private:
-  void Attribute(double t, double x, double y);
+  // Labels Q's pieces in `box` and carries the fires over to them (tags_).
+  void Follow(double t, const CellBox& box, const FireView& view);
+  void See(double t, const CellBox& box, const FireView& view, const Vec3& p);
+  int Root(int i);
 
   Camera cam_;
   GridSpec grid_;
   double dt_s_, i_min_;
   std::vector<Ignition> ignitions_;
+  std::vector<int> ignition_cell_;  // grid index of each ignition's cell
+  std::vector<bool> joined_;        // the ignition has joined a piece of Q
   std::vector<double> seen_s_;
-  int unseen_;
-  std::vector<uint8_t> mark_;  // per cell: kBurned, kSeen
+  uint64_t seen_bits_ = 0;
+  std::vector<uint8_t> mark_;   // per cell: kBurned, kSeen
+  std::vector<uint64_t> tags_;  // per cell: the fires of its piece of Q (0 outside Q)
+  std::vector<int> parent_;     // union-find over the frame's box (-1: not in Q)
+  std::vector<uint64_t> piece_;
   int ever_ = 0, covered_ = 0;
 };
 

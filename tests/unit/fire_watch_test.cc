@@ -53,20 +53,55 @@ TEST(FireWatchTest, CountsCellsEverBurningAndNeverSeenByCellCentres) {
   EXPECT_EQ(w.never_covered(), 8000 - 800);
 }
 
-TEST(FireWatchTest, AnIgnitionIsSeenOnlyOnceLitByTheFireNearestIt) {
+TEST(FireWatchTest, AnIgnitionIsSeenThroughTheFireItLitNotTheNearestFire) {
   const Scenario s = TwoIgnitions();
   const Camera cam = Camera::FromConfig(s.camera);
   FireWatch w(s, cam, GridSpec::FromConfig(s.field));
-  auto both = [](int i, int) { return i < 40 || i >= 60; };
   ASSERT_EQ(w.seen_s().size(), 2u);
-  // Fire under the UAV near B at 3 s, before B is lit: it is A's (the only one lit).
-  w.OnFrame(30, MakeView(s, 30, both), {{70, 50, 10}});
-  EXPECT_DOUBLE_EQ(w.seen_s()[0], 30 * s.dt_s);
-  EXPECT_LT(w.seen_s()[1], 0);
-  // At 10 s B is lit and the same cells are nearer B than A.
-  w.OnFrame(100, MakeView(s, 100, both), {{70, 50, 10}});
-  EXPECT_DOUBLE_EQ(w.seen_s()[0], 30 * s.dt_s);
-  EXPECT_DOUBLE_EQ(w.seen_s()[1], 100 * s.dt_s);
+  w.OnFrame(0, MakeView(s, 0, [](int i, int) { return i < 40; }), {});
+  // At 6 s B is lit, but its cell (80, 50) does not burn yet; A's fire has grown east to
+  // x = 75. The cells under the UAV are nearer B than A, but they are A's fire.
+  w.OnFrame(60, MakeView(s, 60, [](int i, int) { return i < 75; }), {{70, 50, 4}});
+  EXPECT_DOUBLE_EQ(w.seen_s()[0], 60 * s.dt_s);
+  EXPECT_LT(w.seen_s()[1], 0) << "A's fire seen near B is not B";
+  // From 7 s B's cell burns, apart from A's fire (x in [75, 78) does not burn).
+  auto both = [](int i, int) { return i < 75 || i >= 78; };
+  w.OnFrame(70, MakeView(s, 70, both), {{70, 50, 4}});
+  EXPECT_LT(w.seen_s()[1], 0) << "nobody looked at B's fire yet";
+  w.OnFrame(80, MakeView(s, 80, both), {{85, 50, 4}});
+  EXPECT_DOUBLE_EQ(w.seen_s()[1], 80 * s.dt_s);
+  EXPECT_DOUBLE_EQ(w.seen_s()[0], 60 * s.dt_s) << "seen once";
+}
+
+TEST(FireWatchTest, AFireIsFollowedAsItMovesAndSeenWhenItsPieceIs) {
+  const Scenario s = TwoIgnitions();
+  const Camera cam = Camera::FromConfig(s.camera);
+  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+  // A's fire burns out at its ignition and its front moves east, a frame at a time: the piece
+  // over A's cell at 0 s, then pieces that overlap the one before but no longer hold A's cell.
+  for (int k = 0; k < 5; ++k)
+    w.OnFrame(10 * k,
+              MakeView(s, 10 * k, [k](int i, int) { return i >= 15 + 5 * k && i < 30 + 5 * k; }),
+              {});
+  // A fire that no ignition lit (it overlaps nothing that burned before) carries no ignition.
+  w.OnFrame(
+      50, MakeView(s, 50, [](int i, int j) { return (i >= 35 && i < 50) || (i >= 90 && j < 10); }),
+      {{95, 5, 3}});
+  EXPECT_LT(w.seen_s()[0], 0);
+  w.OnFrame(60, MakeView(s, 60, [](int i, int) { return i >= 40 && i < 55; }), {{50, 50, 3}});
+  EXPECT_DOUBLE_EQ(w.seen_s()[0], 60 * s.dt_s) << "the front that moved away from A is A's fire";
+}
+
+TEST(FireWatchTest, TwoFiresGrownIntoOnePieceAreSeenTogether) {
+  const Scenario s = TwoIgnitions();
+  const Camera cam = Camera::FromConfig(s.camera);
+  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+  w.OnFrame(60, MakeView(s, 60, [](int i, int) { return i < 40 || i >= 60; }), {});
+  // A diagonal line of burning cells joins them: one piece only when 8-connected.
+  w.OnFrame(70, MakeView(s, 70, [](int i, int j) { return i < 40 || i >= 60 || j == i + 10; }),
+            {{20, 50, 10}});
+  EXPECT_DOUBLE_EQ(w.seen_s()[0], 70 * s.dt_s);
+  EXPECT_DOUBLE_EQ(w.seen_s()[1], 70 * s.dt_s) << "B's fire is in the piece the UAV saw";
 }
 
 TEST(FireWatchTest, AFireNoUavSawLeavesItsIgnitionUnseen) {

@@ -229,6 +229,11 @@ TEST(LoadScenarioTest, HarderFiresLoadDumpAndRefuse) {
   EXPECT_NE(ErrorOf("fire:\n  ignitions: [{x_m: 1, y_m: 1, points: 2.5}]\n")
                 .find("fire.ignitions[0].points = 2.5: must be a whole number"),
             std::string::npos);
+  std::string many = "fire:\n  ignitions: [";
+  for (int i = 0; i < 65; ++i) many += std::string(i ? ", " : "") + "{x_m: 1, y_m: 1}";
+  EXPECT_NE(ErrorOf(many + "]\n").find("fire.ignitions = 65 ignitions: at most 64 ignitions"),
+            std::string::npos)
+      << ErrorOf(many + "]\n");
   EXPECT_NE(
       ErrorOf("fire:\n  breaks: [{x0_m: 1, wide: 3}]\n").find("unknown key 'fire.breaks[0].wide'"),
       std::string::npos);
