@@ -4,10 +4,6 @@
 #include <cmath>
 
 namespace wildfire {
-namespace {
-constexpr uint8_t kBurned = 1, kSeen = 2;
-}  // namespace
-
 FireWatch::FireWatch(const Scenario& s, const Camera& cam, const GridSpec& grid)
     : cam_(cam),
       grid_(grid),
@@ -16,8 +12,9 @@ FireWatch::FireWatch(const Scenario& s, const Camera& cam, const GridSpec& grid)
       ignitions_(IgnitionsOf(s.fire)),
       joined_(ignitions_.size(), false),
       seen_s_(ignitions_.size(), -1.0),
-      mark_(static_cast<size_t>(grid.cells()), 0),
-      tags_(static_cast<size_t>(grid.cells()), 0) {
+      mark_(ZeroCells<uint8_t>(grid.cells())),
+      tags_(ZeroCells<uint64_t>(grid.cells())) {
+  all_bits_ = ignitions_.size() >= 64 ? ~uint64_t{0} : (uint64_t{1} << ignitions_.size()) - 1;
   for (const Ignition& g : ignitions_) {
     const int ix = std::clamp(static_cast<int>(std::floor(g.x_m / grid.cell_m)), 0, grid.nx - 1);
     const int iy = std::clamp(static_cast<int>(std::floor(g.y_m / grid.cell_m)), 0, grid.ny - 1);
@@ -41,6 +38,7 @@ void FireWatch::Follow(double t, const CellBox& box, const FireView& view) {
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
       if (view.Intensity(box.x0 + i, box.y0 + j) < i_min_) continue;
+      MarkBurned(grid_.Index(box.x0 + i, box.y0 + j));
       const int k = j * w + i;
       parent_[k] = k;
       if (i > 0 && parent_[k - 1] >= 0) join(k, k - 1);
@@ -79,34 +77,59 @@ void FireWatch::See(double t, const CellBox& box, const FireView& view, const Ve
   const int x1 = std::min(box.x1, static_cast<int>(std::floor(f.x1 / c - 0.5)));
   const int y0 = std::max(box.y0, static_cast<int>(std::ceil(f.y0 / c - 0.5)));
   const int y1 = std::min(box.y1, static_cast<int>(std::floor(f.y1 / c - 0.5)));
-  for (int iy = y0; iy <= y1; ++iy)
+  const bool following = seen_bits_ != all_bits_;
+  // A cell not burned by now is not in Q (OnFrame marked this frame's Q first); a cell seen
+  // before needs nothing more once the fires are no longer followed.
+  const uint8_t skip = following ? 0 : kSeen;
+  for (int iy = y0; iy <= y1; ++iy) {
+    const uint8_t* row = mark_.get() + grid_.Index(0, iy);
     for (int ix = x0; ix <= x1; ++ix) {
+      const uint8_t m = row[ix];
+      if ((m & (kBurned | skip)) != kBurned) continue;
       if (view.Intensity(ix, iy) < i_min_) continue;
       const int cell = grid_.Index(ix, iy);
-      if (!(mark_[cell] & kSeen)) {
+      if (!(m & kSeen)) {
         mark_[cell] |= kSeen;
         ++covered_;
       }
+      if (!following) continue;
       uint64_t fresh = tags_[cell] & ~seen_bits_;
+      if (!fresh) continue;
       seen_bits_ |= fresh;
       for (size_t g = 0; fresh; ++g, fresh >>= 1)
         if (fresh & 1) seen_s_[g] = t;
     }
+  }
 }
 
 void FireWatch::OnFrame(int step, const FireView& view, const std::vector<Vec3>& alive) {
   const CellBox& box = view.active_box();
   if (box.empty()) return;
-  for (int iy = box.y0; iy <= box.y1; ++iy)
-    for (int ix = box.x0; ix <= box.x1; ++ix) {
-      uint8_t& m = mark_[grid_.Index(ix, iy)];
-      if (!(m & kBurned) && view.Intensity(ix, iy) >= i_min_) {
-        m |= kBurned;
-        ++ever_;
+  const double t = step * dt_s_;
+  // Once every ignition is seen nothing can change the times: the fires need not be followed
+  // (the paper run's one ignition is seen within its first 20 s).
+  if (seen_bits_ != all_bits_) {
+    Follow(t, box, view);  // marks the burning cells too
+  } else {
+    // A cell enters Q only in a tile written since the last frame (elsewhere the scale only
+    // decays); row by row over the raw samples (I = double(sample) * scale, as Intensity()).
+    const double scale = view.scale();
+    for (int tile = 0; tile < grid_.tiles(); ++tile) {
+      if (view.tile_set_at(tile) <= last_sets_) continue;
+      const CellBox b = view.TileBox(tile);
+      for (int iy = b.y0; iy <= b.y1; ++iy) {
+        const int at = grid_.Index(b.x0, iy), n = b.x1 - b.x0 + 1;
+        const float* u = view.cells().data() + at;
+        uint8_t* m = mark_.get() + at;
+        for (int i = 0; i < n; ++i)
+          if (!(m[i] & kBurned) && static_cast<double>(u[i]) * scale >= i_min_) {
+            m[i] |= kBurned;
+            ++ever_;
+          }
       }
     }
-  const double t = step * dt_s_;
-  Follow(t, box, view);
+  }
+  last_sets_ = view.sets();
   for (const Vec3& p : alive)
     if (p.z() > 0) See(t, box, view, p);
 }

@@ -10,6 +10,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <vector>
 
 #include "config/scenario.h"
@@ -35,10 +38,18 @@ class FireWatch {
   const std::vector<Ignition>& ignitions() const { return ignitions_; }
 
  private:
+  static constexpr uint8_t kBurned = 1, kSeen = 2;  // mark_ per cell
+
   // Labels Q's pieces in `box` and carries the fires over to them (tags_).
   void Follow(double t, const CellBox& box, const FireView& view);
   void See(double t, const CellBox& box, const FireView& view, const Vec3& p);
   int Root(int i);
+  void MarkBurned(int cell) {
+    if (!(mark_[cell] & kBurned)) {
+      mark_[cell] |= kBurned;
+      ++ever_;
+    }
+  }
 
   Camera cam_;
   GridSpec grid_;
@@ -47,12 +58,24 @@ class FireWatch {
   std::vector<int> ignition_cell_;  // grid index of each ignition's cell
   std::vector<bool> joined_;        // the ignition has joined a piece of Q
   std::vector<double> seen_s_;
-  uint64_t seen_bits_ = 0;
-  std::vector<uint8_t> mark_;   // per cell: kBurned, kSeen
-  std::vector<uint64_t> tags_;  // per cell: the fires of its piece of Q (0 outside Q)
-  std::vector<int> parent_;     // union-find over the frame's box (-1: not in Q)
+  uint64_t seen_bits_ = 0, all_bits_ = 0;
+  // Per cell, zeroed by calloc: the kernel's zero pages, so that only the pages of the fire's
+  // box are ever touched (a vector's zero fill faulted in 9 MB at every start: +0.1 s of system
+  // time in the paper run).
+  template <typename T>
+  using Cells = std::unique_ptr<T[], decltype(&std::free)>;
+  template <typename T>
+  static Cells<T> ZeroCells(int n) {
+    void* p = std::calloc(static_cast<size_t>(n), sizeof(T));
+    if (!p) throw std::bad_alloc();
+    return Cells<T>(static_cast<T*>(p), &std::free);
+  }
+  Cells<uint8_t> mark_;      // kBurned, kSeen
+  Cells<uint64_t> tags_;     // the fires of the cell's piece of Q (0 outside Q)
+  std::vector<int> parent_;  // union-find over the frame's box (-1: not in Q)
   std::vector<uint64_t> piece_;
   int ever_ = 0, covered_ = 0;
+  uint32_t last_sets_ = 0;  // view.sets() at the last frame
 };
 
 }  // namespace wildfire

@@ -4,7 +4,8 @@
 
 namespace wildfire {
 
-FireView::FireView(const GridSpec& grid) : grid_(grid), cells_(grid.cells(), 0.0f) {}
+FireView::FireView(const GridSpec& grid)
+    : grid_(grid), cells_(grid.cells(), 0.0f), tile_set_at_(grid.tiles(), 0) {}
 
 CellBox FireView::TileBox(int tile_id) const {
   const int t = grid_.tile_cells;
@@ -26,6 +27,7 @@ void FireView::SetTile(int tile_id, const float* samples) {
     }
   }
   if (nonzero) active_.Include(b);
+  tile_set_at_[tile_id] = ++sets_;
 }
 
 void ExtractTile(const FireModel& fire, int tile_id, float* samples) {

@@ -41,6 +41,11 @@ class FireView {
   double scale() const { return scale_; }
   // Cells that hold non-zero samples (union of the boxes of tiles ever set non-zero).
   const CellBox& active_box() const { return active_; }
+  // The number of SetTile() calls so far, and the count at which each tile was last set: a
+  // reader that remembers sets() finds the tiles written since (between two writes of a tile
+  // the scale only decays its intensities).
+  uint32_t sets() const { return sets_; }
+  uint32_t tile_set_at(int tile_id) const { return tile_set_at_[tile_id]; }
 
  private:
   GridSpec grid_;
@@ -49,6 +54,8 @@ class FireView {
   int revision_ = -1;
   int epoch_ = 0;
   CellBox active_;
+  uint32_t sets_ = 0;
+  std::vector<uint32_t> tile_set_at_;
 };
 
 // Converts the fire's current undecayed values of one tile into float32 samples.

@@ -5,38 +5,34 @@
 #include <functional>
 #include <vector>
 
+#include "test_views.h"
+
 namespace wildfire {
 namespace {
 
 // A 100 m field (1 m cells) whose cells burn (I = 200) where `burning(ix, iy)`, else I = 0.
 FireView MakeView(const Scenario& s, int revision, const std::function<bool(int, int)>& burning) {
-  FireView v(GridSpec::FromConfig(s.field));
-  const GridSpec& g = v.grid();
-  std::vector<float> tile(g.tile_cells * g.tile_cells);
-  for (int t = 0; t < g.tiles(); ++t) {
-    const CellBox b = v.TileBox(t);
-    for (int j = b.y0; j <= b.y1; ++j)
-      for (int i = b.x0; i <= b.x1; ++i)
-        tile[(j - b.y0) * g.tile_cells + (i - b.x0)] = burning(i, j) ? 200.0f : 0.0f;
-    v.SetTile(t, tile.data());
+  return ViewOf(
+      GridSpec::FromConfig(s.field), [&](int i, int j) { return burning(i, j) ? 200.0f : 0.0f; },
+      revision);
+}
+
+// Two ignitions: A at (20, 50) from 0 s, B at (80, 50) from 5 s; the watch over them.
+class FireWatchTest : public ::testing::Test {
+ protected:
+  static Scenario TwoIgnitions() {
+    Scenario s;
+    s.field.size_x_m = s.field.size_y_m = 100;
+    s.camera.theta1_deg = s.camera.theta2_deg = 45;
+    s.fire.ignitions = {{20, 50, 0.0, 5, 5}, {80, 50, 5.0, 5, 5}};
+    return s;
   }
-  v.SetRevision(revision, 0, 1.0);
-  return v;
-}
-
-// Two ignitions: A at (20, 50) from 0 s, B at (80, 50) from 5 s.
-Scenario TwoIgnitions() {
-  Scenario s;
-  s.field.size_x_m = s.field.size_y_m = 100;
-  s.camera.theta1_deg = s.camera.theta2_deg = 45;
-  s.fire.ignitions = {{20, 50, 0.0, 5, 5}, {80, 50, 5.0, 5, 5}};
-  return s;
-}
-
-TEST(FireWatchTest, CountsCellsEverBurningAndNeverSeenByCellCentres) {
   const Scenario s = TwoIgnitions();
   const Camera cam = Camera::FromConfig(s.camera);
-  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+  FireWatch w{s, cam, GridSpec::FromConfig(s.field)};
+};
+
+TEST_F(FireWatchTest, CountsCellsEverBurningAndNeverSeenByCellCentres) {
   auto west = [](int i, int) { return i < 40; };
   auto both = [](int i, int) { return i < 40 || i >= 60; };
   // z = 10 at 45 degrees: the FOV [10, 30] x [40, 60] holds 20 x 20 cell centres.
@@ -53,10 +49,7 @@ TEST(FireWatchTest, CountsCellsEverBurningAndNeverSeenByCellCentres) {
   EXPECT_EQ(w.never_covered(), 8000 - 800);
 }
 
-TEST(FireWatchTest, AnIgnitionIsSeenThroughTheFireItLitNotTheNearestFire) {
-  const Scenario s = TwoIgnitions();
-  const Camera cam = Camera::FromConfig(s.camera);
-  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+TEST_F(FireWatchTest, AnIgnitionIsSeenThroughTheFireItLitNotTheNearestFire) {
   ASSERT_EQ(w.seen_s().size(), 2u);
   w.OnFrame(0, MakeView(s, 0, [](int i, int) { return i < 40; }), {});
   // At 6 s B is lit, but its cell (80, 50) does not burn yet; A's fire has grown east to
@@ -73,10 +66,7 @@ TEST(FireWatchTest, AnIgnitionIsSeenThroughTheFireItLitNotTheNearestFire) {
   EXPECT_DOUBLE_EQ(w.seen_s()[0], 60 * s.dt_s) << "seen once";
 }
 
-TEST(FireWatchTest, AFireIsFollowedAsItMovesAndSeenWhenItsPieceIs) {
-  const Scenario s = TwoIgnitions();
-  const Camera cam = Camera::FromConfig(s.camera);
-  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+TEST_F(FireWatchTest, AFireIsFollowedAsItMovesAndSeenWhenItsPieceIs) {
   // A's fire burns out at its ignition and its front moves east, a frame at a time: the piece
   // over A's cell at 0 s, then pieces that overlap the one before but no longer hold A's cell.
   for (int k = 0; k < 5; ++k)
@@ -92,10 +82,7 @@ TEST(FireWatchTest, AFireIsFollowedAsItMovesAndSeenWhenItsPieceIs) {
   EXPECT_DOUBLE_EQ(w.seen_s()[0], 60 * s.dt_s) << "the front that moved away from A is A's fire";
 }
 
-TEST(FireWatchTest, TwoFiresGrownIntoOnePieceAreSeenTogether) {
-  const Scenario s = TwoIgnitions();
-  const Camera cam = Camera::FromConfig(s.camera);
-  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+TEST_F(FireWatchTest, TwoFiresGrownIntoOnePieceAreSeenTogether) {
   w.OnFrame(60, MakeView(s, 60, [](int i, int) { return i < 40 || i >= 60; }), {});
   // A diagonal line of burning cells joins them: one piece only when 8-connected.
   w.OnFrame(70, MakeView(s, 70, [](int i, int j) { return i < 40 || i >= 60 || j == i + 10; }),
@@ -104,10 +91,7 @@ TEST(FireWatchTest, TwoFiresGrownIntoOnePieceAreSeenTogether) {
   EXPECT_DOUBLE_EQ(w.seen_s()[1], 70 * s.dt_s) << "B's fire is in the piece the UAV saw";
 }
 
-TEST(FireWatchTest, AFireNoUavSawLeavesItsIgnitionUnseen) {
-  const Scenario s = TwoIgnitions();
-  const Camera cam = Camera::FromConfig(s.camera);
-  FireWatch w(s, cam, GridSpec::FromConfig(s.field));
+TEST_F(FireWatchTest, AFireNoUavSawLeavesItsIgnitionUnseen) {
   // The UAV looks at unburnt ground between the fires; the cells under it never burn.
   for (int k = 0; k <= 300; k += 100)
     w.OnFrame(k, MakeView(s, k, [](int i, int) { return i < 30 || i >= 70; }), {{50, 50, 5}});

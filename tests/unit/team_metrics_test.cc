@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "test_views.h"
 #include "util/rng.h"
 
 namespace wildfire {
@@ -12,18 +13,8 @@ namespace {
 
 // A 100 m field: I = 20 (border, phi = 0.08) for x < 50, I = 200 (core) for x >= 50 and y >= 80.
 FireView MakeView(const Scenario& s) {
-  FireView v(GridSpec::FromConfig(s.field));
-  const GridSpec& g = v.grid();
-  std::vector<float> tile(g.tile_cells * g.tile_cells);
-  for (int t = 0; t < g.tiles(); ++t) {
-    const CellBox b = v.TileBox(t);
-    for (int j = b.y0; j <= b.y1; ++j)
-      for (int i = b.x0; i <= b.x1; ++i)
-        tile[(j - b.y0) * g.tile_cells + (i - b.x0)] = i < 50 ? 20.0f : (j >= 80 ? 200.0f : 0.0f);
-    v.SetTile(t, tile.data());
-  }
-  v.SetRevision(0, 0, 1.0);
-  return v;
+  return ViewOf(GridSpec::FromConfig(s.field),
+                [](int i, int j) { return i < 50 ? 20.0f : (j >= 80 ? 200.0f : 0.0f); });
 }
 
 TEST(TeamMetricsTest, CostsFractionsAndTeamGeometryByHand) {
