@@ -55,8 +55,15 @@ JUDGED = ("mean_cost", "mean_border_covered_frac", "fire_cells_never_covered",
           "all_ignitions_seen_s", "min_sep_after_500_m")
 
 
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        """Bad usage: one line naming what is wrong, exit 2 (not argparse's usage block)."""
+        sys.stderr.write("benchmark.sh: %s (see --help)\n" % message)
+        sys.exit(2)
+
+
 def parse_args(argv, root):
-    ap = argparse.ArgumentParser(prog="benchmark.sh", description=__doc__.split("\n\n")[0])
+    ap = _Parser(prog="benchmark.sh", description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default=os.path.join(root, "runs", "benchmark"),
                     help="the sweeps' directory (default runs/benchmark; resumed if it exists)")
     ap.add_argument("--doc", default=os.path.join(root, "docs", "benchmark.md"),

@@ -40,7 +40,16 @@ hard=(--set 'fire.ignitions=[{x_m: 450, y_m: 450}, {x_m: 560, y_m: 560, t_s: 10}
 for f in uavs.csv metrics.csv fire/300.npy; do
   cmp "$WORK/sim_hard/$f" "$WORK/dds_hard/$f" || fail "$f differs (a harder fire)"
 done
-ok "a harder fire (two ignitions, a wind change, a firebreak): identical uavs.csv, metrics.csv and fire"
+# What the team saw of it (summary.json, from the station's own view in the distributed run).
+/usr/bin/python3 - "$WORK/sim_hard/summary.json" "$WORK/dds_hard/summary.json" <<'PY' || fail "the summaries' fire figures differ (a harder fire)"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+keys = ("fire_cells_ever", "fire_cells_never_covered", "ignitions_seen_s", "all_ignitions_seen_s",
+        "msgs_delivered_per_uav_s")
+diff = {k: (a.get(k), b.get(k)) for k in keys if a.get(k) != b.get(k)}
+assert not diff and a["fire_cells_ever"] > 0 and len(a["ignitions_seen_s"]) == 2, diff or a
+PY
+ok "a harder fire (two ignitions, a wind change, a firebreak): identical uavs.csv, metrics.csv, fire and the summaries' fire figures"
 # The software radio (docs/model.md 6): the distance radio and a partition, applied by the
 # lockstep clock as by wildfire_sim: the same bytes, and the radio did drop states.
 soft=(--set network.radio.model=distance --set network.loss=0.05 --set network.radio.loss_at_range=0.8

@@ -71,9 +71,11 @@ def test_conditions_set_what_they_say(small):
     (["--scenarios", "paper,nope"], "nope is not a shipped scenario"),
     (["--seeds", "1,x"], "--seeds 1,x: must be integers"),
     (["--steps", "0"], "--steps 0: must be >= 1"),
+    (["--sedes", "1"], "unrecognized arguments: --sedes 1"),
 ])
 def test_bad_usage(work, args, expected):
     p = subprocess.run(["bash", SCRIPT, "--out", os.path.join(work, "bad")] + args,
                        stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
     assert p.returncode == 2 and expected in p.stderr, (p.returncode, p.stderr)
+    assert p.stderr.count("\n") == 1, "not one line: %s" % p.stderr
     assert not os.path.exists(os.path.join(work, "bad")), "bad usage created its directory"
