@@ -2,6 +2,7 @@
 # (both modes, lockstep/ and free_running/). No DDS header here (scripts/test.sh checks it).
 add_library(wildfire_core STATIC
   comm/link_model.cc
+  radio/channel.cc
   config/flags.cc
   config/load_scenario.cc
   control/baselines.cc
