@@ -631,9 +631,9 @@ void CheckFire(const Scenario& s, Validator& v) {
   const auto at = [](const char* key, size_t i, const char* field) {
     return std::string(key) + "[" + std::to_string(i) + "]." + field;
   };
-  if (s.fire.ignitions.size() > 64)  // FireWatch::kMaxIgnitions: a cell's fires are one mask
+  if (s.fire.ignitions.size() > static_cast<size_t>(kMaxIgnitions))
     v.Fail("fire.ignitions", std::to_string(s.fire.ignitions.size()) + " ignitions",
-           "at most 64 ignitions");
+           "at most " + std::to_string(kMaxIgnitions) + " ignitions");
   for (size_t i = 0; i < s.fire.ignitions.size(); ++i) {
     const Ignition& g = s.fire.ignitions[i];
     if (g.x_m < 0 || g.x_m > s.field.size_x_m || g.y_m < 0 || g.y_m > s.field.size_y_m)

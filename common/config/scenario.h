@@ -67,6 +67,10 @@ struct FireConfig {
   std::vector<Firebreak> breaks;
 };
 
+// The most ignitions a scenario may list (the run's books tag a burning cell's fires as one
+// 64-bit mask: metrics/fire_watch.h).
+constexpr int kMaxIgnitions = 64;
+
 // The run's ignitions in order: fire.ignitions, or the one fire.ignition at 0 s.
 inline std::vector<Ignition> IgnitionsOf(const FireConfig& f) {
   if (!f.ignitions.empty()) return f.ignitions;

@@ -23,8 +23,9 @@ namespace wildfire {
 
 class FireWatch {
  public:
-  // At most kMaxIgnitions ignitions (the loader's limit): a cell's fires are one bit mask.
-  static constexpr int kMaxIgnitions = 64;
+  // At most kMaxIgnitions ignitions (config/scenario.h, the loader's limit): a cell's fires
+  // are one bit mask.
+  static_assert(kMaxIgnitions <= 64);
 
   FireWatch(const Scenario& s, const Camera& cam, const GridSpec& grid);
 
