@@ -160,16 +160,13 @@ class Session {
   // While starting, secured: a participant whose discovery is stuck is
   // replaced (DiscoveryWatchdog). Returns whether it was.
   bool MaybeReplace(double now) {
-    std::string missing;
+    std::string why;
     if (!watchdog_.Stuck(
-            now, parts_.role->run_state() == RunState::kStarting,
-            [&](std::string* m) { return parts_.link->Discovered(m); }, &missing))
+            now, parts_.role->run_state() == RunState::kStarting, parts_.role->LeftOutSince(),
+            [&](std::string* m) { return parts_.link->Discovered(m); }, &why))
       return false;
-    std::fprintf(stderr,
-                 "%s: secured discovery incomplete after %.0f s (%s); a new participant (%d of "
-                 "at most %d)\n",
-                 o_.name.c_str(), watchdog_.age_s(now), missing.c_str(),
-                 watchdog_.participants() + 1, DiscoveryWatchdog::kMaxParticipants);
+    std::fprintf(stderr, "%s: %s; a new participant (%d of at most %d)\n", o_.name.c_str(),
+                 why.c_str(), watchdog_.participants() + 1, DiscoveryWatchdog::kMaxParticipants);
     Connect();
     return true;
   }

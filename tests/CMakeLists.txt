@@ -131,6 +131,12 @@ if(WILDFIRE_WITH_DDS)
   wildfire_warnings(topics_test)
   wildfire_gtest(topics_test)
 
+  # The secured start-up watchdog's rule (header only: no participant is made).
+  add_executable(discovery_watchdog_test unit/discovery_watchdog_test.cc)
+  target_link_libraries(discovery_watchdog_test PRIVATE wildfire_dds GTest::gtest_main)
+  wildfire_warnings(discovery_watchdog_test)
+  wildfire_gtest(discovery_watchdog_test)
+
   add_executable(convert_test unit/convert_test.cc)
   target_link_libraries(convert_test PRIVATE wildfire_dds GTest::gtest_main)
   wildfire_warnings(convert_test)

@@ -36,6 +36,12 @@ class ProtocolRole {
   virtual std::string Why() const = 0;
   // Lines for a person (start-up, drops, joins), oldest first.
   virtual std::vector<std::string> TakeLog() = 0;
+  // Since when a starting role knows the run goes on without it, or a negative
+  // value: a lockstep agent that hears the running clock call it pending, or
+  // that has heard no radio for the whole start-up time. The secured start-up
+  // watchdog (dds/discovery_watchdog.h) replaces a participant left out that
+  // long: its own endpoints matched, but the far side never matched them.
+  virtual double LeftOutSince() const { return -1; }
 };
 
 // The fire server's role: the fire, the frames, the start (and in lockstep the

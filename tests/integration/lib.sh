@@ -32,11 +32,17 @@ cleanup() {
   return $rc
 }
 trap cleanup EXIT
-# On failure, show the last lines of every log the test's runs wrote.
+# On failure, show the last lines of every log the test's runs wrote, and before them the
+# lines of its start-up (who was missing, who joined late, which participant was replaced):
+# a start-up failure is told there, not in the last lines.
 fail() {
   echo "FAIL: $*" >&2
   find "$WORK" \( -name '*.log' -o -name events.csv -o -name partitions.csv \) 2>/dev/null | sort | head -n 60 |
-    while read -r f; do echo "--- ${f#$WORK/}" >&2; tail -n 4 "$f" >&2; done
+    while read -r f; do
+      echo "--- ${f#$WORK/}" >&2
+      grep -nE 'start-up|starting:|joined at|a new participant|missing' "$f" 2>/dev/null | head -n 6 | cut -c 1-600 >&2
+      tail -n 4 "$f" >&2
+    done
   exit 1
 }
 ok() { echo "ok: $*"; }

@@ -41,6 +41,7 @@ void LockstepAgent::OnRadio(const RadioMsg& m, double now_s) {
     case RadioStatus::kPending:
       if (state_ != RunState::kStarting) break;
       foreign_since_s_ = -1;
+      if (pending_since_s_ < 0) pending_since_s_ = now_s;
       join_frame_ = m.frame;
       if (m.done) state_ = RunState::kDone;
       break;
@@ -89,7 +90,7 @@ void LockstepAgent::TakeInbox(double now_s) {
       if (state_ == RunState::kStarting && m.step > 0)
         Log("joined at step " + std::to_string(m.step));
       state_ = RunState::kRunning;
-      foreign_since_s_ = -1;
+      foreign_since_s_ = pending_since_s_ = -1;
     }
     if (state_ == RunState::kRunning && m.step + 1 == self_.step && last_sent_s_ >= 0) {
       out_->SendState(last_sent_);  // the clock repeats a radio: our answer was lost
@@ -164,6 +165,16 @@ double LockstepAgent::CheckClockSilence(double now_s) {
   const double bound = t_.ClockSilenceSeconds(last_radio_s_ >= 0, s_.team.uavs);
   if (now_s - heard > bound) state_ = RunState::kClockLost;
   return heard + bound;
+}
+
+double LockstepAgent::LeftOutSince() const {
+  if (state_ != RunState::kStarting) return -1;
+  if (pending_since_s_ >= 0) return pending_since_s_;
+  // No radio at all: by the end of the start-up time the run has started, and the clock
+  // has not heard our join.
+  if (last_radio_s_ < 0 && first_poll_s_ >= 0)
+    return first_poll_s_ + t_.StartupSeconds(s_.team.uavs);
+  return -1;
 }
 
 std::string LockstepAgent::Why() const {

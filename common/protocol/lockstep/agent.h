@@ -46,6 +46,7 @@ class LockstepAgent : public AgentRole {
   // Why it stopped (kRefused, kClockLost), or what it waits for.
   std::string Why() const override;
   std::vector<std::string> TakeLog() override;
+  double LeftOutSince() const override;
 
  private:
   void Log(const std::string& line) { log_.push_back(line); }
@@ -78,6 +79,7 @@ class LockstepAgent : public AgentRole {
   double now_s_ = 0;
   double last_radio_s_ = -1;
   double foreign_since_s_ = -1;  // another process flies our id since
+  double pending_since_s_ = -1;  // the running clock calls us pending since (not yet admitted)
   long view_waits_ = 0;
   bool waiting_view_ = false;  // the last Poll stopped at a radio whose frame is incomplete
   int wait_notice_step_ = -1;  // the step of the radio we last said we wait on

@@ -154,6 +154,33 @@ TEST_F(LockstepAgentTest, ADroppedAgentAsksToRejoinAndAPendingFrameCompletesItsJ
   EXPECT_NEAR(out_.sent.back().state.p.x(), 7, 1.0);
 }
 
+// What the secured start-up watchdog reads (ProtocolRole::LeftOutSince): a starting agent
+// knows the run goes on without it once the running clock calls it pending, or once the
+// whole start-up time (30 s here) passed with no radio at all; admitted, it is not left out.
+TEST_F(LockstepAgentTest, SaysSinceWhenTheRunGoesOnWithoutIt) {
+  agent_->Poll(5);
+  EXPECT_DOUBLE_EQ(agent_->LeftOutSince(), 35)
+      << "no radio yet: the start-up time after its first poll";
+  agent_->OnRadio(Radio(3, RadioStatus::kPending, 0), 9);
+  agent_->OnRadio(Radio(4, RadioStatus::kPending, 0), 9.5);
+  agent_->Poll(9.5);
+  EXPECT_DOUBLE_EQ(agent_->LeftOutSince(), 9) << "the first pending radio";
+  RadioMsg r = Radio(5, RadioStatus::kMember);
+  r.admit = InitialTeam(s_)[1];
+  r.admit->step = 5;
+  agent_->OnRadio(r, 10);
+  agent_->Poll(10);
+  ASSERT_EQ(agent_->run_state(), RunState::kRunning);
+  EXPECT_LT(agent_->LeftOutSince(), 0);
+  // Dropped, it rejoins: left out again only once the clock calls it pending.
+  agent_->OnRadio(Radio(6, RadioStatus::kDropped), 20);
+  agent_->Poll(20);
+  ASSERT_EQ(agent_->run_state(), RunState::kStarting);
+  EXPECT_LT(agent_->LeftOutSince(), 0);
+  agent_->OnRadio(Radio(7, RadioStatus::kPending, 0), 21);
+  EXPECT_DOUBLE_EQ(agent_->LeftOutSince(), 21);
+}
+
 TEST_F(LockstepAgentTest, AnIdFlownByAnotherProcessIsGivenUpAfterTheClaimTimeout) {
   agent_->Poll(0);
   agent_->OnRadio(Radio(7, RadioStatus::kMember, kOther), 0.1);
