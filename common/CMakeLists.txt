@@ -6,6 +6,7 @@ add_library(wildfire_core STATIC
   config/flags.cc
   config/load_scenario.cc
   control/baselines.cc
+  control/battery.cc
   control/controller.cc
   control/initial_team.cc
   io/console.cc
@@ -14,6 +15,7 @@ add_library(wildfire_core STATIC
   io/run_recorder.cc
   io/run_writer.cc
   metrics/fire_watch.cc
+  metrics/battery_book.cc
   metrics/run_summary.cc
   metrics/team_metrics.cc
   model/coverage.cc

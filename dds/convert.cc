@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "control/battery.h"
+
 namespace wildfire {
 namespace {
 
@@ -12,6 +14,7 @@ msg::Vec3m V(const Vec3& a) {
   m.z_m(a.z());
   return m;
 }
+constexpr uint8_t kMaxPhase = static_cast<uint8_t>(Phase::kReady);
 Vec3 V(const msg::Vec3m& m) { return Vec3(m.x_m(), m.y_m(), m.z_m()); }
 bool Finite(const msg::Vec3m& m) {
   return std::isfinite(m.x_m()) && std::isfinite(m.y_m()) && std::isfinite(m.z_m());
@@ -33,6 +36,8 @@ msg::UavState ToMsg(const UavState& u) {
   m.grad(V(u.grad));
   m.msgs_delivered(static_cast<uint32_t>(u.msgs_delivered));
   m.msgs_dropped(static_cast<uint32_t>(u.msgs_dropped));
+  m.phase(static_cast<uint8_t>(u.phase));
+  m.energy_wh(u.energy_wh);
   return m;
 }
 
@@ -44,12 +49,12 @@ bool FromMsg(const msg::UavState& m, int team_size, UavState* out, std::string* 
     return false;
   }
   if (!Finite(m.p()) || !Finite(m.v()) || !Finite(m.pd()) || !Finite(m.grad()) ||
-      !std::isfinite(m.local_cost())) {
+      !std::isfinite(m.local_cost()) || !std::isfinite(m.energy_wh())) {
     *why = "non-finite value from " + who;
     return false;
   }
-  if (m.zeta() > 1 || m.step() < 0) {
-    *why = "zeta or step out of range from " + who;
+  if (m.zeta() > 1 || m.step() < 0 || m.phase() > kMaxPhase) {
+    *why = "zeta, step or phase out of range from " + who;
     return false;
   }
   UavState u;
@@ -67,6 +72,8 @@ bool FromMsg(const msg::UavState& m, int team_size, UavState* out, std::string* 
   u.grad = V(m.grad());
   u.msgs_delivered = static_cast<int>(m.msgs_delivered());
   u.msgs_dropped = static_cast<int>(m.msgs_dropped());
+  u.phase = m.phase();
+  u.energy_wh = m.energy_wh();
   *out = u;
   return true;
 }
@@ -162,6 +169,7 @@ msg::PeerState ToPeerMsg(const StateMsg& s) {
   m.uav_id(static_cast<uint16_t>(s.state.id));
   m.step(s.state.step);
   m.p(V(s.state.p));
+  m.phase(static_cast<uint8_t>(s.state.phase));
   return m;
 }
 
@@ -171,8 +179,8 @@ bool FromMsg(const msg::PeerState& m, int team_size, StateMsg* out, std::string*
            std::to_string(team_size) + ")";
     return false;
   }
-  if (!Finite(m.p()) || m.step() < 0) {
-    *why = "a peer state with a non-finite position or a negative step from uav " +
+  if (!Finite(m.p()) || m.step() < 0 || m.phase() > kMaxPhase) {
+    *why = "a peer state with a non-finite position, a negative step or a bad phase from uav " +
            std::to_string(m.uav_id());
     return false;
   }
@@ -180,6 +188,7 @@ bool FromMsg(const msg::PeerState& m, int team_size, StateMsg* out, std::string*
   s.state.id = m.uav_id();
   s.state.step = m.step();
   s.state.p = V(m.p());
+  s.state.phase = m.phase();
   *out = std::move(s);
   return true;
 }
@@ -252,6 +261,7 @@ msg::Radio ToMsg(const RadioMsg& r) {
     msg::NeighborPose p;
     p.uav_id(static_cast<uint16_t>(n.id));
     p.p(V(n.p));
+    p.phase(static_cast<uint8_t>(n.phase));
     m.heard().push_back(p);
   }
   m.dropped(static_cast<uint32_t>(r.dropped));
@@ -284,11 +294,11 @@ bool FromMsg(const msg::Radio& m, int team_size, const GridSpec& grid, RadioMsg*
     r.admit = u;
   }
   for (const auto& p : m.heard()) {
-    if (p.uav_id() >= team_size || !Finite(p.p())) {
+    if (p.uav_id() >= team_size || !Finite(p.p()) || p.phase() > kMaxPhase) {
       *why = "a radio sample with a bad neighbour";
       return false;
     }
-    r.heard.push_back({static_cast<int>(p.uav_id()), V(p.p())});
+    r.heard.push_back({static_cast<int>(p.uav_id()), V(p.p()), p.phase()});
   }
   r.dropped = static_cast<int>(std::min<uint32_t>(m.dropped(), static_cast<uint32_t>(team_size)));
   *out = std::move(r);

@@ -71,7 +71,7 @@ std::vector<NeighborPose> LinkModel::Receive(int receiver, const Vec3& self_then
       continue;
     }
     ++*delivered;
-    out.push_back({s.id, s.p});
+    out.push_back({s.id, s.p, s.phase});
   }
   return out;
 }

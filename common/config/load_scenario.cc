@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "config/derived.h"
+#include "control/battery.h"
 
 namespace wildfire {
 namespace {
@@ -212,6 +213,14 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("network.radio.exponent", s.network.radio.exponent, Positive());
   v.Int("output.metrics_every", s.output.metrics_every, AtLeast(1));
   v.Int("output.fire_every", s.output.fire_every, AtLeast(0));
+  v.Bool("battery.enabled", s.battery.enabled);
+  v.Double("battery.capacity_wh", s.battery.capacity_wh, Positive());
+  v.Double("battery.hover_w", s.battery.hover_w, Positive());
+  v.Double("battery.speed_w_per_mps2", s.battery.speed_w_per_mps2, NonNegative());
+  v.Double("battery.climb_w_per_mps", s.battery.climb_w_per_mps, NonNegative());
+  v.Double("battery.reserve_wh", s.battery.reserve_wh, NonNegative());
+  v.Double("battery.charge_w", s.battery.charge_w, Positive());
+  v.Int("battery.spares", s.battery.spares, Closed(0, 999));
   v.Bool("output.progress", s.output.progress);
   v.Bool("output.plots", s.output.plots);
 }
@@ -760,6 +769,34 @@ void CheckStartDisc(const Scenario& s, Validator& v) {
                "point that far from every edge or lower team.start_min_spacing_m");
 }
 
+// Limited flight time: spares of the team, pads within hearing of each other and inside the
+// field, and a battery that can fly the longest sortie.
+void CheckBattery(const Scenario& s, Validator& v) {
+  const BatteryConfig& b = s.battery;
+  if (!b.enabled) return;
+  if (b.spares >= s.team.uavs)
+    v.Fail("battery.spares", std::to_string(b.spares),
+           "must be below team.uavs (the spares are of the team)");
+  if (s.team.start_min_spacing_m <= 0)
+    v.Fail("team.start_min_spacing_m", FormatDouble(s.team.start_min_spacing_m),
+           "must be > 0 with the battery (the pads are that far apart)");
+  if (PadSpanM(s) > HearingRangeM(s))
+    v.Fail("team.start_min_spacing_m", FormatDouble(s.team.start_min_spacing_m),
+           "puts the pads " + Short(PadSpanM(s)) + " m apart, beyond the radio's range " +
+               Short(HearingRangeM(s)) + " m: the UAVs on the pads must hear each other");
+  for (int id : {0, s.team.uavs - 1}) {
+    const Vec3 pad = PadOf(s, id);
+    if (pad.x() < 0 || pad.y() < 0 || pad.x() > s.field.size_x_m || pad.y() > s.field.size_y_m)
+      v.Fail("team.start_x_m", FormatDouble(s.team.start_x_m),
+             "puts the pads of the battery off the field");
+  }
+  const double need = SortieWh(s) + b.reserve_wh;
+  if (b.capacity_wh <= need)
+    v.Fail("battery.capacity_wh", FormatDouble(b.capacity_wh),
+           "cannot fly from the base to the farthest ignition and back: that needs " + Short(need) +
+               " Wh with battery.reserve_wh");
+}
+
 }  // namespace
 
 void ValidateScenario(const Scenario& scenario, const std::string& source) {
@@ -770,6 +807,7 @@ void ValidateScenario(const Scenario& scenario, const std::string& source) {
   CheckPlaces(s, v);
   CheckComm(s, v);
   CheckStartDisc(s, v);
+  CheckBattery(s, v);
 }
 
 std::string ScenarioWarnings(const Scenario& s) {

@@ -178,6 +178,22 @@ struct NetworkConfig {
 // The distance radio is on: the network, not the agents, decides who hears whom.
 inline bool RadioByDistance(const NetworkConfig& n) { return n.radio.model == "distance"; }
 
+// Limited flight time (off by default): each UAV carries a battery it draws by flight; at
+// the energy it needs to fly home plus reserve_wh it returns to its pad (its start position),
+// lands, charges (or has its battery swapped) at charge_w and waits ready; the `spares` highest
+// ids start parked, charged and ready, and a ready UAV takes off when the UAVs it hears on the
+// pads outnumber the spares (docs/model.md, "Limited flight time").
+struct BatteryConfig {
+  bool enabled = false;
+  double capacity_wh = 10.0;
+  double hover_w = 150.0;         // the draw in the air at rest
+  double speed_w_per_mps2 = 0.5;  // + this * |v_xy|^2
+  double climb_w_per_mps = 40.0;  // + this * max(v_z, 0)
+  double reserve_wh = 1.0;        // margin over the energy to fly home
+  double charge_w = 600.0;        // the pad's rate
+  int spares = 0;                 // of team.uavs, the highest ids
+};
+
 struct OutputConfig {
   int metrics_every = 1;
   int fire_every = 1000;
@@ -196,6 +212,7 @@ struct Scenario {
   ControlConfig control;
   CommConfig comm;
   NetworkConfig network;
+  BatteryConfig battery;
   OutputConfig output;
 };
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/battery.h"
+
 namespace wildfire {
 namespace {
 
@@ -61,6 +63,15 @@ CoverageResult Sense(const Camera& cam, const FireView& view, const UavState& se
 
 UavState StepUav(const Scenario& s, const Camera& cam, const UavState& self,
                  const std::vector<NeighborPose>& neighbors, const FireView& view) {
+  if (!s.battery.enabled) return StepController(s, cam, self, neighbors, view);
+  return StepWithBattery(s, self, PadOf(s, self.id), neighbors,
+                         [&](const std::vector<NeighborPose>& flying) {
+                           return StepController(s, cam, self, flying, view);
+                         });
+}
+
+UavState StepController(const Scenario& s, const Camera& cam, const UavState& self,
+                        const std::vector<NeighborPose>& neighbors, const FireView& view) {
   if (s.control.kind == "lawnmower") return StepLawnmower(s, cam, self, neighbors, view);
   if (s.control.kind == "border") return StepBorder(s, cam, self, neighbors, view);
   const ControlConfig& c = s.control;

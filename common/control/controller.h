@@ -38,9 +38,13 @@ CoverageResult Sense(const Camera& cam, const FireView& view, const UavState& se
 // The whole step k -> k+1 of one UAV: its inputs are its own state at k, the
 // neighbour poses that passed the link model for step k, and the published
 // fire view at step k (read only under its FOV). Returns its state at k+1. The controller is
-// s.control.kind's: the paper's (above), or a baseline (common/control/baselines.h).
+// s.control.kind's: the paper's (above), or a baseline (common/control/baselines.h); with
+// battery.enabled, it flies only while the battery allows (common/control/battery.h).
 UavState StepUav(const Scenario& s, const Camera& cam, const UavState& self,
                  const std::vector<NeighborPose>& neighbors, const FireView& view);
+// The controller's step alone (no battery).
+UavState StepController(const Scenario& s, const Camera& cam, const UavState& self,
+                        const std::vector<NeighborPose>& neighbors, const FireView& view);
 
 // The baselines, with StepUav's inputs and output.
 UavState StepLawnmower(const Scenario& s, const Camera& cam, const UavState& self,

@@ -5,11 +5,23 @@
 #include <stdexcept>
 #include <string>
 
+#include "control/battery.h"
 #include "util/rng.h"
 
 namespace wildfire {
 
 std::vector<UavState> InitialTeam(const Scenario& s) {
+  if (s.battery.enabled) {  // on the pads, full, the spares ready
+    std::vector<UavState> team(s.team.uavs);
+    for (int i = 0; i < s.team.uavs; ++i) {
+      team[i].id = i;
+      team[i].p = PadOf(s, i);
+      team[i].energy_wh = s.battery.capacity_wh;
+      team[i].phase =
+          static_cast<int>(i >= s.team.uavs - s.battery.spares ? Phase::kReady : Phase::kFlying);
+    }
+    return team;
+  }
   Rng rng(s.seed, Stream::kTeamStart);
   const double radius = StartDiscRadius(s.team);
   const double min2 = s.team.start_min_spacing_m * s.team.start_min_spacing_m;

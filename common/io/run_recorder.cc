@@ -7,7 +7,9 @@ RunRecorder::RunRecorder(const std::string& dir, const Scenario& s, Mode mode)
       cam_(Camera::FromConfig(s.camera)),
       grid_(GridSpec::FromConfig(s.field)),
       watch_(s, cam_, grid_),
-      writer_(dir, s, mode) {}
+      writer_(dir, s, mode) {
+  if (s.battery.enabled) battery_ = std::make_unique<BatteryBook>(s);
+}
 
 void RunRecorder::WriteHeard(int step, const std::vector<HeardRow>& rows) {
   if (step % s_.output.metrics_every == 0 || step == s_.steps) writer_.WriteHeard(step, rows);
@@ -33,6 +35,7 @@ void RunRecorder::Record(int step, const FireView& view, const std::vector<UavSt
     m.msgs_dropped += u.msgs_dropped;
   }
   summary_.AddStep(step, m, alive);
+  if (battery_) battery_->AddStep(step, m, alive);
   if (step % s_.output.metrics_every == 0 || step == s_.steps)
     writer_.WriteMetrics(step, step * s_.dt_s, m, extra);
   writer_.WriteUavs(alive);
@@ -58,6 +61,7 @@ void RunRecorder::Rejoined(int step, int uav_id, const std::string& detail) {
 
 void RunRecorder::Finish(const nlohmann::ordered_json& extra) {
   nlohmann::ordered_json j = SummaryJson(summary_, s_);
+  if (battery_) j["battery"] = battery_->Json();
   if (extra.is_object()) j.update(extra);
   writer_.WriteSummary(j);
 }

@@ -10,6 +10,7 @@
 #include "config/mode.h"
 #include "config/scenario.h"
 #include "io/run_writer.h"
+#include "metrics/battery_book.h"
 #include "metrics/fire_watch.h"
 #include "metrics/run_summary.h"
 #include "metrics/team_metrics.h"
@@ -46,6 +47,7 @@ class RunRecorder : public RowSink {
   FireWatch watch_;
   RunWriter writer_;
   RunSummary summary_;
+  std::unique_ptr<BatteryBook> battery_;  // battery.enabled only
   FireStats stats_;
   TeamMetrics last_;
   int stats_revision_ = -2, stats_epoch_ = -1;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "config/load_scenario.h"
+#include "control/battery.h"
 #include "io/npy.h"
 
 namespace wildfire {
@@ -25,6 +26,7 @@ const char* const kFreeRunningColumns =
 const char* const kUavsHeader =
     "step,uav_id,x_m,y_m,z_m,zeta,pd_x_m,pd_y_m,pd_z_m,neighbors,sensing_neighbors,vx_mps,vy_mps,"
     "vz_mps,local_cost";
+const char* const kBatteryHeader = "step,uav_id,phase,energy_wh";
 
 namespace {
 
@@ -87,6 +89,8 @@ RunWriter::RunWriter(const std::string& dir, const Scenario& s, Mode mode) : dir
       std::string(kMetricsHeader) + (free_running ? kFreeRunningColumns : ""));
   uavs_ = std::make_unique<OutFile>(dir_ + "/uavs.csv", kUavsHeader);
   events_ = std::make_unique<OutFile>(dir_ + "/events.csv", "step,kind,uav_id,detail");
+  if (s.battery.enabled)
+    battery_ = std::make_unique<OutFile>(dir_ + "/battery.csv", kBatteryHeader);
   if (free_running)
     heard_ = std::make_unique<OutFile>(dir_ + "/heard.csv", "step,receiver,sender,age_s");
 }
@@ -172,6 +176,17 @@ void RunWriter::WriteUavs(const std::vector<UavState>& uavs) {
     line.back() = '\n';
   }
   uavs_->Write(line);
+  if (!battery_) return;
+  line.clear();
+  for (const auto& u : uavs) {
+    AppendInt(&line, u.step);
+    AppendInt(&line, u.id);
+    line += PhaseName(u.phase);
+    line += ',';
+    AppendG(&line, u.energy_wh, 8);
+    line.back() = '\n';
+  }
+  battery_->Write(line);
 }
 
 void RunWriter::WriteFire(int step, const FireView& view) {
@@ -196,6 +211,7 @@ void RunWriter::Flush() {
   uavs_->Flush();
   events_->Flush();
   if (heard_) heard_->Flush();
+  if (battery_) battery_->Flush();
 }
 
 nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s) {

@@ -8,6 +8,7 @@
 //   fire/<step>.npy  float32 intensity (row = y) of the view the step's metrics used
 //   events.csv       step,kind,uav_id,detail
 //   summary.json     the run's headline figures
+//   battery.csv      step,uav_id,phase,energy_wh (battery.enabled only)
 // The free-running mode adds four metrics columns (FreeRunningColumns) and
 //   links.csv        receiver,sender,sent_in_range,heard,delivery_ratio,mean_age_s
 //   heard.csv        step,receiver,sender,age_s
@@ -79,6 +80,7 @@ class RunWriter {
  private:
   std::string dir_;
   std::unique_ptr<OutFile> metrics_, uavs_, events_, heard_;  // heard_: free running
+  std::unique_ptr<OutFile> battery_;                          // battery.enabled only
   std::vector<float> frame_;
   std::string line_;  // reused row buffer
 };
@@ -87,6 +89,7 @@ class RunWriter {
 extern const char* const kMetricsHeader;
 extern const char* const kFreeRunningColumns;  // ",heard_components,..."
 extern const char* const kUavsHeader;
+extern const char* const kBatteryHeader;
 
 // The summary's JSON object (without the program's extras).
 nlohmann::ordered_json SummaryJson(const RunSummary& sum, const Scenario& s);

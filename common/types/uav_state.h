@@ -22,12 +22,16 @@ struct UavState {
   Vec3 grad = Vec3::Zero();   // dO/dp_i as it sees it
   int msgs_delivered = 0;     // neighbour states that reached it this step
   int msgs_dropped = 0;       // in range but lost
+  // Limited flight time (control/battery.h; 0 and 0 without the battery).
+  int phase = 0;           // Phase: flying, returning, charging, ready
+  double energy_wh = 0.0;  // left in the battery
 };
 
 // A neighbour's pose as received over the (simulated) link.
 struct NeighborPose {
   int id = 0;
   Vec3 p = Vec3::Zero();
+  int phase = 0;  // its UavState::phase (control/battery.h)
 };
 
 }  // namespace wildfire

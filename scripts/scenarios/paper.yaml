@@ -91,6 +91,17 @@ network:                    # the network lab (run_swarm.sh --netns) only: real 
     loss_at_range: 0.6      # p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent
     exponent: 2.0
 
+battery:                    # limited flight time (not in the paper; its future work): off
+  enabled: false            # on: each UAV flies on a battery, returns to its pad, charges, and
+                            # the spares take over (scripts/scenarios/battery.yaml)
+  capacity_wh: 10.0         # scaled to the 10-min run: ~3 min of flight (a real pack: 20-30 min)
+  hover_w: 150.0            # the draw in the air at rest, a ~2 kg multirotor
+  speed_w_per_mps2: 0.5     # + 0.5 |v_xy|^2: 200 W at the 10 m/s cruise
+  climb_w_per_mps: 40.0     # + 40 max(v_z, 0): climbing at 10 m/s draws 550 W
+  reserve_wh: 1.0           # turns home at the energy to fly there + this
+  charge_w: 600.0           # the pad restores 10 Wh in a minute (a battery swap, in effect)
+  spares: 0                 # of team.uavs, the highest ids start parked, charged and ready
+
 output:
   metrics_every: 1          # metrics every step (cheap: a sweep over FOV row segments)
   fire_every: 1000          # fire/<step>.npy every 1000 steps (4 MB each): ~35 MB a run

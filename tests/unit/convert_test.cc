@@ -49,6 +49,8 @@ UavState SomeState(int id, int step) {
   u.grad = Vec3(-1e-3, 2e-3, 3e-4);
   u.msgs_delivered = 7;
   u.msgs_dropped = 3;
+  u.phase = 2;  // charging
+  u.energy_wh = 7.25;
   return u;
 }
 
@@ -67,6 +69,8 @@ void ExpectSame(const UavState& a, const UavState& b) {
   EXPECT_EQ(a.grad, b.grad);
   EXPECT_EQ(a.msgs_delivered, b.msgs_delivered);
   EXPECT_EQ(a.msgs_dropped, b.msgs_dropped);
+  EXPECT_EQ(a.phase, b.phase);
+  EXPECT_EQ(a.energy_wh, b.energy_wh);
 }
 
 StateMsg SomeStateMsg() {
@@ -139,10 +143,16 @@ TEST(ConvertTest, StateRejections) {
   refused(bad, "non-finite value");
   bad = m;
   bad.state().zeta(2);
-  refused(bad, "zeta or step out of range");
+  refused(bad, "zeta, step or phase out of range");
   bad = m;
   bad.state().step(-1);
-  refused(bad, "zeta or step out of range");
+  refused(bad, "zeta, step or phase out of range");
+  bad = m;
+  bad.state().phase(4);  // no such phase
+  refused(bad, "zeta, step or phase out of range");
+  bad = m;
+  bad.state().energy_wh(kNaN);
+  refused(bad, "non-finite value");
   bad = m;
   bad.view_revision(-2);
   refused(bad, "view_revision out of range");
@@ -171,6 +181,7 @@ TEST(ConvertTest, PeerStateRoundTripAndRejections) {
   EXPECT_EQ(out.state.id, 3);
   EXPECT_EQ(out.state.step, 120);
   EXPECT_EQ(out.state.p, in.state.p);
+  EXPECT_EQ(out.state.phase, 2) << "a peer hears whether it is flying (the spares' rule)";
   EXPECT_FALSE(out.join);
   msg::PeerState bad = ToPeerMsg(in);
   bad.uav_id(kTeam);
@@ -182,6 +193,10 @@ TEST(ConvertTest, PeerStateRoundTripAndRejections) {
   bad = ToPeerMsg(in);
   bad.step(-5);
   EXPECT_FALSE(FromMsg(bad, kTeam, &out, &why));
+  bad = ToPeerMsg(in);
+  bad.phase(9);
+  EXPECT_FALSE(FromMsg(bad, kTeam, &out, &why));
+  EXPECT_NE(why.find("bad phase"), std::string::npos) << why;
 }
 
 TickMsg SomeTick() {
@@ -257,7 +272,7 @@ TEST(ConvertTest, RadioRoundTripAndRejections) {
   in.owner = 987654321;
   in.done = false;
   in.admit = SomeState(2, 50);
-  in.heard = {{1, Vec3(1, 2, 3)}, {4, Vec3(4, 5, 6)}};
+  in.heard = {{1, Vec3(1, 2, 3), 0}, {4, Vec3(4, 5, 6), 3}};
   in.dropped = 3;
   RadioMsg out;
   std::string why;
@@ -272,6 +287,7 @@ TEST(ConvertTest, RadioRoundTripAndRejections) {
   ASSERT_EQ(out.heard.size(), 2u);
   EXPECT_EQ(out.heard[1].id, 4);
   EXPECT_EQ(out.heard[1].p, Vec3(4, 5, 6));
+  EXPECT_EQ(out.heard[1].phase, 3);
   EXPECT_EQ(out.dropped, 3);
 
   RadioMsg bad = in;
@@ -280,6 +296,9 @@ TEST(ConvertTest, RadioRoundTripAndRejections) {
   EXPECT_NE(why.find("bad neighbour"), std::string::npos) << why;
   bad = in;
   bad.heard[0].id = kTeam;
+  EXPECT_FALSE(FromMsg(ToMsg(bad), kTeam, Grid(), &out, &why));
+  bad = in;
+  bad.heard[0].phase = 4;
   EXPECT_FALSE(FromMsg(ToMsg(bad), kTeam, Grid(), &out, &why));
   bad = in;
   bad.admit = SomeState(3, 50);  // admits another uav

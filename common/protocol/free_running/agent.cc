@@ -63,7 +63,7 @@ void FreeRunningAgent::Step(double now_s) {
   for (auto& [sender, h] : latest_) {
     const double age = (h.age_s + now_s - h.arrived_s) * speed_;
     links_[sender].age_s = age;
-    if (age <= s_.comm.max_age_s) nbrs.push_back({sender, h.state.p});
+    if (age <= s_.comm.max_age_s) nbrs.push_back({sender, h.state.p, h.state.phase});
   }
   const int dropped = self_.msgs_dropped;
   UavState next = StepUav(s_, cam_, self_, nbrs, view_->view());

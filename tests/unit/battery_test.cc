@@ -1,0 +1,210 @@
+#include "control/battery.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "config/load_scenario.h"
+#include "control/controller.h"
+#include "control/initial_team.h"
+#include "test_views.h"
+
+namespace wildfire {
+namespace {
+
+Scenario BatteryScenario() {
+  Scenario s =
+      LoadScenarioFromString("battery: {enabled: true, capacity_wh: 10, spares: 3}\n", "test.yaml");
+  return s;
+}
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    LoadScenarioFromString(yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr int kFlying = static_cast<int>(Phase::kFlying);
+constexpr int kReturning = static_cast<int>(Phase::kReturning);
+constexpr int kCharging = static_cast<int>(Phase::kCharging);
+constexpr int kReady = static_cast<int>(Phase::kReady);
+
+TEST(BatteryTest, DrawsHoverPlusSpeedSquaredPlusClimb) {
+  const BatteryConfig b;
+  EXPECT_DOUBLE_EQ(DrawW(b, Vec3(0, 0, 0)), 150);
+  EXPECT_DOUBLE_EQ(DrawW(b, Vec3(6, 8, 0)), 150 + 0.5 * 100);
+  EXPECT_DOUBLE_EQ(DrawW(b, Vec3(0, 0, 2)), 150 + 40 * 2);
+  EXPECT_DOUBLE_EQ(DrawW(b, Vec3(0, 0, -2)), 150) << "descending draws the hover power";
+}
+
+TEST(BatteryTest, TheTeamStartsOnItsPadsFullWithTheSparesReady) {
+  const Scenario s = BatteryScenario();
+  const auto team = InitialTeam(s);
+  ASSERT_EQ(team.size(), 10u);
+  for (const auto& u : team) {
+    EXPECT_EQ(u.p, PadOf(s, u.id));
+    EXPECT_EQ(u.p.z(), 0.0);
+    EXPECT_EQ(u.energy_wh, 10.0);
+    EXPECT_EQ(u.phase, u.id >= 7 ? kReady : kFlying) << u.id;
+  }
+  // A 4 x 3 grid 12 m apart around (300, 300).
+  EXPECT_EQ(PadOf(s, 0), Vec3(300 - 18, 300 - 12, 0));
+  EXPECT_EQ(PadOf(s, 9), Vec3(300 - 6, 300 + 12, 0));
+  EXPECT_NEAR(PadSpanM(s), std::hypot(36.0, 24.0), 1e-9);
+}
+
+TEST(BatteryTest, AFlyingUavTurnsHomeAtTheEnergyToGetThereAndThenFliesLevelLandsAndForgets) {
+  const Scenario s = BatteryScenario();
+  const Vec3 pad = PadOf(s, 0);
+  UavState u;
+  u.p = Vec3(400, 288, 60);  // 118 m east of its pad
+  u.v = Vec3(10, 0, 0);
+  u.airborne = u.has_pd = true;
+  u.zeta = 1;
+  const double home = EnergyHomeWh(s, u.p, pad);
+  // (118 m level + 60 m down) at 10 m/s and 200 W.
+  EXPECT_NEAR(home, (118 + 60) / 10.0 * 200 / 3600, 1e-12);
+  u.energy_wh = home + 1.0 + 200 * 0.1 / 3600 + 1e-6;  // one step of cruise above the line
+  UavState next = u;
+  DrawAndDecide(s, pad, &next);
+  EXPECT_EQ(next.phase, kFlying);
+  EXPECT_NEAR(next.energy_wh, u.energy_wh - 200 * 0.1 / 3600, 1e-12);
+  DrawAndDecide(s, pad, &next);
+  EXPECT_EQ(next.phase, kReturning);
+  // Home: level at 10 m/s, then down, then on the pad.
+  int steps = 0;
+  Vec3 last = next.p;
+  while (next.phase == kReturning && steps < 1000) {
+    ReturnHome(s, pad, &next);
+    ++steps;
+    EXPECT_LE((next.p - last).norm(), 1.0 + 1e-9);
+    if (std::hypot(next.p.x() - pad.x(), next.p.y() - pad.y()) > 1e-9) {
+      EXPECT_EQ(next.p.z(), 60) << "level until over the pad";
+    }
+    last = next.p;
+  }
+  EXPECT_NEAR(steps, 118 + 60, 1) << "118 level steps, 60 down";
+  EXPECT_EQ(next.phase, kCharging);
+  EXPECT_EQ(next.p, pad);
+  EXPECT_FALSE(next.airborne);
+  EXPECT_FALSE(next.has_pd);
+  EXPECT_EQ(next.zeta, 0);
+  EXPECT_GT(next.energy_wh, 1.0 - 1e-3) << "it came home with its reserve";
+}
+
+TEST(BatteryTest, AReadyUavTakesOffWhenThePadsHoldMoreThanTheSparesLowestIdFirst) {
+  const Scenario s = BatteryScenario();  // 3 spares
+  UavState self;
+  self.id = 8;
+  self.phase = kReady;
+  auto on_pad = [](int id, int phase) { return NeighborPose{id, Vec3(0, 0, 0), phase}; };
+  // The three spares alone on the pads: nobody goes.
+  EXPECT_FALSE(ShouldLaunch(s, self, {on_pad(7, kReady), on_pad(9, kReady)}));
+  // UAV 2 landed: one too many down; 7 goes, not 8.
+  EXPECT_FALSE(ShouldLaunch(s, self, {on_pad(7, kReady), on_pad(9, kReady), on_pad(2, kCharging)}));
+  self.id = 7;
+  EXPECT_TRUE(ShouldLaunch(s, self, {on_pad(8, kReady), on_pad(9, kReady), on_pad(2, kCharging)}));
+  // Two landed: 7 and 8 go; 9 stays.
+  self.id = 8;
+  EXPECT_TRUE(ShouldLaunch(
+      s, self, {on_pad(7, kReady), on_pad(9, kReady), on_pad(2, kCharging), on_pad(3, kCharging)}));
+  self.id = 9;
+  EXPECT_FALSE(ShouldLaunch(
+      s, self, {on_pad(7, kReady), on_pad(8, kReady), on_pad(2, kCharging), on_pad(3, kCharging)}));
+  // Flying and returning neighbours are not on the pads.
+  EXPECT_FALSE(ShouldLaunch(
+      s, self, {on_pad(7, kReady), on_pad(8, kReady), on_pad(2, kFlying), on_pad(3, kReturning)}));
+}
+
+// The whole team, every UAV hearing every other at once, over a fire it never sees (it
+// gathers at p_r): every UAV turns home before it runs dry; a UAV turning home sends one ready
+// UAV up the next step (never two: the air never holds more than 7 flying). The team is short
+// of 7 while every UAV down is still charging (the seven that started together run low
+// together), and with a UAV ready for at most the step after a UAV turned home.
+TEST(BatteryTest, ATeamKeepsSevenInTheAirBySwappingWithItsSpares) {
+  Scenario s = BatteryScenario();
+  const GridSpec grid = GridSpec::FromConfig(s.field);
+  const FireView view = ViewOf(grid, [](int, int) { return 0.0f; });
+  const Camera cam = Camera::FromConfig(s.camera);
+  std::vector<UavState> team = InitialTeam(s);
+  std::map<int, int> returns, launches;
+  int landings = 0, short_steps = 0, short_with_ready = 0;
+  double min_energy = 1e9;
+  for (int k = 0; k < 6000; ++k) {
+    std::vector<NeighborPose> all;
+    for (const auto& u : team) all.push_back({u.id, u.p, u.phase});
+    std::vector<UavState> next;
+    int up = 0, ready = 0;
+    for (const auto& u : team) {
+      std::vector<NeighborPose> others;
+      for (const auto& n : all)
+        if (n.id != u.id) others.push_back(n);
+      next.push_back(StepUav(s, cam, u, others, view));
+      const UavState& v = next.back();
+      returns[u.id] += u.phase == kFlying && v.phase == kReturning;
+      launches[u.id] += u.phase == kReady && v.phase == kFlying;
+      landings += u.phase == kReturning && v.phase == kCharging;
+      up += v.phase == kFlying;
+      ready += v.phase == kReady;
+      min_energy = std::min(min_energy, v.energy_wh);
+    }
+    team = next;
+    ASSERT_LE(up, 7) << "step " << k << ": more flying than team.uavs - spares";
+    short_steps += up < 7;
+    short_with_ready += up < 7 && ready > 0;
+  }
+  int total_returns = 0;
+  for (const auto& [id, n] : returns) total_returns += n;
+  EXPECT_GE(total_returns, 14) << "each of the first seven went home at least twice in 10 min";
+  EXPECT_GE(landings, 14);
+  EXPECT_LE(short_with_ready, total_returns) << "a ready UAV goes up the step after a return";
+  EXPECT_GT(short_steps, 0) << "the seven that started together came home together";
+  std::printf(
+      "battery team: %d returns, %d landings, %d steps short of 7 flying (%d with a UAV "
+      "ready)\n",
+      total_returns, landings, short_steps, short_with_ready);
+  for (int id = 7; id < 10; ++id) EXPECT_GE(launches[id], 1) << "spare " << id << " flew";
+  EXPECT_GT(min_energy, 0.9) << "no UAV ate into its reserve by more than its last step";
+}
+
+TEST(BatteryTest, DisabledTheStepIsTheControllersAlone) {
+  Scenario s;  // the paper scenario
+  const GridSpec grid = GridSpec::FromConfig(s.field);
+  const FireView view =
+      ViewOf(grid, [](int i, int j) { return i > 450 && j > 450 ? 50.0f : 0.0f; });
+  const Camera cam = Camera::FromConfig(s.camera);
+  UavState u = InitialTeam(s)[0];
+  for (int k = 0; k < 200; ++k) {
+    const UavState a = StepUav(s, cam, u, {}, view);
+    const UavState b = StepController(s, cam, u, {}, view);
+    ASSERT_EQ(a.p, b.p);
+    ASSERT_EQ(a.energy_wh, 0.0);
+    ASSERT_EQ(a.phase, kFlying);
+    u = a;
+  }
+}
+
+TEST(BatteryTest, BadBatteriesAreRefusedNamingTheKey) {
+  EXPECT_NE(ErrorOf("battery: {enabled: true, capacity_wh: 4}\n").find("battery.capacity_wh"),
+            std::string::npos)
+      << ErrorOf("battery: {enabled: true, capacity_wh: 4}\n");
+  EXPECT_NE(ErrorOf("battery: {enabled: true, capacity_wh: 4}\n").find("farthest ignition"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {enabled: true, spares: 10}\n").find("battery.spares"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {enabled: true}\nteam: {start_min_spacing_m: 40}\n")
+                .find("team.start_min_spacing_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {capacity_wh: 0}\n").find("battery.capacity_wh"), std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {volts: 12}\n").find("battery.volts"), std::string::npos);
+  // The same small battery, not enabled, is not checked against the fire.
+  EXPECT_EQ(ErrorOf("battery: {capacity_wh: 4}\n"), "");
+}
+
+}  // namespace
+}  // namespace wildfire
