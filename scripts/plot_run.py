@@ -387,6 +387,58 @@ def fig_metrics(run, out):
     plt.close(fig)
 
 
+PHASE_COLORS = {"flying": "tab:green", "returning": "tab:orange", "charging": "tab:red", "ready": "tab:gray"}
+
+
+def fig_battery(run, out):
+    """Limited flight time: each UAV's phases over the run (a bar per UAV), its energy, and the
+    border coverage with the steps the team was short of UAVs in the air shaded."""
+    b = load_csv(os.path.join(run.dir, "battery.csv"))
+    steps, ids, phases, energy = b["step"], b["uav_id"].astype(int), b["phase"], b["energy_wh"]
+    need = len(run.ids) - int(run.cfg.get("battery.spares", 0))
+    fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True,
+                             gridspec_kw={"height_ratios": [max(2, len(run.ids) / 3), 2, 2]})
+    t = steps * run.dt
+    for i in run.ids:
+        sel = ids == i
+        ts, ph = t[sel], phases[sel]
+        start = 0
+        for k in range(1, len(ts) + 1):
+            if k == len(ts) or ph[k] != ph[start]:
+                end = ts[k] if k < len(ts) else ts[-1] + run.dt
+                axes[0].barh(i, end - ts[start], left=ts[start], color=PHASE_COLORS.get(ph[start], "k"),
+                             height=0.8, lw=0)
+                start = k
+        axes[1].plot(ts, energy[sel], lw=0.8, color=uav_color(i, run.ids))
+    axes[0].set_yticks(run.ids)
+    axes[0].set_ylabel("UAV")
+    axes[0].invert_yaxis()
+    axes[0].legend(handles=[plt.Rectangle((0, 0), 1, 1, color=c) for c in PHASE_COLORS.values()],
+                   labels=list(PHASE_COLORS), fontsize=8, loc="upper right", ncol=4)
+    axes[1].axhline(run.cfg.get("battery.reserve_wh", 0), color="r", ls=":", label="reserve")
+    axes[1].set_ylabel("energy [Wh]")
+    axes[1].legend(fontsize=8)
+    flying = {}
+    for k, ph in zip(steps.astype(int), phases):
+        flying[k] = flying.get(k, 0) + (ph == "flying")
+    ks = np.array(sorted(flying))
+    short = np.array([flying[k] < need for k in ks])
+    m = run.m
+    axes[2].plot(m["step"] * run.dt, 100 * m["border_covered_frac"], label="border cells in some FOV")
+    axes[2].fill_between(ks * run.dt, 0, 105, where=short, color="tab:red", alpha=0.15, step="post",
+                         label="fewer than %d flying" % need)
+    axes[2].set_ylim(0, 105)
+    axes[2].set_ylabel("covered [%]")
+    axes[2].set_xlabel("t [s]")
+    axes[2].legend(fontsize=8, loc="lower right")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle("Limited flight time -- " + run.title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
 def animate(run, out, frames):
     steps = np.unique(np.linspace(0, run.steps, frames).astype(int))
     imgs = {s: run.fire(s)[0] for s in run.snapshots}
@@ -529,6 +581,8 @@ def main():
     fig_final(run, os.path.join(out, "final.png"))
     fig_trajectories(run, os.path.join(out, "trajectories.png"))
     fig_metrics(run, os.path.join(out, "metrics.png"))
+    if os.path.exists(os.path.join(a.run_dir, "battery.csv")):
+        fig_battery(run, os.path.join(out, "battery.png"))
     if run.free_running:
         fig_network(run, os.path.join(out, "network.png"))
         fig_links(run, os.path.join(out, "links.png"))

@@ -1,6 +1,9 @@
 #include "control/battery.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "control/controller.h"
 
 namespace wildfire {
 namespace {
@@ -82,22 +85,33 @@ double PadSpanM(const Scenario& s) {
   return std::hypot(cols - 1, rows - 1) * s.team.start_min_spacing_m;
 }
 
-std::vector<NeighborPose> FlyingOnly(const std::vector<NeighborPose>& neighbors) {
+std::vector<NeighborPose> InTheAir(const std::vector<NeighborPose>& neighbors) {
   std::vector<NeighborPose> out;
   out.reserve(neighbors.size());
   for (const auto& n : neighbors)
-    if (n.phase == static_cast<int>(Phase::kFlying)) out.push_back(n);
+    if (n.phase == static_cast<int>(Phase::kFlying) ||
+        n.phase == static_cast<int>(Phase::kReturning))
+      out.push_back(n);
   return out;
 }
 
-void ReturnHome(const Scenario& s, const Vec3& pad, UavState* next) {
+void ReturnHome(const Scenario& s, const Vec3& pad, const std::vector<NeighborPose>& in_the_air,
+                UavState* next) {
   const double reach = s.control.max_speed_mps * s.dt_s;
   const Vec3 from = next->p;
   Vec3 p = from;
   const Vec3 level = Horizontal(pad - from);
   const double d = level.norm();
   if (d > reach) {
-    p += level * (reach / d);
+    // Level, home at full speed, and clear of the UAVs in the air (eq. 22 in the plane).
+    const Vec3 rep =
+        Horizontal(Repulsion(from, in_the_air, s.control.safe_distance_m, s.control.nu, next->id));
+    Vec3 u = level * (s.control.max_speed_mps / d) + rep;
+    const double n = u.norm();
+    if (n > s.control.max_speed_mps) u *= s.control.max_speed_mps / n;
+    p += u * s.dt_s;
+    p.x() = std::clamp(p.x(), 0.0, s.field.size_x_m);
+    p.y() = std::clamp(p.y(), 0.0, s.field.size_y_m);
   } else if (d > 0) {
     p.x() = pad.x();
     p.y() = pad.y();

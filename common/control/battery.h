@@ -5,16 +5,18 @@
 //   flying     the controller (s.control.kind) flies it; it draws
 //              P = hover_w + speed_w_per_mps2 |v_xy|^2 + climb_w_per_mps max(v_z, 0);
 //              once energy_wh <= EnergyHomeWh(p) + reserve_wh it turns home;
-//   returning  straight to its pad (its start position) at max_speed_mps, level until over
-//              the pad, then down; on the pad it lands (the controller's memory, p_d and the
-//              airborne flag, is cleared: the next flight starts afresh);
+//   returning  to its pad (its start position) at max_speed_mps, level until over the pad,
+//              clear of the UAVs in the air by the repulsion of eq. 22, then straight down; on
+//              the pad it lands (the controller's memory, p_d and the airborne flag, is
+//              cleared: the next flight starts afresh);
 //   charging   on the pad at charge_w until full;
 //   ready      parked, full; it takes off when the UAVs it hears down or coming down
 //              (returning, charging or ready, itself included) outnumber battery.spares and
 //              fewer ready UAVs of lower id are heard than that excess: the lowest ids go
 //              first, one per UAV down. A UAV flying home is heard once within range of the
 //              pads, so its relief takes off before it lands.
-// The controller hears only flying neighbours; a returning UAV holds its course.
+// The controller hears every neighbour (its repulsion keeps a UAV taking off clear of the
+// parked ones, as at the paper's start); a returning UAV gives way only to those in the air.
 #pragma once
 
 #include <algorithm>
@@ -52,8 +54,9 @@ UavState StepWithBattery(const Scenario& s, const UavState& self, const Vec3& pa
                          const std::vector<NeighborPose>& neighbors, FlyFn fly);
 
 // The parts StepWithBattery is made of (exposed for the tests).
-std::vector<NeighborPose> FlyingOnly(const std::vector<NeighborPose>& neighbors);
-void ReturnHome(const Scenario& s, const Vec3& pad, UavState* next);
+std::vector<NeighborPose> InTheAir(const std::vector<NeighborPose>& neighbors);
+void ReturnHome(const Scenario& s, const Vec3& pad, const std::vector<NeighborPose>& in_the_air,
+                UavState* next);
 bool ShouldLaunch(const Scenario& s, const UavState& self,
                   const std::vector<NeighborPose>& neighbors);
 // Draws the step's energy and turns a flying UAV home when it must.
@@ -66,11 +69,11 @@ UavState StepWithBattery(const Scenario& s, const UavState& self, const Vec3& pa
   UavState next = self;
   switch (static_cast<Phase>(self.phase)) {
     case Phase::kFlying:
-      next = fly(FlyingOnly(neighbors));
+      next = fly(neighbors);
       DrawAndDecide(s, pad, &next);
       break;
     case Phase::kReturning:
-      ReturnHome(s, pad, &next);
+      ReturnHome(s, pad, InTheAir(neighbors), &next);
       next.neighbors = static_cast<int>(neighbors.size());
       break;
     case Phase::kCharging:

@@ -29,7 +29,7 @@ import yaml
 
 from wildfire import scenario as scenario_mod
 
-SCENARIOS = ("paper", "two_fires", "wind_shift", "landscape")
+SCENARIOS = ("paper", "two_fires", "wind_shift", "landscape", "battery")
 CONTROLLERS = ("paper", "lawnmower", "border")
 NETWORKS = ("ideal", "lossy", "distance", "partition")
 SEEDS = (1, 2, 3)
@@ -232,6 +232,16 @@ def observations(all_stats, safe_m):
     mean = lambda scn, net, c, f: all_stats[(scn, net)][c][f][0]  # noqa: E731
     scns = list(dict.fromkeys(s for s, _ in all_stats))  # in the table's order
     f = "min_sep_after_500_m"
+
+    def lawn_clause():
+        lawn = [(sc, mean(sc, "partition", "lawnmower", f)) for sc in scns]
+        apart = [v for _, v in lawn if v is not None and v >= safe_m]
+        if not apart:
+            return ""
+        text = " The blind `lawnmower` keeps its strips apart (%.1f-%.1f m)" % (min(apart), max(apart))
+        near = ["%s (%.1f m)" % (sc, v) for sc, v in lawn if v is not None and v < safe_m]
+        return text + (", except in " + ", ".join(near) if near else "") + "."
+
     for c in ("paper", "border"):
         pairs = [(mean(s, "ideal", c, f), mean(s, "partition", c, f)) for s in scns]
         if all(i is not None and p is not None and p < min(i, safe_m) for i, p in pairs):
@@ -240,9 +250,9 @@ def observations(all_stats, safe_m):
                 "the smallest separation after step 500 of `%s` falls from %.1f-%.1f m (ideal) to "
                 "%.1f-%.1f m (means over seeds, across the scenarios; d = %.0f m): the repulsion "
                 "(eq. 22) acts only between UAVs that hear each other, and both halves converge on "
-                "the same fire. The blind `lawnmower` keeps its strips apart."
+                "the same fire."
                 % (c, min(i for i, _ in pairs), max(i for i, _ in pairs),
-                   min(p for _, p in pairs), max(p for _, p in pairs), safe_m))
+                   min(p for _, p in pairs), max(p for _, p in pairs), safe_m) + lawn_clause())
             break
     worst = []
     for s in scns:

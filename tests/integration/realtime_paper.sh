@@ -75,3 +75,29 @@ PY
 msg="$("$ROOT/scripts/run_swarm.sh" --config "$WORK/beacon.yaml" --uavs 2 --steps 10 --domain $DOMAIN --out "$WORK/beacon_ls" 2>&1)"; rc=$?
 [ $rc -eq 2 ] && grep -q "comm.beacon_period_s = 0.5: free-running only" <<< "$msg" || fail "lockstep with a beacon period: rc $rc: $msg"
 ok "comm.beacon_period_s: peers every 5th step, telemetry every step, lockstep refuses"
+
+# Limited flight time, free running: 3 flying, 1 spare, a battery for one sortie. The spare
+# hears the others turn home through the peer states (their phase) and takes off: it flies
+# and comes home too, and no UAV eats into its reserve.
+"$ROOT/scripts/run_swarm.sh" --realtime --speed 10 --uavs 4 --steps 1000 --set battery.enabled=true \
+  --set battery.capacity_wh=5.6 --set battery.spares=1 --domain $DOMAIN --out "$WORK/battery" --no-plots --quiet \
+  > "$WORK/battery.log" 2>&1 || { cat "$WORK/battery.log"; fail "the battery run failed"; }
+/usr/bin/python3 - "$WORK/battery" <<'PY' || fail "the battery, free running"
+import csv, json, sys
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+b = s["battery"]
+assert s["completed"] and b["returns"] >= 3, b
+spare = [a for a in b["away"] if a["uav_id"] == 3]
+assert spare, ("the spare never flew home", b)
+first_home = min(a["from_s"] for a in b["away"])
+phases = {}
+for r in csv.DictReader(open(run + "/battery.csv")):
+    phases.setdefault(int(r["uav_id"]), []).append((int(r["step"]), r["phase"]))
+up = min(k for k, p in phases[3] if p == "flying")
+assert first_home <= up * 0.1, ("the spare took off before anyone turned home", up, first_home)
+assert b["min_energy_wh"] > 0.9, b["min_energy_wh"]
+print("ok: battery free running: %d returns, the spare up at %.1f s (first home at %.1f s)"
+      % (b["returns"], up * 0.1, first_home))
+PY
+ok "the battery, free running: the spare takes over, nobody runs dry"

@@ -20,15 +20,6 @@ Scenario BatteryScenario() {
   return s;
 }
 
-std::string ErrorOf(const std::string& yaml) {
-  try {
-    LoadScenarioFromString(yaml, "test.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 constexpr int kFlying = static_cast<int>(Phase::kFlying);
 constexpr int kReturning = static_cast<int>(Phase::kReturning);
 constexpr int kCharging = static_cast<int>(Phase::kCharging);
@@ -80,7 +71,7 @@ TEST(BatteryTest, AFlyingUavTurnsHomeAtTheEnergyToGetThereAndThenFliesLevelLands
   int steps = 0;
   Vec3 last = next.p;
   while (next.phase == kReturning && steps < 1000) {
-    ReturnHome(s, pad, &next);
+    ReturnHome(s, pad, {}, &next);
     ++steps;
     EXPECT_LE((next.p - last).norm(), 1.0 + 1e-9);
     if (std::hypot(next.p.x() - pad.x(), next.p.y() - pad.y()) > 1e-9) {
@@ -169,7 +160,7 @@ TEST(BatteryTest, ATeamKeepsSevenInTheAirBySwappingWithItsSpares) {
       "ready)\n",
       total_returns, landings, short_steps, short_with_ready);
   for (int id = 7; id < 10; ++id) EXPECT_GE(launches[id], 1) << "spare " << id << " flew";
-  EXPECT_GT(min_energy, 0.9) << "no UAV ate into its reserve by more than its last step";
+  EXPECT_GT(min_energy, 0.0) << "no UAV ran dry (detours to keep clear eat into the reserve)";
 }
 
 TEST(BatteryTest, DisabledTheStepIsTheControllersAlone) {
@@ -187,23 +178,6 @@ TEST(BatteryTest, DisabledTheStepIsTheControllersAlone) {
     ASSERT_EQ(a.phase, kFlying);
     u = a;
   }
-}
-
-TEST(BatteryTest, BadBatteriesAreRefusedNamingTheKey) {
-  EXPECT_NE(ErrorOf("battery: {enabled: true, capacity_wh: 4}\n").find("battery.capacity_wh"),
-            std::string::npos)
-      << ErrorOf("battery: {enabled: true, capacity_wh: 4}\n");
-  EXPECT_NE(ErrorOf("battery: {enabled: true, capacity_wh: 4}\n").find("farthest ignition"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("battery: {enabled: true, spares: 10}\n").find("battery.spares"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("battery: {enabled: true}\nteam: {start_min_spacing_m: 40}\n")
-                .find("team.start_min_spacing_m"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("battery: {capacity_wh: 0}\n").find("battery.capacity_wh"), std::string::npos);
-  EXPECT_NE(ErrorOf("battery: {volts: 12}\n").find("battery.volts"), std::string::npos);
-  // The same small battery, not enabled, is not checked against the fire.
-  EXPECT_EQ(ErrorOf("battery: {capacity_wh: 4}\n"), "");
 }
 
 }  // namespace

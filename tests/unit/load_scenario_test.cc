@@ -142,6 +142,24 @@ TEST(LoadScenarioTest, BeaconPeriod) {
   }
 }
 
+// Limited flight time (control/battery.h): the team's spares, the pads, the sortie.
+TEST(LoadScenarioTest, BadBatteriesAreRefusedNamingTheKey) {
+  EXPECT_NE(ErrorOf("battery: {enabled: true, capacity_wh: 4}\n").find("battery.capacity_wh"),
+            std::string::npos)
+      << ErrorOf("battery: {enabled: true, capacity_wh: 4}\n");
+  EXPECT_NE(ErrorOf("battery: {enabled: true, capacity_wh: 4}\n").find("farthest ignition"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {enabled: true, spares: 10}\n").find("battery.spares"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {enabled: true}\nteam: {start_min_spacing_m: 40}\n")
+                .find("team.start_min_spacing_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {capacity_wh: 0}\n").find("battery.capacity_wh"), std::string::npos);
+  EXPECT_NE(ErrorOf("battery: {volts: 12}\n").find("battery.volts"), std::string::npos);
+  // The same small battery, not enabled, is not checked against the fire.
+  EXPECT_EQ(ErrorOf("battery: {capacity_wh: 4}\n"), "");
+}
+
 TEST(LoadScenarioTest, MissingAndUnparsableFiles) {
   try {
     LoadScenarioFile("/nonexistent/scenario.yaml");

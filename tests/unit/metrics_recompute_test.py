@@ -32,6 +32,7 @@ CASES = [
       " {x_m: 460, y_m: 490, t_s: 30, points: 5, radius_m: 5}]"]),
     ("wind_shift", "border", 600, []),
     ("landscape", "lawnmower", 600, []),
+    ("battery", "paper", 900, ["battery.capacity_wh=5.6"]),
 ]
 
 
@@ -141,3 +142,81 @@ def test_metrics_equal_a_recomputation(work, name, kind, steps, extra):
             assert r["seen_s"][1] is not None and r["seen_s"][1] >= 30, r["seen_s"]
     finally:
         subprocess.run(["rm", "-rf", run])  # 4 MB a frame
+
+
+def test_the_battery_books_equal_a_recomputation(work):
+    """battery.csv against uavs.csv (each flying or returning step draws P(v) dt, P from the
+    config's coefficients and the step's velocity; charging adds charge_w dt), and the summary's
+    battery block against battery.csv and metrics.csv (returns, when each UAV was away, the time
+    the team was short of UAVs flying and its border coverage then and otherwise)."""
+    out = os.path.join(work, "battery_books")
+    args = [os.path.join(BIN, "wildfire_sim"), "--config",
+            os.path.join(ROOT, "scripts", "scenarios", "battery.yaml"), "--steps", "1500",
+            "--quiet", "--no-plots", "--out", out, "--set", "output.fire_every=0",
+            "--set", "battery.capacity_wh=5.6"]
+    p = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    cfg = yaml.safe_load(open(os.path.join(out, "config.yaml")))
+    b, dt = cfg["battery"], cfg["dt_s"]
+    vel = {}
+    with open(os.path.join(out, "uavs.csv")) as f:
+        for r in csv.DictReader(f):
+            vel[(int(r["step"]), int(r["uav_id"]))] = (float(r["vx_mps"]), float(r["vy_mps"]), float(r["vz_mps"]))
+    rows = {}
+    with open(os.path.join(out, "battery.csv")) as f:
+        for r in csv.DictReader(f):
+            rows[(int(r["step"]), int(r["uav_id"]))] = (r["phase"], float(r["energy_wh"]))
+    steps = sorted({k for k, _ in rows})
+    ids = sorted({i for _, i in rows})
+    checked = 0
+    for k in steps[1:]:
+        for i in ids:
+            ph, e = rows[(k, i)]
+            was, e0 = rows[(k - 1, i)]
+            if was in ("flying", "returning"):
+                vx, vy, vz = vel[(k, i)]
+                draw = b["hover_w"] + b["speed_w_per_mps2"] * (vx * vx + vy * vy) + b["climb_w_per_mps"] * max(vz, 0.0)
+                assert abs((e0 - e) - draw * dt / 3600) <= 3e-7, (k, i, e0 - e, draw)  # 8 digits each
+                checked += 1
+            elif was == "charging":
+                assert abs(e - min(b["capacity_wh"], e0 + b["charge_w"] * dt / 3600)) <= 3e-7, (k, i, e0, e)
+            else:
+                assert e == e0, (k, i, was, e0, e)
+    assert checked > 1000, checked
+    # The away intervals, the time short and the coverage then.
+    away, open_ = [], {}
+    for k in steps:
+        for i in ids:
+            ph = rows[(k, i)][0]
+            was = rows[(k - 1, i)][0] if k > steps[0] else ph
+            if was == "flying" and ph == "returning":
+                open_[i] = len(away)
+                away.append({"uav_id": i, "from_s": k * dt, "landed_s": None, "back_s": None})
+            if i in open_:
+                a = away[open_[i]]
+                if a["landed_s"] is None and ph == "charging":
+                    a["landed_s"] = k * dt
+                if ph == "flying":
+                    a["back_s"] = k * dt
+                    del open_[i]
+    border = {}
+    with open(os.path.join(out, "metrics.csv")) as f:
+        for r in csv.DictReader(f):
+            border[int(r["step"])] = float(r["border_covered_frac"])
+    need = cfg["team"]["uavs"] - b["spares"]
+    flying = {k: sum(rows[(k, i)][0] == "flying" for i in ids) for k in steps}
+    short = [border[k] for k in steps if flying[k] < need]
+    full = [border[k] for k in steps if flying[k] >= need]
+    s = json.load(open(os.path.join(out, "summary.json")))["battery"]
+    assert s["returns"] == len(away) >= 7, (s["returns"], len(away))
+    for got, want in zip(s["away"], away):
+        assert got["uav_id"] == want["uav_id"], (got, want)
+        for key in ("from_s", "landed_s", "back_s"):
+            assert (got[key] is None) == (want[key] is None) and (got[key] is None or abs(got[key] - want[key]) < 1e-9), (key, got, want)
+    assert s["min_flying"] == min(flying.values()), (s["min_flying"], min(flying.values()))
+    assert abs(s["short_s"] - len(short) * dt) < 1e-9, (s["short_s"], len(short) * dt)
+    assert short and abs(s["mean_border_covered_frac_short"] - sum(short) / len(short)) < 1e-6
+    assert full and abs(s["mean_border_covered_frac_full"] - sum(full) / len(full)) < 1e-6
+    assert abs(s["min_energy_wh"] - min(e for _, e in rows.values())) < 1e-6
+    assert any(a["uav_id"] >= need for a in away), "no spare flew a sortie"
+    subprocess.run(["rm", "-rf", out])

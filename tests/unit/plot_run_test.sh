@@ -75,3 +75,10 @@ PY
 msg="$(/usr/bin/python3 -S -I "$ROOT/scripts/plot_run.py" "$out" 2>&1)" && { echo "FAIL: plot_run.py ran without site-packages"; exit 1; }
 grep -q "python3-matplotlib" <<< "$msg" || { echo "FAIL: the message does not name the package: $msg"; exit 1; }
 echo "ok: figures made with another python3 first on PATH; a missing module names its Debian package"
+# Limited flight time: battery.png, only for a run with battery.csv.
+"$BIN/wildfire_sim" --uavs 4 --steps 1000 --set battery.enabled=true --set battery.capacity_wh=5.6 \
+  --set battery.spares=1 --set output.fire_every=500 --out "$work/battery" --no-plots --quiet || exit 1
+/usr/bin/python3 "$ROOT/scripts/plot_run.py" "$work/battery" --no-animation > /dev/null || { echo "FAIL: plot_run.py on a battery run"; exit 1; }
+[ -s "$work/battery/figures/battery.png" ] || { echo "FAIL: no battery.png"; exit 1; }
+[ ! -e "$work/run/figures/battery.png" ] || { echo "FAIL: battery.png for a run without the battery"; exit 1; }
+echo "ok: a battery run draws battery.png, a run without it does not"
