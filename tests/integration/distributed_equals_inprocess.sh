@@ -69,17 +69,22 @@ ok "the software radio (distance, a partition): identical uavs.csv and metrics.c
 # Limited flight time: 3 flying, 1 spare, a battery that lasts one sortie, over a lossy link
 # (the spare's take-off rule hears the pads through it).
 bat=(--loss 0.2 --set battery.enabled=true --set battery.capacity_wh=5.6 --set battery.spares=1)
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 1000 "${bat[@]}" --domain $DOMAIN --out "$WORK/dds_bat" --no-plots --quiet \
-  > "$WORK/swarm_bat.log" 2>&1 || { cat "$WORK/swarm_bat.log"; fail "run_swarm.sh failed (the battery)"; }
-"$BIN/wildfire_sim" --uavs 4 --steps 1000 "${bat[@]}" --out "$WORK/sim_bat" --no-plots --quiet || fail "wildfire_sim failed (the battery)"
-for f in uavs.csv metrics.csv battery.csv; do
-  cmp "$WORK/sim_bat/$f" "$WORK/dds_bat/$f" || fail "$f differs (the battery)"
-done
-/usr/bin/python3 - "$WORK/sim_bat/summary.json" "$WORK/dds_bat/summary.json" <<'PY' || fail "the summaries' battery figures differ, or no spare flew"
+for kind in paper lawnmower; do
+  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 1000 "${bat[@]}" --set control.kind=$kind --domain $DOMAIN \
+    --out "$WORK/dds_bat_$kind" --no-plots --quiet > "$WORK/swarm_bat_$kind.log" 2>&1 ||
+    { cat "$WORK/swarm_bat_$kind.log"; fail "run_swarm.sh failed (the battery, $kind)"; }
+  "$BIN/wildfire_sim" --uavs 4 --steps 1000 "${bat[@]}" --set control.kind=$kind --out "$WORK/sim_bat_$kind" \
+    --no-plots --quiet || fail "wildfire_sim failed (the battery, $kind)"
+  for f in uavs.csv metrics.csv battery.csv; do
+    cmp "$WORK/sim_bat_$kind/$f" "$WORK/dds_bat_$kind/$f" || fail "$f differs (the battery, $kind)"
+  done
+  /usr/bin/python3 - "$WORK/sim_bat_$kind/summary.json" "$WORK/dds_bat_$kind/summary.json" <<'PY' ||
 import json, sys
 a, b = (json.load(open(p))["battery"] for p in sys.argv[1:])
 assert a == b, (a, b)
 assert a["returns"] >= 3 and any(x["uav_id"] == 3 for x in a["away"]), a
 PY
+    fail "the summaries' battery figures differ, or no spare flew ($kind)"
+done
 [ ! -e "$WORK/sim_0/battery.csv" ] || fail "a run without the battery wrote battery.csv"
-ok "the battery (3 flying, 1 spare, lossy): identical uavs.csv, metrics.csv, battery.csv and the summaries' battery figures"
+ok "the battery (3 flying, 1 spare, lossy; paper and lawnmower): identical uavs.csv, metrics.csv, battery.csv and the summaries' battery figures"
