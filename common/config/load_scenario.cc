@@ -211,6 +211,14 @@ void VisitScenario(Scenario& s, V& v) {
   v.Double("network.radio.range_m", s.network.radio.range_m, NonNegative());
   v.Double("network.radio.loss_at_range", s.network.radio.loss_at_range, Closed(0, 1));
   v.Double("network.radio.exponent", s.network.radio.exponent, Positive());
+  auto& ch = s.network.radio.channel;
+  v.Choice("network.radio.channel.mac", ch.mac, {"none", "aloha", "csma"});
+  v.Double("network.radio.channel.rate_mbps", ch.rate_mbps, Open(0, 1e5));
+  v.Double("network.radio.channel.sense_range_m", ch.sense_range_m, NonNegative());
+  v.Int("network.radio.channel.queue_packets", ch.queue_packets, Closed(1, 100000));
+  v.Int("network.radio.channel.beacon_bytes", ch.beacon_bytes, Closed(1, 65507));
+  v.Double("network.radio.channel.preamble_us", ch.preamble_us, Closed(0, 1e6));
+  v.Double("network.radio.channel.backoff_us", ch.backoff_us, Open(0, 1e6));
   v.Int("output.metrics_every", s.output.metrics_every, AtLeast(1));
   v.Int("output.fire_every", s.output.fire_every, AtLeast(0));
   v.Bool("battery.enabled", s.battery.enabled);

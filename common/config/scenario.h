@@ -172,8 +172,24 @@ struct NetworkConfig {
     double range_m = 0;  // 0: comm.range_m
     double loss_at_range = 0.6;
     double exponent = 2;
+    // A shared channel (network.radio.channel; common/radio/channel.h, docs/model.md 6.1):
+    // none, every pair an independent pipe; aloha or csma, a beacon is one transmission of
+    // beacon_bytes for its airtime, lost at a receiver that hears another overlap it. Run in
+    // software (lockstep, wildfire_sim): each UAV's beacon at a seeded offset within its step.
+    struct Channel {
+      std::string mac = "none";
+      double rate_mbps = 6.0;
+      double sense_range_m = 0;  // csma: senses within this; 0: the radio's range
+      int queue_packets = 50;    // a sender's queue (the lab's medium; in software one a step)
+      int beacon_bytes = 128;    // one state on the air: CDR, RTPS, UDP and IP headers
+      double preamble_us = 20;   // added to every airtime
+      double backoff_us = 100;   // csma: mean of the exponential wait before sensing again
+    } channel;
   } radio;
 };
+
+// The shared channel is on (network.radio.channel.mac is not none).
+inline bool ChannelOn(const NetworkConfig& n) { return n.radio.channel.mac != "none"; }
 
 // The distance radio is on: the network, not the agents, decides who hears whom.
 inline bool RadioByDistance(const NetworkConfig& n) { return n.radio.model == "distance"; }

@@ -90,6 +90,15 @@ network:                    # the network lab (run_swarm.sh --netns) only: real 
     range_m: 0.0            # beyond it every packet between two agents is dropped; 0 = comm.range_m
     loss_at_range: 0.6      # p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent
     exponent: 2.0
+    channel:                # a shared channel (lockstep and wildfire_sim: in software)
+      mac: none             # none: every pair an independent pipe; aloha | csma: a beacon is one
+                            # transmission, lost where another one a receiver hears overlaps it
+      rate_mbps: 6.0        # airtime = preamble + 8 beacon_bytes / rate
+      sense_range_m: 0.0    # csma: a sender senses transmissions within this; 0 = the radio's range
+      queue_packets: 50     # a sender's queue (in software a sender has one beacon a step)
+      beacon_bytes: 128     # one peer state on the air, headers (RTPS, UDP, IP) included
+      preamble_us: 20.0     # added to every airtime
+      backoff_us: 100.0     # csma: mean of the exponential wait before sensing again
 
 battery:                    # limited flight time (not in the paper; its future work): off
   enabled: false            # on: each UAV flies on a battery, returns to its pad, charges, and

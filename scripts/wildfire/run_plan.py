@@ -188,6 +188,11 @@ class Plan:
     def _check_network(self):
         net, o = self.net, self.opts
         radio = net["radio"]["model"]
+        mac = net["radio"]["channel"]["mac"]
+        if mac != "none" and o.realtime:
+            raise PlanError("network.radio.channel.mac = %s: the shared channel runs in software "
+                            "(lockstep, wildfire_sim) only; free running has no channel yet "
+                            "(mac: none)" % mac)
         if o.netns:
             if self.transport not in (None, "udp"):
                 raise PlanError("--netns runs Fast DDS over UDPv4 only (no --transport %s)"

@@ -88,3 +88,25 @@ PY
 done
 [ ! -e "$WORK/sim_0/battery.csv" ] || fail "a run without the battery wrote battery.csv"
 ok "the battery (3 flying, 1 spare, lossy; paper and lawnmower): identical uavs.csv, metrics.csv, battery.csv and the summaries' battery figures"
+# The shared channel in software (docs/model.md 6.1): each state one transmission at a seeded
+# offset within its step, 1000 bytes at 0.5 Mbit/s (16 ms: G = 0.64 for 4 UAVs); the clock's
+# channel and wildfire_sim's decide alike. CSMA senses only within 20 m, so the UAVs further
+# apart are hidden from each other and still collide. Free running refuses the channel (none
+# there yet).
+for mac in aloha csma; do
+  ch=(--set network.radio.channel.mac=$mac --set network.radio.channel.rate_mbps=0.5
+      --set network.radio.channel.beacon_bytes=1000 --set network.radio.channel.sense_range_m=20)
+  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 250 "${ch[@]}" --domain $DOMAIN --out "$WORK/dds_$mac" --no-plots --quiet \
+    > "$WORK/swarm_$mac.log" 2>&1 || { cat "$WORK/swarm_$mac.log"; fail "run_swarm.sh failed (the channel, $mac)"; }
+  "$BIN/wildfire_sim" --uavs 4 --steps 250 "${ch[@]}" --out "$WORK/sim_$mac" --no-plots --quiet || fail "wildfire_sim failed (the channel, $mac)"
+  for f in uavs.csv metrics.csv; do
+    cmp "$WORK/sim_$mac/$f" "$WORK/dds_$mac/$f" || fail "$f differs (the channel, $mac)"
+  done
+  lost=$(awk -F, 'NR>1{s+=$16} END{print s}' "$WORK/sim_$mac/metrics.csv")
+  [ "$lost" -gt 0 ] || fail "the channel ($mac) lost no state"
+  eval "lost_$mac=$lost"
+done
+msg="$("$ROOT/scripts/run_swarm.sh" --realtime --uavs 2 --steps 10 --set network.radio.channel.mac=csma --domain $DOMAIN --out "$WORK/ch_fr" 2>&1)"; rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <<< "$msg")" -eq 1 ] && grep -q "network.radio.channel.mac = csma" <<< "$msg" && [ ! -e "$WORK/ch_fr" ] ||
+  fail "free running with the channel: rc $rc: $msg"
+ok "the shared channel (aloha, csma): identical uavs.csv and metrics.csv, $lost_aloha and $lost_csma states lost; free running refuses it"

@@ -119,6 +119,23 @@ TEST(LoadScenarioTest, RadioSection) {
   EXPECT_EQ(HearingRangeM(s), s.comm.range_m);
 }
 
+TEST(LoadScenarioTest, ChannelSection) {
+  const std::string ch = "network:\n  radio:\n    channel:\n";
+  EXPECT_EQ(ErrorOf(ch + "      mac: csma\n      rate_mbps: 1\n      queue_packets: 5\n"), "");
+  EXPECT_EQ(ErrorOf(ch + "      mac: tdma\n"),
+            "test.yaml: network.radio.channel.mac = tdma: must be one of none, aloha, csma");
+  EXPECT_EQ(ErrorOf(ch + "      rate_mbps: 0\n"),
+            "test.yaml: network.radio.channel.rate_mbps = 0: must be in (0, 100000)");
+  EXPECT_EQ(ErrorOf(ch + "      rate_mbps: -6\n"),
+            "test.yaml: network.radio.channel.rate_mbps = -6: must be in (0, 100000)");
+  EXPECT_EQ(ErrorOf(ch + "      queue_packets: 0\n"),
+            "test.yaml: network.radio.channel.queue_packets = 0: must be in [1, 100000]");
+  EXPECT_NE(ErrorOf(ch + "      slots: 3\n").find("unknown key 'network.radio.channel.slots'"),
+            std::string::npos);
+  EXPECT_FALSE(ChannelOn(DefaultScenario().network)) << "mac: none by default";
+  EXPECT_TRUE(ChannelOn(LoadScenarioFromString(ch + "      mac: aloha\n", "test.yaml").network));
+}
+
 TEST(LoadScenarioTest, BeaconPeriod) {
   EXPECT_EQ(ErrorOf("comm:\n  beacon_period_s: 0.5\n"), "");
   EXPECT_NE(ErrorOf("comm:\n  beacon_period_s: 0.25\n").find("must be a whole number of steps"),

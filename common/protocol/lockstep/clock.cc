@@ -12,7 +12,7 @@ LockstepClock::LockstepClock(const Scenario& s, std::vector<double> ros_grid,
       t_(timeouts),
       out_(out),
       fire_(s, std::move(ros_grid)),
-      medium_(LinkModel(s)),
+      medium_(s),
       initial_(InitialTeam(s)),
       gate_(s.team.uavs, {ClockEndpoint::kRadio, ClockEndpoint::kTile},
             timeouts.StartupSeconds(s.team.uavs)) {}

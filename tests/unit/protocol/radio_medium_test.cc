@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+#include <utility>
+
 namespace wildfire {
 namespace {
 
@@ -50,6 +54,69 @@ TEST(RadioMediumTest, LossIsTheLinkModelsSeededDecision) {
   for (const auto& n : heard) EXPECT_FALSE(link.Lost(0, n.id, 4));
   EXPECT_GT(dropped, 3);
   EXPECT_GT(heard.size(), 3u);
+}
+
+// The shared channel in software: every state of a step is one transmission at a seeded
+// offset within the step. Beacons as long as the step itself (1000 bytes at 80 kbit/s: 0.1 s)
+// always overlap: under ALOHA nobody hears anybody; under CSMA a sender that senses one on
+// the air waits, and its beacon goes after it; none (the default) delivers all.
+Scenario ChannelScenario(const std::string& mac, double rate_mbps) {
+  Scenario s;
+  s.network.radio.channel.mac = mac;
+  s.network.radio.channel.rate_mbps = rate_mbps;
+  s.network.radio.channel.beacon_bytes = 1000;
+  s.network.radio.channel.preamble_us = 0;
+  return s;
+}
+
+std::pair<size_t, int> HeardBy(RadioMedium& m, int receiver) {
+  std::vector<NeighborPose> heard;
+  int dropped = 0;
+  m.Deliver(receiver, 7, Vec3(0, 0, 20), &heard, &dropped);
+  return {heard.size(), dropped};
+}
+
+TEST(RadioMediumTest, TheChannelLosesOverlappingBeaconsUnderAlohaAndDefersThemUnderCsma) {
+  const std::vector<UavState> pair = {At(0, 7, 0), At(1, 7, 40)};
+  for (const char* mac : {"none", "aloha", "csma"}) {
+    RadioMedium m(ChannelScenario(mac, 0.08));
+    m.Record(7, pair);
+    const auto [heard, dropped] = HeardBy(m, 0);
+    if (std::string(mac) == "aloha") {
+      EXPECT_EQ(heard, 0u) << "two 0.1 s transmissions in one 0.1 s step always overlap";
+      EXPECT_EQ(dropped, 1);
+      EXPECT_EQ(m.collided(), 1);
+    } else {
+      EXPECT_EQ(heard, 1u) << mac;
+      EXPECT_EQ(dropped, 0) << mac;
+    }
+    EXPECT_EQ(m.beacons(), std::string(mac) == "none" ? 0 : 2) << mac;
+  }
+}
+
+TEST(RadioMediumTest, TheChannelDeliversAtTheTextbookRateAndTheSameSeedGivesTheSameVerdicts) {
+  // 40 UAVs in one clique, 1000-byte beacons at 6 Mbit/s (1.33 ms) every 0.1 s step:
+  // G = 40 * 1.33 / 100 = 0.53; pure ALOHA delivers e^-2G = 0.34 of them.
+  std::vector<UavState> team;
+  for (int i = 0; i < 40; ++i) team.push_back(At(i, 7, i));
+  const double g = 40 * (1000 * 8 / 6e6) / 0.1;
+  long heard = 0, due = 0;
+  for (int seed = 1; seed <= 50; ++seed) {
+    Scenario s = ChannelScenario("aloha", 6);
+    s.seed = seed;
+    RadioMedium m(s);
+    m.Record(7, team);
+    RadioMedium again(s);
+    again.Record(7, team);
+    for (int r = 0; r < 40; ++r) {
+      const auto a = HeardBy(m, r);
+      EXPECT_EQ(a, HeardBy(again, r));
+      heard += static_cast<long>(a.first);
+      due += static_cast<long>(a.first) + a.second;
+    }
+  }
+  EXPECT_EQ(due, 50L * 40 * 39);
+  EXPECT_NEAR(static_cast<double>(heard) / due, std::exp(-2 * g), 0.03);
 }
 
 }  // namespace

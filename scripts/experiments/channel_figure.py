@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""The shared-channel experiment's table and figure (docs/experiments.md, "The shared channel").
+
+usage: scripts/experiments/channel_figure.py SWEEP_DIR [FIGURE]
+
+Reads SWEEP_DIR/sweep.csv (scripts/sweep.py scripts/experiments/channel.yaml), prints the
+markdown table (means over the seeds) against the offered load G = N x airtime / dt, and draws
+the delivered fraction (with pure ALOHA's per-receiver e^-2G) and the minimum separation after
+step 500 against G into FIGURE (default docs/experiments/channel.png).
+"""
+import csv
+import math
+import os
+import sys
+
+import yaml
+
+
+def main(argv):
+    if len(argv) not in (2, 3):
+        sys.exit("usage: channel_figure.py SWEEP_DIR [FIGURE]")
+    sweep = argv[1]
+    fig_path = argv[2] if len(argv) == 3 else os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs", "experiments", "channel.png")
+    try:
+        rows = list(csv.DictReader(open(os.path.join(sweep, "sweep.csv"))))
+        spec = yaml.safe_load(open(os.path.join(sweep, "spec.yaml")))
+    except OSError as e:
+        sys.exit("channel_figure.py: %s" % e)
+    beacon = spec["set"]["network.radio.channel.beacon_bytes"]
+    dt = 0.1
+    cells = {}
+    for r in rows:
+        if r["status"] != "ok":
+            sys.exit("channel_figure.py: point %s did not finish (%s)" % (r["point"], r["status"]))
+        key = (int(r["team.uavs"]), float(r["network.radio.channel.rate_mbps"]),
+               r["network.radio.channel.mac"])
+        d, x = float(r["msgs_delivered"]), float(r["msgs_dropped"])
+        cells.setdefault(key, []).append((d / (d + x), float(r["mean_border_covered_frac_from_1500"]),
+                                          float(r["min_sep_after_500_m"]), float(r["mean_cost"])))
+    load = lambda n, rate: n * (beacon * 8 / (rate * 1e6) + 20e-6) / dt  # noqa: E731
+    mean = {k: [sum(c) / len(c) for c in zip(*v)] for k, v in cells.items()}
+    print("| UAVs | rate [Mbit/s] | G | delivered: aloha / csma | min sep after 500 [m]: none / aloha / csma "
+          "| border from 1500: aloha / csma | mean cost: none / aloha / csma |")
+    print("|---|---|---|---|---|---|---|")
+    for n, rate in sorted({(k[0], k[1]) for k in mean}, key=lambda nr: load(*nr)):
+        m = {mac: mean[(n, rate, mac)] for mac in ("none", "aloha", "csma")}
+        print("| %d | %g | %.2f | %.3f / %.3f | %.1f / %.1f / %.1f | %.4f / %.4f | %.3f / %.3f / %.3f |"
+              % (n, rate, load(n, rate), m["aloha"][0], m["csma"][0], m["none"][2], m["aloha"][2],
+                 m["csma"][2], m["aloha"][1], m["csma"][1], m["none"][3], m["aloha"][3], m["csma"][3]))
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for mac, style in (("none", "k:"), ("aloha", "o-"), ("csma", "s-")):
+        pts = sorted((load(n, rate), v) for (n, rate, mc), v in mean.items() if mc == mac)
+        axes[0].plot([g for g, _ in pts], [v[0] for _, v in pts], style, label=mac)
+        axes[1].plot([g for g, _ in pts], [v[2] for _, v in pts], style, label=mac)
+    gs = [0.1 * 1.1 ** i for i in range(50)]
+    axes[0].plot(gs, [math.exp(-2 * g) for g in gs], "--", color="gray", label="e^-2G (pure ALOHA)")
+    axes[0].set_ylabel("states delivered / due in range")
+    axes[1].axhline(spec.get("safe_distance_m", 30), color="r", ls="--", lw=0.8, label="d = 30 m")
+    axes[1].set_ylabel("min separation after step 500 [m]")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel("offered load G (beacons x airtime / step)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("A shared channel in software: %d-byte beacons every step, 10-100 UAVs, 1 and 6 Mbit/s"
+                 % beacon)
+    fig.tight_layout()
+    fig.savefig(fig_path, dpi=110)
+    print("figure: " + os.path.relpath(fig_path))
+
+
+if __name__ == "__main__":
+    main(sys.argv)
