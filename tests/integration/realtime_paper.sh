@@ -23,8 +23,9 @@ assert 0 <= s["all_see_fire_step"] <= 1000, ("all see fire", s["all_see_fire_ste
 assert s["mean_border_covered_frac_from_1500"] >= 0.90, s["mean_border_covered_frac_from_1500"]
 assert s["min_sep_after_500_m"] >= 0.8 * s["safe_distance_m"], (s["min_sep_after_500_m"], s["safe_distance_m"])
 # A count, not a rate: a busy machine overruns more (2.9% once, against a 1% bound this
-# test used to hold), and that is for the benchmarks to print.
-assert 0 <= s["overruns"] < 10 * 2000, ("overruns", s["overruns"])
+# test used to hold), and that is for the benchmarks to print. What is asserted is the books'
+# invariant, not a timing: no more overruns than the agents' loops (10 agents, steps 0-2000).
+assert 0 <= s["overruns"] <= 10 * 2001, ("overruns", s["overruns"])
 rows = list(csv.DictReader(open(run + "/metrics.csv")))
 assert len(rows) == 2001, len(rows)
 late = rows[500:]
