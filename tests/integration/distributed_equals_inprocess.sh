@@ -2,14 +2,24 @@
 # distributed == in-process: 4 agent processes over Fast DDS and wildfire_sim,
 # same scenario and seed, give identical uavs.csv and metrics.csv, lossless and lossy.
 source "$(dirname "$0")/lib.sh"
+# both NAME STEPS "FILES" ARGS...: 4 UAVs for STEPS steps with ARGS, distributed (run_swarm.sh,
+# into dds_NAME) and in process (wildfire_sim, into sim_NAME); each of FILES the same bytes.
+both() {
+  local name=$1 steps=$2 files=$3
+  shift 3
+  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps "$steps" "$@" --domain $DOMAIN --out "$WORK/dds_$name" \
+    --no-plots --quiet > "$WORK/swarm_$name.log" 2>&1 || { cat "$WORK/swarm_$name.log"; fail "run_swarm.sh failed ($name)"; }
+  "$BIN/wildfire_sim" --uavs 4 --steps "$steps" "$@" --out "$WORK/sim_$name" --no-plots --quiet ||
+    fail "wildfire_sim failed ($name)"
+  local f
+  for f in $files; do
+    cmp "$WORK/sim_$name/$f" "$WORK/dds_$name/$f" ||
+      { diff "$WORK/sim_$name/$f" "$WORK/dds_$name/$f" 2>/dev/null | head -5; fail "$f differs ($name)"; }
+  done
+}
 for loss in 0 0.2; do
-  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 250 --loss $loss --domain $DOMAIN --out "$WORK/dds_$loss" --no-plots --quiet > "$WORK/swarm_$loss.log" 2>&1 ||
-    { cat "$WORK/swarm_$loss.log"; fail "run_swarm.sh failed (loss $loss)"; }
-  "$BIN/wildfire_sim" --uavs 4 --steps 250 --loss $loss --out "$WORK/sim_$loss" --no-plots --quiet || fail "wildfire_sim failed"
+  both "$loss" 250 "uavs.csv metrics.csv fire/250.npy" --loss $loss
   [ "$(rows "$WORK/dds_$loss")" -eq 251 ] || fail "distributed run wrote $(rows "$WORK/dds_$loss") rows, expected 251"
-  cmp "$WORK/sim_$loss/uavs.csv" "$WORK/dds_$loss/uavs.csv" || { diff "$WORK/sim_$loss/uavs.csv" "$WORK/dds_$loss/uavs.csv" | head -5; fail "uavs.csv differs (loss $loss)"; }
-  cmp "$WORK/sim_$loss/metrics.csv" "$WORK/dds_$loss/metrics.csv" || fail "metrics.csv differs (loss $loss)"
-  cmp "$WORK/sim_$loss/fire/250.npy" "$WORK/dds_$loss/fire/250.npy" || fail "fire snapshot differs (loss $loss)"
   [ "$(wc -l < "$WORK/dds_$loss/processes.txt")" -eq 6 ] || fail "processes.txt should list 6 processes"
   grep -qE '^uav_agent 3 [0-9]+$' "$WORK/dds_$loss/processes.txt" || fail "processes.txt format"
   ok "loss $loss: identical uavs.csv, metrics.csv and fire snapshot"
@@ -19,12 +29,7 @@ dropped=$(awk -F, 'NR>1{s+=$16} END{print s}' "$WORK/dds_0.2/metrics.csv")
 # Each baseline controller (control.kind) too: the same messages, the same bytes. 600 steps:
 # the team is airborne and the border follower has met the fire.
 for kind in lawnmower border; do
-  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 600 --set control.kind=$kind --domain $DOMAIN --out "$WORK/dds_$kind" --no-plots --quiet \
-    > "$WORK/swarm_$kind.log" 2>&1 || { cat "$WORK/swarm_$kind.log"; fail "run_swarm.sh failed (control.kind $kind)"; }
-  "$BIN/wildfire_sim" --uavs 4 --steps 600 --set control.kind=$kind --out "$WORK/sim_$kind" --no-plots --quiet || fail "wildfire_sim failed ($kind)"
-  for f in uavs.csv metrics.csv; do
-    cmp "$WORK/sim_$kind/$f" "$WORK/dds_$kind/$f" || fail "$f differs (control.kind $kind)"
-  done
+  both "$kind" 600 "uavs.csv metrics.csv" --set control.kind=$kind
   # Steps 0-250 of the paper's run (lossless) are in sim_0: the baseline must not fly them alike.
   cmp -s <(head -n 1005 "$WORK/sim_$kind/uavs.csv") "$WORK/sim_0/uavs.csv" && fail "control.kind $kind flew as the paper's controller"
   ok "control.kind $kind: identical uavs.csv and metrics.csv"
@@ -34,12 +39,7 @@ done
 hard=(--set 'fire.ignitions=[{x_m: 450, y_m: 450}, {x_m: 560, y_m: 560, t_s: 10}]'
       --set 'fire.wind_schedule=[{t_s: 5, speed_mean: 8, dir_mean_rad: 1.57}]'
       --set 'fire.breaks=[{x0_m: 400, y0_m: 480, x1_m: 600, y1_m: 480, width_m: 6}]')
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 300 "${hard[@]}" --domain $DOMAIN --out "$WORK/dds_hard" --no-plots --quiet \
-  > "$WORK/swarm_hard.log" 2>&1 || { cat "$WORK/swarm_hard.log"; fail "run_swarm.sh failed (a harder fire)"; }
-"$BIN/wildfire_sim" --uavs 4 --steps 300 "${hard[@]}" --out "$WORK/sim_hard" --no-plots --quiet || fail "wildfire_sim failed (a harder fire)"
-for f in uavs.csv metrics.csv fire/300.npy; do
-  cmp "$WORK/sim_hard/$f" "$WORK/dds_hard/$f" || fail "$f differs (a harder fire)"
-done
+both hard 300 "uavs.csv metrics.csv fire/300.npy" "${hard[@]}"
 # What the team saw of it (summary.json, from the station's own view in the distributed run).
 /usr/bin/python3 - "$WORK/sim_hard/summary.json" "$WORK/dds_hard/summary.json" <<'PY' || fail "the summaries' fire figures differ (a harder fire)"
 import json, sys
@@ -54,12 +54,7 @@ ok "a harder fire (two ignitions, a wind change, a firebreak): identical uavs.cs
 # lockstep clock as by wildfire_sim: the same bytes, and the radio did drop states.
 soft=(--set network.radio.model=distance --set network.loss=0.05 --set network.radio.loss_at_range=0.8
       --set 'network.partitions=[{from_s: 5, until_s: 20, groups: [[0, 1], [2, 3]]}]')
-"$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 250 "${soft[@]}" --domain $DOMAIN --out "$WORK/dds_soft" --no-plots --quiet \
-  > "$WORK/swarm_soft.log" 2>&1 || { cat "$WORK/swarm_soft.log"; fail "run_swarm.sh failed (the software radio)"; }
-"$BIN/wildfire_sim" --uavs 4 --steps 250 "${soft[@]}" --out "$WORK/sim_soft" --no-plots --quiet || fail "wildfire_sim failed (the software radio)"
-for f in uavs.csv metrics.csv; do
-  cmp "$WORK/sim_soft/$f" "$WORK/dds_soft/$f" || fail "$f differs (the software radio)"
-done
+both soft 250 "uavs.csv metrics.csv" "${soft[@]}"
 # During the cut (steps 50-199) no state crosses it: 0 and 1 hear at most each other.
 cut_heard=$(awk -F, 'NR>1 && $1>=51 && $1<=199 && $10>1' "$WORK/sim_soft/uavs.csv" | wc -l)
 [ "$cut_heard" -eq 0 ] || fail "$cut_heard UAV rows heard more than their side of the cut"
@@ -70,14 +65,7 @@ ok "the software radio (distance, a partition): identical uavs.csv and metrics.c
 # (the spare's take-off rule hears the pads through it).
 bat=(--loss 0.2 --set battery.enabled=true --set battery.capacity_wh=5.6 --set battery.spares=1)
 for kind in paper lawnmower; do
-  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 1000 "${bat[@]}" --set control.kind=$kind --domain $DOMAIN \
-    --out "$WORK/dds_bat_$kind" --no-plots --quiet > "$WORK/swarm_bat_$kind.log" 2>&1 ||
-    { cat "$WORK/swarm_bat_$kind.log"; fail "run_swarm.sh failed (the battery, $kind)"; }
-  "$BIN/wildfire_sim" --uavs 4 --steps 1000 "${bat[@]}" --set control.kind=$kind --out "$WORK/sim_bat_$kind" \
-    --no-plots --quiet || fail "wildfire_sim failed (the battery, $kind)"
-  for f in uavs.csv metrics.csv battery.csv; do
-    cmp "$WORK/sim_bat_$kind/$f" "$WORK/dds_bat_$kind/$f" || fail "$f differs (the battery, $kind)"
-  done
+  both "bat_$kind" 1000 "uavs.csv metrics.csv battery.csv" "${bat[@]}" --set control.kind=$kind
   /usr/bin/python3 - "$WORK/sim_bat_$kind/summary.json" "$WORK/dds_bat_$kind/summary.json" <<'PY' ||
 import json, sys
 a, b = (json.load(open(p))["battery"] for p in sys.argv[1:])
@@ -96,12 +84,7 @@ ok "the battery (3 flying, 1 spare, lossy; paper and lawnmower): identical uavs.
 for mac in aloha csma; do
   ch=(--set network.radio.channel.mac=$mac --set network.radio.channel.rate_mbps=0.5
       --set network.radio.channel.beacon_bytes=1000 --set network.radio.channel.sense_range_m=20)
-  "$ROOT/scripts/run_swarm.sh" --uavs 4 --steps 250 "${ch[@]}" --domain $DOMAIN --out "$WORK/dds_$mac" --no-plots --quiet \
-    > "$WORK/swarm_$mac.log" 2>&1 || { cat "$WORK/swarm_$mac.log"; fail "run_swarm.sh failed (the channel, $mac)"; }
-  "$BIN/wildfire_sim" --uavs 4 --steps 250 "${ch[@]}" --out "$WORK/sim_$mac" --no-plots --quiet || fail "wildfire_sim failed (the channel, $mac)"
-  for f in uavs.csv metrics.csv; do
-    cmp "$WORK/sim_$mac/$f" "$WORK/dds_$mac/$f" || fail "$f differs (the channel, $mac)"
-  done
+  both "$mac" 250 "uavs.csv metrics.csv" "${ch[@]}"
   lost=$(awk -F, 'NR>1{s+=$16} END{print s}' "$WORK/sim_$mac/metrics.csv")
   [ "$lost" -gt 0 ] || fail "the channel ($mac) lost no state"
   eval "lost_$mac=$lost"
