@@ -11,10 +11,6 @@ namespace wildfire {
 namespace {
 constexpr double kLightMps = 299792458.0;
 
-struct Tx {
-  int offer, sender;
-  double start, end;
-};
 }  // namespace
 
 Mac MacFromName(const std::string& name) {
@@ -23,30 +19,91 @@ Mac MacFromName(const std::string& name) {
   throw std::invalid_argument("unknown mac '" + name + "' (known: aloha, csma)");
 }
 
-Channel::Channel(const ChannelParams& p, std::vector<Vec3> nodes, uint64_t seed)
-    : p_(p), nodes_(std::move(nodes)), seed_(seed) {
+Air::Air(const ChannelParams& p, std::vector<Vec3> nodes) : p_(p), nodes_(std::move(nodes)) {
   if (!(p_.rate_mbps > 0)) throw std::invalid_argument("channel rate_mbps must be > 0");
   if (p_.sense_range_m <= 0) p_.sense_range_m = p_.range_m;
 }
 
-double Channel::Airtime(int bytes) const {
+double Air::Airtime(int bytes) const {
   return p_.preamble_s + (bytes + p_.overhead_bytes) * 8.0 / (p_.rate_mbps * 1e6);
 }
 
-double Channel::Delay(int a, int b) const {
+double Air::Delay(int a, int b) const {
   return p_.latency_s + (nodes_[a] - nodes_[b]).norm() / kLightMps;
 }
 
-bool Channel::Hears(int a, int b) const {
+bool Air::Hears(int a, int b) const {
   return (nodes_[a] - nodes_[b]).squaredNorm() <= p_.range_m * p_.range_m;
 }
 
-bool Channel::Senses(int a, int b) const {
+bool Air::Senses(int a, int b) const {
   return (nodes_[a] - nodes_[b]).squaredNorm() <= p_.sense_range_m * p_.sense_range_m;
 }
 
+double Air::MaxDelay() const {
+  return p_.latency_s + std::max(p_.range_m, p_.sense_range_m) / kLightMps;
+}
+
+bool Air::Busy(int sender, double t) {
+  while (first_live_ < txs_.size() && txs_[first_live_].start + max_air_ + MaxDelay() < t)
+    ++first_live_;
+  for (size_t k = first_live_; k < txs_.size(); ++k) {
+    const Tx& q = txs_[k];
+    const double d = q.sender == sender ? 0.0 : Delay(q.sender, sender);
+    if ((q.sender == sender || Senses(q.sender, sender)) && q.start + d <= t && t < q.end + d)
+      return true;
+  }
+  return false;
+}
+
+long Air::Start(int sender, double t, int bytes) {
+  const double air = Airtime(bytes);
+  max_air_ = std::max(max_air_, air);
+  txs_.push_back({sender, t, t + air});
+  return first_ + static_cast<long>(txs_.size()) - 1;
+}
+
+bool Air::Heard(long k, int r) const {
+  const Tx& p = At(k);
+  if (r == p.sender || !Hears(p.sender, r)) return false;
+  const double s = p.start + Delay(p.sender, r), e = p.end + Delay(p.sender, r);
+  // Whether transmission q is on the air at r during [s, e).
+  auto overlaps = [&](const Tx& q) {
+    if (q.sender == r) return q.start < e && s < q.end;  // half-duplex
+    if (!Hears(q.sender, r)) return false;
+    const double d = Delay(q.sender, r);
+    return q.start + d < e && s < q.end + d;
+  };
+  const double window = max_air_ + 2 * MaxDelay();
+  const size_t a = static_cast<size_t>(k - first_);
+  for (size_t b = a; b-- > 0 && txs_[b].start > p.start - window;)
+    if (overlaps(txs_[b])) return false;
+  for (size_t b = a + 1; b < txs_.size() && txs_[b].start < p.end + window; ++b)
+    if (overlaps(txs_[b])) return false;
+  return true;
+}
+
+double Air::StartOf(long k) const { return At(k).start; }
+double Air::EndOf(long k) const { return At(k).end; }
+int Air::SenderOf(long k) const { return At(k).sender; }
+double Air::SettledAt(long k) const { return At(k).end + MaxDelay(); }
+
+void Air::Forget(double t) {
+  while (!txs_.empty() && txs_.front().end + 2 * MaxDelay() < t) {
+    txs_.pop_front();
+    ++first_;
+    if (first_live_ > 0) --first_live_;
+  }
+}
+
+void Air::Move(int node, const Vec3& p) { nodes_[static_cast<size_t>(node)] = p; }
+
+Channel::Channel(const ChannelParams& p, std::vector<Vec3> nodes, uint64_t seed)
+    : air_(p, std::move(nodes)), seed_(seed) {}
+
 ChannelOutcome Channel::Run(const std::vector<Offer>& offers) const {
-  const int n = static_cast<int>(nodes_.size());
+  const int n = air_.nodes();
+  const ChannelParams& p = air_.params();
   ChannelOutcome out;
   out.start_s.assign(offers.size(), -1.0);
   out.attempts.assign(offers.size(), 0);
@@ -56,58 +113,23 @@ ChannelOutcome Channel::Run(const std::vector<Offer>& offers) const {
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> due;
   for (size_t i = 0; i < offers.size(); ++i) due.push({offers[i].t_s, static_cast<int>(i)});
   Rng rng(seed_, Stream::kChannel);
-  std::vector<Tx> txs;  // in start order
-  size_t first_live = 0;
-  double max_air = 0;
-  for (const Offer& o : offers) max_air = std::max(max_air, Airtime(o.bytes));
-  const double max_delay = p_.latency_s + p_.sense_range_m / kLightMps;
+  Air air = air_;
+  std::vector<std::pair<long, int>> sent;  // (transmission, offer)
   while (!due.empty()) {
     const auto [t, i] = due.top();
     due.pop();
     const Offer& o = offers[i];
     ++out.attempts[i];
-    bool busy = false;
-    if (p_.mac == Mac::kCsma) {
-      while (first_live < txs.size() && txs[first_live].start + max_air + max_delay < t)
-        ++first_live;
-      for (size_t k = first_live; k < txs.size() && !busy; ++k) {
-        const Tx& q = txs[k];
-        const double d = q.sender == o.sender ? 0.0 : Delay(q.sender, o.sender);
-        busy = (q.sender == o.sender || Senses(q.sender, o.sender)) && q.start + d <= t &&
-               t < q.end + d;
-      }
-    }
-    if (busy) {
-      if (out.attempts[i] < p_.max_attempts)
-        due.push({t - p_.backoff_mean_s * std::log(1.0 - rng.Uniform()), i});
+    if (p.mac == Mac::kCsma && air.Busy(o.sender, t)) {
+      if (out.attempts[i] < p.max_attempts)
+        due.push({t - p.backoff_mean_s * std::log(1.0 - rng.Uniform()), i});
       continue;
     }
     out.start_s[i] = t;
-    txs.push_back({i, o.sender, t, t + Airtime(o.bytes)});
+    sent.push_back({air.Start(o.sender, t, o.bytes), i});
   }
-  // Reception: a node in range hears a packet unless another transmission it hears overlaps
-  // it at the node (or the node is sending then).
-  const double window = max_air + 2 * (p_.latency_s + p_.range_m / kLightMps);
-  for (size_t a = 0; a < txs.size(); ++a) {
-    const Tx& p = txs[a];
-    for (int r = 0; r < n; ++r) {
-      if (r == p.sender || !Hears(p.sender, r)) continue;
-      const double s = p.start + Delay(p.sender, r), e = p.end + Delay(p.sender, r);
-      // Whether transmission q is on the air at r during [s, e).
-      auto overlaps = [&](const Tx& q) {
-        if (q.sender == r) return q.start < e && s < q.end;  // half-duplex
-        if (!Hears(q.sender, r)) return false;
-        const double d = Delay(q.sender, r);
-        return q.start + d < e && s < q.end + d;
-      };
-      bool lost = false;
-      for (size_t b = a; b-- > 0 && !lost && txs[b].start > p.start - window;)
-        lost = overlaps(txs[b]);
-      for (size_t b = a + 1; b < txs.size() && !lost && txs[b].start < p.end + window; ++b)
-        lost = overlaps(txs[b]);
-      out.received[static_cast<size_t>(p.offer) * n + r] = !lost;
-    }
-  }
+  for (const auto& [k, i] : sent)
+    for (int r = 0; r < n; ++r) out.received[static_cast<size_t>(i) * n + r] = air.Heard(k, r);
   return out;
 }
 

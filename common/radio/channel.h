@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -51,21 +52,64 @@ struct ChannelOutcome {
   std::vector<uint8_t> received;
 };
 
-class Channel {
+// The air: the transmissions on it, in start order, and who hears what. Shared by the one-pass
+// Channel below (the lockstep clock's medium) and the lab's medium (netlab/channel_medium.cc),
+// which decides online in the run's simulated time: a transmission's reception at a node is
+// final once every transmission that starts before its SettledAt is on the air.
+class Air {
  public:
-  Channel(const ChannelParams& p, std::vector<Vec3> nodes, uint64_t seed);
+  Air(const ChannelParams& p, std::vector<Vec3> nodes);
 
   double Airtime(int bytes) const;
   // The delay from node a's antenna to node b's.
   double Delay(int a, int b) const;
-  ChannelOutcome Run(const std::vector<Offer>& offers) const;
-
- private:
   bool Hears(int a, int b) const;
   bool Senses(int a, int b) const;
+  // Whether `sender` senses a transmission on the air at t (its own included).
+  bool Busy(int sender, double t);  // t never before an earlier call's
+  // Puts sender's transmission of `bytes` on the air from t (t not before the last start);
+  // returns its number (0, 1, ... in start order).
+  long Start(int sender, double t, int bytes);
+  // Whether node r heard transmission k: r in range of its sender, not the sender, and no
+  // other transmission r hears (nor r's own) on the air at r while it arrives.
+  bool Heard(long k, int r) const;
+  double StartOf(long k) const;
+  double EndOf(long k) const;
+  int SenderOf(long k) const;
+  double SettledAt(long k) const;
+  // Forgets the transmissions that no Busy or Heard from t on can need (online use).
+  void Forget(double t);
+  // A node moved (the lab's live positions); past verdicts are not revisited.
+  void Move(int node, const Vec3& p);
+  int nodes() const { return static_cast<int>(nodes_.size()); }
+  const ChannelParams& params() const { return p_; }
+
+ private:
+  struct Tx {
+    int sender;
+    double start, end;
+  };
+  const Tx& At(long k) const { return txs_[static_cast<size_t>(k - first_)]; }
 
   ChannelParams p_;
   std::vector<Vec3> nodes_;
+  std::deque<Tx> txs_;  // transmissions first_, first_ + 1, ... (older ones forgotten)
+  long first_ = 0;
+  size_t first_live_ = 0;  // Busy's scan starts here: every earlier one ended long before
+  double max_air_ = 0;
+  double MaxDelay() const;
+};
+
+class Channel {
+ public:
+  Channel(const ChannelParams& p, std::vector<Vec3> nodes, uint64_t seed);
+
+  double Airtime(int bytes) const { return air_.Airtime(bytes); }
+  double Delay(int a, int b) const { return air_.Delay(a, b); }
+  ChannelOutcome Run(const std::vector<Offer>& offers) const;
+
+ private:
+  Air air_;
   uint64_t seed_;
 };
 
