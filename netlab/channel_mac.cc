@@ -1,0 +1,219 @@
+#include "netlab/channel_mac.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wildfire::netlab {
+namespace {
+
+constexpr uint64_t kFnvBasis = 1469598103934665603ULL;
+uint64_t Fnv(uint64_t h, const unsigned char* p, int n) {
+  for (int i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  return h;
+}
+
+}  // namespace
+
+uint64_t FoldKey(const unsigned char* p, int len, bool* has_data) {
+  if (has_data) *has_data = false;
+  constexpr int kHeader = 20;  // "RTPS", version, vendor, GUID prefix
+  if (len < kHeader || p[0] != 'R' || p[1] != 'T' || p[2] != 'P' || p[3] != 'S')
+    return Fnv(kFnvBasis, p, len);
+  uint64_t h = Fnv(kFnvBasis, p + 8, 12);
+  bool data = false;
+  for (int at = kHeader; at + 4 <= len;) {
+    const unsigned char id = p[at], flags = p[at + 1];
+    const int length = (flags & 1) ? p[at + 2] | p[at + 3] << 8 : p[at + 2] << 8 | p[at + 3];
+    const int body = at + 4;
+    // DATA (0x15) and DATA_FRAG (0x16): extra flags, octets to inline QoS, reader id, then the
+    // writer id (4) and sequence number (8), and for a fragment its starting number (4).
+    const int tail = id == 0x16 ? 20 : 16;
+    if ((id == 0x15 || id == 0x16) && body + 4 + tail <= len) {
+      h = Fnv(h, p + body + 8, tail - 4);
+      data = true;
+    }
+    if (length == 0) break;  // the last submessage runs to the end of the message
+    at = body + length;
+  }
+  if (has_data) *has_data = data;
+  return data ? h : Fnv(kFnvBasis, p, len);
+}
+
+ChannelMac::ChannelMac(const MacOptions& options, std::vector<Vec3> nodes, Verdict verdict)
+    : options_(options),
+      air_(options.params, nodes),
+      verdict_(std::move(verdict)),
+      rng_(options.seed, Stream::kChannel),
+      nodes_(nodes.size()),
+      node_books_(nodes.size()) {}
+
+NodeSecond& ChannelMac::SecondOf(int node, double t) {
+  return node_books_[static_cast<size_t>(node)][static_cast<long>(std::floor(t))];
+}
+
+void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
+                        bool data) {
+  Advance(t);
+  Node& n = nodes_[static_cast<size_t>(src)];
+  ++pair_books_[{src, dst}].copies;
+  // A copy of a frame still queued, or on the air, joins it.
+  for (auto& f : n.queue)
+    if (f->key == key) return f->copies.push_back({dst, packet}), ++held_, void();
+  for (auto& f : n.air)
+    if (f->key == key && t < air_.EndOf(f->tx))
+      return f->copies.push_back({dst, packet}), ++held_, void();
+  NodeSecond& sec = SecondOf(src, t);
+  if (static_cast<int>(n.queue.size()) >= options_.queue_packets) {
+    ++sec.queue_dropped;
+    ++pair_books_[{src, dst}].queue_dropped;
+    verdict_(src, packet, false);
+    return;
+  }
+  auto f = std::make_unique<Frame>();
+  f->src = src;
+  f->key = key;
+  f->bytes = bytes;
+  // ALOHA: after the node's own frame. CSMA: at once (its own frame on the air is a busy
+  // channel it senses, and it backs off like any other).
+  f->next_s = options_.params.mac == Mac::kCsma ? t : std::max(t, n.own_end);
+  f->copies.push_back({dst, packet});
+  ++held_;
+  ++frames_;
+  if (data) ++data_frames_;
+  n.queue.push_back(std::move(f));
+  sec.queue_max = std::max(sec.queue_max, static_cast<int>(n.queue.size()));
+}
+
+double ChannelMac::NextEvent() const {
+  double next = std::numeric_limits<double>::infinity();
+  for (const Node& n : nodes_) {
+    if (!n.queue.empty()) next = std::min(next, n.queue.front()->next_s);
+    if (!n.air.empty()) next = std::min(next, n.air.front()->next_s);
+  }
+  return next;
+}
+
+void ChannelMac::Advance(double t) {
+  for (;;) {
+    // The earliest event of all (a settling before a start at the same time: its verdicts do
+    // not depend on what starts after it ended).
+    int who = -1;
+    bool settle = false;
+    double when = std::numeric_limits<double>::infinity();
+    auto consider = [&](double at, bool is_settle, int i) {
+      if (at < when || (at == when && is_settle && !settle)) when = at, settle = is_settle, who = i;
+    };
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      const Node& n = nodes_[i];
+      if (!n.air.empty()) consider(n.air.front()->next_s, true, static_cast<int>(i));
+      if (!n.queue.empty()) consider(n.queue.front()->next_s, false, static_cast<int>(i));
+    }
+    if (when > t) break;
+    now_ = std::max(now_, when);
+    if (settle)
+      Settle(who);
+    else
+      Step(who, when);
+  }
+  now_ = std::max(now_, t);
+  double oldest = now_;
+  for (const Node& n : nodes_)
+    if (!n.air.empty()) oldest = std::min(oldest, air_.StartOf(n.air.front()->tx));
+  air_.Forget(oldest);
+}
+
+void ChannelMac::Step(int node, double t) {
+  Node& n = nodes_[static_cast<size_t>(node)];
+  Frame& f = *n.queue.front();
+  const ChannelParams& p = options_.params;
+  NodeSecond& sec = SecondOf(node, t);
+  ++f.attempts;
+  ++sec.attempts;
+  if (p.mac == Mac::kCsma && air_.Busy(node, t)) {
+    if (f.attempts >= p.max_attempts) {
+      Drop(f, t);
+      n.queue.pop_front();
+      if (!n.queue.empty()) n.queue.front()->next_s = std::max(n.queue.front()->next_s, t);
+      return;
+    }
+    const double wait = -p.backoff_mean_s * std::log(1.0 - rng_.Uniform());
+    sec.defer_s += wait;
+    f.next_s = t + wait;
+    return;
+  }
+  f.tx = air_.Start(node, t, f.bytes);
+  f.next_s = air_.SettledAt(f.tx);
+  n.own_end = air_.EndOf(f.tx);
+  ++sec.transmissions;
+  sec.airtime_s += n.own_end - t;
+  ChargeBusy(f.tx);
+  n.air.push_back(std::move(n.queue.front()));
+  n.queue.pop_front();
+  if (n.queue.empty()) return;
+  // The next frame: under ALOHA when this one ends; under CSMA it backs off first (it would
+  // otherwise sense at once, find its own frame on the air, and count an attempt no other
+  // node could have made: the theory's attempts are the others').
+  double& next = n.queue.front()->next_s;
+  if (p.mac == Mac::kAloha) {
+    next = std::max(next, n.own_end);
+  } else {
+    const double wait = -p.backoff_mean_s * std::log(1.0 - rng_.Uniform());
+    sec.defer_s += wait;
+    next = std::max(next, t + wait);
+  }
+}
+
+void ChannelMac::ChargeBusy(long tx) {
+  const int j = air_.SenderOf(tx);
+  const double s = air_.StartOf(tx), e = air_.EndOf(tx);
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const int node = static_cast<int>(i);
+    if (node != j && !air_.Senses(j, node)) continue;
+    const double d = node == j ? 0.0 : air_.Delay(j, node);
+    Node& n = nodes_[i];
+    const double from = std::max(s + d, n.busy_end);
+    if (e + d > from) SecondOf(node, s).busy_s += e + d - from;
+    n.busy_end = std::max(n.busy_end, e + d);
+  }
+}
+
+void ChannelMac::Settle(int node) {
+  Node& n = nodes_[static_cast<size_t>(node)];
+  Frame& f = *n.air.front();
+  NodeSecond& sec = SecondOf(node, air_.StartOf(f.tx));
+  for (const Copy& c : f.copies) {
+    PairBooks& b = pair_books_[{node, c.dst}];
+    const bool heard = air_.Heard(f.tx, c.dst);
+    if (heard)
+      ++b.delivered, ++sec.delivered;
+    else if (air_.Hears(node, c.dst))
+      ++b.collided, ++sec.collided;
+    else
+      ++b.out_of_range;
+    verdict_(node, c.packet, heard);
+    --held_;
+  }
+  n.air.pop_front();
+}
+
+void ChannelMac::Drop(Frame& f, double t) {
+  ++SecondOf(f.src, t).queue_dropped;
+  for (const Copy& c : f.copies) {
+    ++pair_books_[{f.src, c.dst}].queue_dropped;
+    verdict_(f.src, c.packet, false);
+    --held_;
+  }
+}
+
+void ChannelMac::Flush() {
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    for (auto* q : {&nodes_[i].air, &nodes_[i].queue}) {
+      for (auto& f : *q)
+        for (const Copy& c : f->copies)
+          verdict_(static_cast<int>(i), c.packet, true), --held_, ++flushed_;
+      q->clear();
+    }
+  }
+}
+
+}  // namespace wildfire::netlab

@@ -1,0 +1,136 @@
+// The lab's channel, online: the MAC of every node of the lab on one shared Air
+// (common/radio/channel.h, the model the lockstep clock's software channel runs too), fed with
+// the packets the nodes send as they are sent and answering, per packet, deliver or drop.
+//
+// A frame is one transmission. The copies of one datagram a node sends to several receivers
+// (Fast DDS sends a sample to each reader's locator, byte for byte the same) are folded into
+// one frame while it is queued or on the air: same sender, same payload (its key). Each copy is
+// then delivered if its receiver heard the frame (Air::Heard: in range, no overlap it hears,
+// not sending itself) and dropped otherwise, once the frame is settled (on the air for its
+// airtime and the longest propagation after).
+//
+// A node sends its frames one at a time, in order (a FIFO of queue_packets frames; a frame
+// that finds it full is dropped, with its copies). Under ALOHA the head goes on the air when
+// the node's previous frame has ended; under CSMA it first senses the channel and, while a
+// transmission it senses is on the air, waits an exponential backoff and senses again
+// (non-persistent), dropped after max_attempts. Times are the run's simulated seconds; the
+// caller maps its clock to them (wall * speed).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "radio/channel.h"
+#include "util/rng.h"
+
+namespace wildfire::netlab {
+
+struct MacOptions {
+  ChannelParams params;
+  int queue_packets = 50;
+  uint64_t seed = 1;
+};
+
+// Per node and second of simulated time (channel.csv).
+struct NodeSecond {
+  long transmissions = 0;  // frames put on the air
+  long attempts = 0;       // times it sensed (CSMA) or took (ALOHA) the air
+  double airtime_s = 0;    // its own frames' airtime
+  double busy_s = 0;       // time a transmission it senses (its own included) was on the air
+  double defer_s = 0;      // time its head frame waited for a busy channel (CSMA backoff)
+  int queue_max = 0;       // the longest its queue was
+  long queue_dropped = 0;  // frames dropped for a full queue
+  long delivered = 0;      // copies of its frames heard (by the second the frame started)
+  long collided = 0;       // copies of its frames lost to an overlap (same)
+};
+
+// Per ordered pair (network.csv): copies handed to the channel and what became of them.
+struct PairBooks {
+  long copies = 0;
+  long delivered = 0;
+  long collided = 0;       // in range, lost to an overlap (or the receiver sending)
+  long out_of_range = 0;   // beyond the radio's range
+  long queue_dropped = 0;  // the sender's queue was full (or the MAC gave up)
+};
+
+// The key under which the copies of one datagram fold into one frame: for an RTPS message, its
+// sender's GUID prefix and every DATA or DATA_FRAG in it (writer id, sequence number, fragment),
+// so that the copies Fast DDS addresses to each reader (INFO_DST and reader ids differ) are one
+// transmission; for an RTPS message without data (heartbeats, acknacks, gaps: each for its own
+// reader) and any other payload, the payload itself. Never reads past len. *data (if given):
+// whether it carried RTPS data.
+uint64_t FoldKey(const unsigned char* payload, int len, bool* data = nullptr);
+
+class ChannelMac {
+ public:
+  // (node whose packet it is, the packet's id in that node's queue, deliver?)
+  using Verdict = std::function<void(int node, uint32_t packet, bool accept)>;
+
+  ChannelMac(const MacOptions& options, std::vector<Vec3> nodes, Verdict verdict);
+
+  // A copy that node src sends to node dst at t (not before the last Advance), of `bytes` on
+  // the air and payload key `key`. Runs what was due before t first.
+  // `data`: it carries RTPS data (a sample), counted in data_frames().
+  void Arrive(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
+              bool data = true);
+  // Runs every MAC event and verdict due by t, in time order.
+  void Advance(double t);
+  // When the next event is due (+inf when nothing is queued or on the air).
+  double NextEvent() const;
+  // Delivers every copy still held (the medium stops; nothing is left in the kernel's queue).
+  void Flush();
+  void Move(int node, const Vec3& p) { air_.Move(node, p); }
+
+  double Airtime(int bytes) const { return air_.Airtime(bytes); }
+  // Books: per node, its seconds from 0 (a map: only the seconds it was active).
+  const std::vector<std::map<long, NodeSecond>>& node_books() const { return node_books_; }
+  const std::map<std::pair<int, int>, PairBooks>& pair_books() const { return pair_books_; }
+  long frames() const { return frames_; }
+  long flushed() const { return flushed_; }
+  long data_frames() const { return data_frames_; }
+  long held() const { return held_; }
+
+ private:
+  struct Copy {
+    int dst;
+    uint32_t packet;
+  };
+  struct Frame {
+    int src = 0;
+    uint64_t key = 0;
+    int bytes = 0;
+    double next_s = 0;  // its next MAC event (queued) or its settling (on the air)
+    int attempts = 0;
+    long tx = -1;  // on the air: its transmission
+    std::vector<Copy> copies;
+  };
+  struct Node {
+    std::deque<std::unique_ptr<Frame>> queue;  // not yet on the air, head first
+    std::deque<std::unique_ptr<Frame>> air;    // on the air or settling, in start order
+    double own_end = -std::numeric_limits<double>::infinity();
+    double busy_end = -std::numeric_limits<double>::infinity();  // as it senses the air
+  };
+
+  NodeSecond& SecondOf(int node, double t);
+  void Step(int node, double t);  // the node's head frame's event, due at t
+  void Settle(int node);          // its oldest frame on the air is settled: the verdicts
+  void Drop(Frame& f, double t);
+  void ChargeBusy(long tx);
+
+  MacOptions options_;
+  Air air_;
+  Verdict verdict_;
+  Rng rng_;
+  std::vector<Node> nodes_;
+  std::vector<std::map<long, NodeSecond>> node_books_;
+  std::map<std::pair<int, int>, PairBooks> pair_books_;
+  double now_ = 0;
+  long frames_ = 0, held_ = 0, flushed_ = 0, data_frames_ = 0;
+};
+
+}  // namespace wildfire::netlab
