@@ -3,6 +3,7 @@
 with one nftables session (run_swarm.sh --netns runs it in every lab run).
 
   lab_control.py RUN_DIR LAB SCENARIO_JSON [--books DIR] [--initial UAVS_CSV]
+                 [--bin DIR] [--speed X]
 
 SCENARIO_JSON is the run's scenario as the programs print it (`--dump-config --json`): the team's
 size, dt_s and the network: section are read from it, nothing is re-derived. Addresses and the
@@ -37,6 +38,16 @@ the steps of the interval; delay_ms_mean: what the sender's delay stage, whose b
 DIR/delay_wf<LAB>-a<i>.csv, held the pair's packets for in its seconds that ended in the
 interval, empty without a stage).
 
+The channel. With network.radio.channel.mac aloha or csma this process starts the lab's medium
+(DIR/channel_medium of --bin, netlab/channel_medium.cc: one process holding an NFQUEUE in every
+agent's namespace, the run's --speed its time scale), then puts every agent's UDP packets to
+the other agents (198.18.LAB.128/25) into it (iptables-legacy, mangle POSTROUTING, queue 1,
+--queue-bypass: were the medium gone, packets would pass), and writes it every complete step's
+positions. The medium decides, per beacon, one transmission, its collisions and deferral, and the
+range; the distance radio's loss stays the bridge's. At the end it stops the medium, whose books
+are RUN_DIR/channel.csv (per agent and second of the medium's simulated time) and
+RUN_DIR/channel_pairs.csv (per ordered pair), and its log RUN_DIR/logs/lab/channel_medium.log.
+
 The session is one long-lived `nft -i` (renewed every thousand commands:
 scripts/wildfire/nft_session.py); "lab_control: ready" on stdout once the start positions are in
 place. Ends when the run ends (its summary is written) or on SIGTERM, after the last books;
@@ -49,6 +60,7 @@ import os
 import re
 import select
 import signal
+import subprocess
 import sys
 import time
 
@@ -175,11 +187,86 @@ class Schedule:
                                                  spec.replace(",", " "), self.poll()))
 
 
+MEDIUM_QUEUE = 1
+MEDIUM_READY_S = 10.0
+
+
+class Medium:
+    """The lab's shared channel (build/bin/channel_medium) for the run's agents."""
+
+    def __init__(self, run, lab, doc, bin_dir, speed, books_dir, initial):
+        net, uavs = doc["network"], doc["team"]["uavs"]
+        c = net["radio"]["channel"]
+        range_m = net["radio"]["range_m"] or doc["comm"]["range_m"]
+        self.lab, self.uavs = lab, uavs
+        argv = [os.path.join(bin_dir, "channel_medium"), "--mac", c["mac"],
+                "--rate-mbps", repr(c["rate_mbps"]), "--preamble-us", repr(c["preamble_us"]),
+                "--backoff-us", repr(c["backoff_us"]), "--sense-range-m", repr(c["sense_range_m"]),
+                "--queue-packets", str(c["queue_packets"]), "--range-m", repr(range_m),
+                "--queue", str(MEDIUM_QUEUE), "--speed", repr(speed), "--seed", str(doc["seed"]),
+                "--min-frame-bytes", str(c["beacon_bytes"]),
+                "--books-prefix", os.path.join(run, ""), "--positions-stdin"]
+        for i in range(uavs):
+            p = initial.get(i, (0.0, 0.0, 0.0))
+            argv += ["--node", "%s=%s@%r,%r,%r" % (lab_plan.namespace(lab, "agent", i),
+                                                   lab_plan.address(lab, "agent", i), *p)]
+        self.log_path = os.path.join(books_dir or run, "channel_medium.log")
+        self.log = open(self.log_path, "w")
+        self.proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=self.log,
+                                     stderr=subprocess.STDOUT, text=True)
+        try:
+            self.rules(lab, uavs)
+        except (OSError, subprocess.CalledProcessError):
+            self.stop()
+            raise
+
+    def rules(self, lab, uavs):
+        """Waits for the medium to hold every queue, then sends the agents' packets into it."""
+        deadline = time.monotonic() + MEDIUM_READY_S
+        while "channel_medium: queue" not in self.text():
+            if self.proc.poll() is not None or time.monotonic() > deadline:
+                raise OSError("the channel medium did not start: " + self.text().strip())
+            time.sleep(0.02)
+        prefix = "%s.%d.%d/25" % (lab_plan.PREFIX, lab, lab_plan.AGENT_BASE)
+        for i in range(uavs):
+            subprocess.check_call(
+                ["ip", "netns", "exec", lab_plan.namespace(lab, "agent", i), "iptables-legacy",
+                 "-t", "mangle", "-A", "POSTROUTING", "-d", prefix, "-p", "udp", "-j", "NFQUEUE",
+                 "--queue-num", str(MEDIUM_QUEUE), "--queue-bypass"])
+
+    def text(self):
+        with open(self.log_path, errors="replace") as f:
+            return f.read()
+
+    def move(self, pos):
+        if len(pos) < self.uavs or self.proc.poll() is not None:
+            return
+        line = " ".join("%.3f %.3f %.3f" % pos[i] for i in range(self.uavs))
+        try:
+            self.proc.stdin.write(line + "\n")
+            self.proc.stdin.flush()
+        except (BrokenPipeError, OSError):
+            pass
+
+    def stop(self):
+        if self.log.closed:
+            return
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.log.close()
+
+
 class LabController:
     """One lab run's controller: the nft verdict map from the live positions, the partition
     schedule and the books, through one nftables session."""
 
     def __init__(self, run, lab, doc, books_dir):
+        self.medium = None
         net = doc["network"]
         uavs, dt, loss = doc["team"]["uavs"], doc["dt_s"], net["loss"]
         self.run_dir, self.lab, self.uavs, self.dt, self.loss = run, lab, uavs, dt, loss
@@ -307,11 +394,7 @@ class LabController:
 
     def start_from(self, initial):
         """The verdicts of step 0 from the initial team (uavs.csv's form), before any process."""
-        with open(initial) as f:
-            for line in f:
-                v = line.split(",")
-                if v[0] == "0":
-                    self.positions.pos[int(v[1])] = (float(v[2]), float(v[3]), float(v[4]))
+        self.positions.pos.update(start_positions(initial))
         self.positions.step = 0
         self.update(exact=True)
 
@@ -325,6 +408,8 @@ class LabController:
             self.positions.poll()
             if self.positions.take_fresh():
                 self.add_distances()
+                if self.medium is not None:
+                    self.medium.move(self.positions.pos)
                 if self.radio is not None:
                     self.update()
             now = time.monotonic()
@@ -335,8 +420,21 @@ class LabController:
                 break
             select.select([], [], [], SCHEDULE_POLL_S if self.schedule.pending() else POLL_S)
         self.positions.close()
+        if self.medium is not None:
+            self.medium.stop()
         self.take_books()
         self.nft.close()
+
+
+def start_positions(path):
+    """The team's positions at step 0 (uavs.csv's form)."""
+    out = {}
+    with open(path) as f:
+        for line in f:
+            v = line.split(",")
+            if v[0] == "0":
+                out[int(v[1])] = (float(v[2]), float(v[3]), float(v[4]))
+    return out
 
 
 def main(argv):
@@ -346,6 +444,8 @@ def main(argv):
     ap.add_argument("scenario", help="the run's scenario: --dump-config --json")
     ap.add_argument("--books", help="the lab's books (the delay stages' CSVs)")
     ap.add_argument("--initial", help="the team's start positions (uavs.csv's form, step 0)")
+    ap.add_argument("--bin", help="the programs' directory (channel_medium)")
+    ap.add_argument("--speed", type=float, default=1.0, help="the run's --speed")
     a = ap.parse_args(argv)
     with open(a.scenario) as f:
         doc = json.load(f)
@@ -354,12 +454,21 @@ def main(argv):
     control = LabController(a.run_dir, a.lab, doc, a.books)
     if a.initial and control.radio is not None:
         control.start_from(a.initial)
+    if doc["network"]["radio"]["channel"]["mac"] != "none":
+        initial = start_positions(a.initial) if a.initial else {}
+        bin_dir = a.bin or os.environ.get("WILDFIRE_BIN") or os.path.join(
+            os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin")
+        control.medium = Medium(a.run_dir, a.lab, doc, bin_dir, a.speed, a.books, initial)
     print("lab_control: ready", flush=True)
-    control.serve(stop)
+    try:
+        control.serve(stop)
+    finally:
+        if control.medium is not None:
+            control.medium.stop()
 
 
 if __name__ == "__main__":
     try:
         main(sys.argv[1:])
-    except (NftSessionError, OSError, ValueError, KeyError) as e:
+    except (NftSessionError, OSError, ValueError, KeyError, subprocess.CalledProcessError) as e:
         sys.exit("lab_control: %s: %s" % (type(e).__name__, e))

@@ -65,7 +65,8 @@ if(WILDFIRE_WITH_DDS)
   add_executable(cyclone_watch integration/cyclone_watch.c)
   target_link_libraries(cyclone_watch PRIVATE wildfire_cyclone_types CycloneDDS::ddsc)
   foreach(t distributed_equals_inprocess agent_killed agent_rejoin late_joiner late_start hostile_participant secure_team paper_smoke realtime_paper netns_lab swarm_30 swarm_100
-            swarm_failures disk_full dds_floor watch_cyclone live_view netns_delay netns_radio slurm_sweep slurm_team)
+            swarm_failures disk_full dds_floor watch_cyclone live_view netns_delay netns_radio netns_channel slurm_sweep
+            slurm_team)
     add_test(NAME ${t} COMMAND ${WILDFIRE_TEST_LAUNCHER} bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/${t}.sh)
     set_tests_properties(${t} PROPERTIES LABELS integration TIMEOUT ${t240} RUN_SERIAL TRUE
       SKIP_RETURN_CODE 77
@@ -89,6 +90,11 @@ add_executable(delay_hold_test unit/netlab/delay_hold_test.cc)
 target_link_libraries(delay_hold_test PRIVATE wildfire_netlab GTest::gtest_main)
 wildfire_warnings(delay_hold_test)
 wildfire_gtest(delay_hold_test)
+# The lab's channel MAC, on a fake clock.
+add_executable(channel_mac_test unit/netlab/channel_mac_test.cc)
+target_link_libraries(channel_mac_test PRIVATE wildfire_netlab GTest::gtest_main)
+wildfire_warnings(channel_mac_test)
+wildfire_gtest(channel_mac_test)
 
 # The protocol's own tests, both modes: fake transport, fake time.
 foreach(t lockstep_clock_test view_assembler_test lockstep_agent_test lockstep_station_test

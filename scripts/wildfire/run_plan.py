@@ -33,6 +33,9 @@ SWITCHES = {"--realtime": "realtime", "--netns": "netns", "--secure": "secure",
             "--live-hold": "live_hold", "--no-plots": "no_plots", "--quiet": "quiet"}
 # The timing flags, the same for every process (ProtocolTimeouts).
 TIMING = ("deadline_ms", "startup_s", "clock_silence_s", "station_timeout_s")
+# The lab medium's resolution (netlab/channel_medium.cc --min-wall-us): a beacon shorter than this in
+# wall time, at the run's --speed, is refused before anything starts.
+MEDIUM_MIN_WALL_US = 100
 # The network: section that takes effect only in the lab, at its defaults.
 NETWORK_OFF = {"loss": 0.0, "rate_kbit": 0.0, "delay_ms": 0.0, "jitter_ms": 0.0,
                "scope": "agents"}
@@ -189,10 +192,23 @@ class Plan:
         net, o = self.net, self.opts
         radio = net["radio"]["model"]
         mac = net["radio"]["channel"]["mac"]
+        if mac != "none" and o.realtime and not o.netns:
+            raise PlanError("network.radio.channel.mac = %s: free running has the shared channel "
+                            "in the network lab only (--netns; in software: lockstep, "
+                            "wildfire_sim)" % mac)
         if mac != "none" and o.realtime:
-            raise PlanError("network.radio.channel.mac = %s: the shared channel runs in software "
-                            "(lockstep, wildfire_sim) only; free running has no channel yet "
-                            "(mac: none)" % mac)
+            c, speed = net["radio"]["channel"], float(o.speed or 1)
+            wall_us = (c["preamble_us"] + c["beacon_bytes"] * 8 / c["rate_mbps"]) / speed
+            if wall_us < MEDIUM_MIN_WALL_US:
+                raise PlanError("--speed %g: a beacon (network.radio.channel.beacon_bytes = %d) at "
+                                "rate_mbps = %g would be on the air %.1f us of wall time, below "
+                                "the lab medium's resolution of %d us: lower the speed or the rate"
+                                % (speed, c["beacon_bytes"], c["rate_mbps"], wall_us,
+                                   MEDIUM_MIN_WALL_US))
+        if mac != "none" and o.realtime and (net["delay_ms"] > 0 or net["scope"] != "agents"):
+            raise PlanError("network.radio.channel.mac = %s: the lab's medium holds the agents' "
+                            "packets itself; it does not run with network.delay_ms or "
+                            "network.scope: all" % mac)
         if o.netns:
             if self.transport not in (None, "udp"):
                 raise PlanError("--netns runs Fast DDS over UDPv4 only (no --transport %s)"
@@ -352,7 +368,8 @@ class Plan:
     def needs_start_positions(self):
         """The distance radio is in place for the team's start positions before any agent
         sends: a one-step in-process run gives them."""
-        return self.opts.netns and self.net["radio"]["model"] != "fixed"
+        return self.opts.netns and (self.net["radio"]["model"] != "fixed"
+                                    or self.net["radio"]["channel"]["mac"] != "none")
 
     def start_positions_run(self, out):
         return ([os.path.join(self.bin, "wildfire_sim")] + self.opts.scenario_args()
@@ -362,7 +379,9 @@ class Plan:
         """The lab's controller (radio, schedule, books): scripts/lab_control.py."""
         argv = ["/usr/bin/python3", os.path.join(root, "scripts", "lab_control.py"), self.out,
                 str(self.domain), self.scenario_json(), "--books",
-                os.path.join(self.out, "logs", "lab")]
+                os.path.join(self.out, "logs", "lab"), "--bin", self.bin]
+        if self.opts.speed is not None:
+            argv += ["--speed", self.opts.speed]
         return argv + (["--initial", initial] if initial else [])
 
     def live_relay(self, root):

@@ -5,7 +5,7 @@
 2. The processes of a run: start order, the flags every process shares, each one's own, and in
    the lab its namespace and address; the checks the programs make before anything starts.
 3. The refusals that need the scenario: a network: section without --netns, a distance radio in
-   lockstep, a lab of more than 127 agents.
+   lockstep, a channel in free running without the lab, a lab of more than 127 agents.
 4. The lab's plan: addresses, namespaces, the partition statement (netlab.sh prints the same).
 5. The lab controller's reading of the dump: the distance radio's range resolved.
 6. --launcher srun: the fire server and the station on the first node, the agents over the
@@ -161,6 +161,29 @@ def test_distance_radio_needs_free_running(tmp_path):
     assert p.needs_start_positions()
     assert p.start_positions_run("/s")[-6:] == ["--steps", "1", "--out", "/s", "--no-plots",
                                                 "--quiet"]
+
+
+def test_the_channel_in_free_running_is_the_lab_s(tmp_path):
+    cfg = tmp_path / "channel.yaml"
+    cfg.write_text("network: {radio: {channel: {mac: aloha, rate_mbps: 0.5}}}\n")
+    assert not plan(["--config", str(cfg)]).opts.netns  # lockstep: the clock's channel
+    with pytest.raises(PlanError) as e:
+        plan(["--config", str(cfg), "--realtime"])
+    assert str(e.value).startswith("network.radio.channel.mac = aloha: free running has the "
+                                   "shared channel in the network lab only (--netns")
+    p = plan(["--config", str(cfg), "--realtime", "--netns", "--speed", "4"])
+    assert p.needs_start_positions()  # the medium starts from the team's positions
+    argv = p.lab_control("/r", "/s/uavs.csv")
+    assert argv[argv.index("--bin") + 1] == "/b" and argv[argv.index("--speed") + 1] == "4"
+    with pytest.raises(PlanError) as e:  # a 128-byte beacon at 0.5 Mbit/s: 2 068 us of air
+        plan(["--config", str(cfg), "--realtime", "--netns", "--speed", "40"])
+    assert str(e.value).startswith("--speed 40: a beacon (network.radio.channel.beacon_bytes = "
+                                   "128) at rate_mbps = 0.5 would be on the air 51.7 us of wall "
+                                   "time, below the lab medium's resolution of 100 us")
+    cfg.write_text("network: {delay_ms: 5, radio: {channel: {mac: csma, rate_mbps: 1}}}\n")
+    with pytest.raises(PlanError) as e:  # the delay stage and the medium share the hook
+        plan(["--config", str(cfg), "--realtime", "--netns"])
+    assert "does not run with network.delay_ms" in str(e.value)
 
 
 def test_the_lab_holds_127_agents():

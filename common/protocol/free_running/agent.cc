@@ -5,6 +5,7 @@
 
 #include "control/controller.h"
 #include "control/initial_team.h"
+#include "util/rng.h"
 
 namespace wildfire {
 
@@ -18,7 +19,8 @@ FreeRunningAgent::FreeRunningAgent(const Scenario& s, int id, double speed,
       t_(t),
       view_(view),
       out_(out),
-      link_(s.seed, s.comm) {
+      link_(s.seed, s.comm),
+      beacon_offsets_(ChannelOn(s.network)) {
   self_.id = id;
 }
 
@@ -77,7 +79,16 @@ void FreeRunningAgent::Step(double now_s) {
   out.overruns = static_cast<int>(overruns_);
   out.beacon = IsBeaconStep(s_, self_.step);
   SetFootprint(cam_, &out);
-  out_->SendState(out);
+  if (beacon_offsets_) {
+    SendPending();  // an overrun's late state first
+    const uint64_t h = HashWords(s_.seed, static_cast<uint64_t>(Stream::kChannel),
+                                 static_cast<uint64_t>(self_.step), static_cast<uint64_t>(id_));
+    pending_ = std::move(out);
+    has_pending_ = true;
+    send_at_s_ = now_s + ToUnit(h) * period_s_;
+  } else {
+    out_->SendState(out);
+  }
   self_.msgs_dropped = 0;  // losses of the next period
   ++steps_;
 }
@@ -97,6 +108,7 @@ double FreeRunningAgent::Poll(double now_s) {
     return next_join_s_;
   }
   if (state_ != RunState::kRunning) return now_s + t_.idle_poll_s;
+  if (has_pending_ && now_s >= send_at_s_) SendPending();
   if (now_s >= next_step_s_ && !done_) {
     // A loop that starts more than a period late missed its period: counted,
     // and the schedule starts again from now rather than catching up in a burst.
@@ -108,10 +120,16 @@ double FreeRunningAgent::Poll(double now_s) {
     Step(now_s);
     next_step_s_ += period_s_;
   }
-  if (done_) state_ = RunState::kDone;
+  if (done_) SendPending(), state_ = RunState::kDone;
   if (now_s - last_tick_s_ > t_.ClockSilenceSeconds(true, s_.team.uavs))
     state_ = RunState::kClockLost;
-  return next_step_s_;
+  return has_pending_ ? std::min(send_at_s_, next_step_s_) : next_step_s_;
+}
+
+void FreeRunningAgent::SendPending() {
+  if (!has_pending_) return;
+  out_->SendState(pending_);
+  has_pending_ = false;
 }
 
 std::string FreeRunningAgent::Why() const {

@@ -6,7 +6,11 @@
 // position in the sample against its own) and the seeded loss of (seed,
 // receiver, sender, the sender's step), and used while younger than
 // comm.max_age_s. A loop that starts more than a period late is an overrun:
-// counted (and reported in its state), not absorbed.
+// counted (and reported in its state), not absorbed. With a shared channel
+// (network.radio.channel.mac aloha or csma: the lab's medium) a step's state goes out
+// at a seeded offset within its period, u = unit(hash(seed, channel, step, id)) as the
+// clock's software channel draws it: agents that step together would otherwise all
+// transmit at the same instant, every period, and collide.
 #pragma once
 
 #include <map>
@@ -54,6 +58,7 @@ class FreeRunningAgent : public AgentRole {
     double age_s = 0;      // its age on arrival, wall
   };
   void Step(double now_s);
+  void SendPending();
 
   Scenario s_;
   Camera cam_;
@@ -67,6 +72,10 @@ class FreeRunningAgent : public AgentRole {
   UavState self_;
   FrameRef frame_;  // the newest frame announced
   bool done_ = false;
+  bool beacon_offsets_ = false;  // a shared channel: states at their offsets
+  bool has_pending_ = false;
+  StateMsg pending_;
+  double send_at_s_ = 0;
   double next_join_s_ = 0, next_step_s_ = 0, last_tick_s_ = -1, first_poll_s_ = -1;
   std::map<int, Heard> latest_;
   std::map<int, LinkStat> links_;

@@ -14,6 +14,7 @@
 #include "protocol/free_running/agent.h"
 #include "protocol/free_running/clock.h"
 #include "protocol/free_running/station.h"
+#include "util/rng.h"
 
 namespace wildfire {
 namespace {
@@ -260,6 +261,33 @@ TEST_F(FreeRunningAgentTest, SendsItsStateToItsPeersOnlyOnBeaconSteps) {
   ASSERT_EQ(out_.sent.size(), 7u) << "telemetry every step";
   for (const StateMsg& m : out_.sent)
     EXPECT_EQ(m.beacon, m.state.step % 3 == 0) << "step " << m.state.step;
+}
+
+TEST_F(FreeRunningAgentTest, OnASharedChannelSendsEachStateAtItsSeededOffsetInThePeriod) {
+  s_.network.radio.channel.mac = "aloha";
+  ValidateScenario(s_, "test");
+  agent_ = std::make_unique<FreeRunningAgent>(s_, 1, kSpeed, TestTimeouts(), &view_, &out_);
+  const double period = s_.dt_s / kSpeed;
+  agent_->Poll(0);
+  agent_->OnTick(Tick(0), 0);
+  out_.sent.clear();
+  std::vector<double> at;  // when each state went out
+  double now = 0;
+  for (int polls = 0; polls < 200 && at.size() < 5; ++polls) {
+    const size_t before = out_.sent.size();
+    const double wake = agent_->Poll(now);
+    if (out_.sent.size() > before) at.push_back(now);
+    ASSERT_GT(wake, now) << "a wake-up in the past";
+    now = wake;
+  }
+  ASSERT_EQ(at.size(), 5u);
+  EXPECT_EQ(agent_->steps(), 5);
+  for (size_t k = 0; k < at.size(); ++k) {
+    const int step = out_.sent[k].state.step;
+    const double u = ToUnit(HashWords(s_.seed, static_cast<uint64_t>(Stream::kChannel),
+                                      static_cast<uint64_t>(step), 1));
+    EXPECT_NEAR(at[k], k * period + u * period, 1e-9) << "state of step " << step;
+  }
 }
 
 TEST_F(FreeRunningAgentTest, IgnoresItsOwnStateJoinsAndStatesBeforeItFlies) {
