@@ -55,7 +55,7 @@ void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t ke
                         bool data) {
   Advance(t);
   Node& n = nodes_[static_cast<size_t>(src)];
-  ++pair_books_[{src, dst}].copies;
+  Tally(src, dst, t, &PairBooks::copies);
   // A copy of a frame still queued, or on the air, joins it.
   for (auto& f : n.queue)
     if (f->key == key) return f->copies.push_back({dst, packet}), ++held_, void();
@@ -65,7 +65,7 @@ void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t ke
   NodeSecond& sec = SecondOf(src, t);
   if (static_cast<int>(n.queue.size()) >= options_.queue_packets) {
     ++sec.queue_dropped;
-    ++pair_books_[{src, dst}].queue_dropped;
+    Tally(src, dst, t, &PairBooks::queue_dropped);
     verdict_(src, packet, false);
     return;
   }
@@ -180,16 +180,17 @@ void ChannelMac::ChargeBusy(long tx) {
 void ChannelMac::Settle(int node) {
   Node& n = nodes_[static_cast<size_t>(node)];
   Frame& f = *n.air.front();
-  NodeSecond& sec = SecondOf(node, air_.StartOf(f.tx));
+  const double start = air_.StartOf(f.tx);
+  NodeSecond& sec = SecondOf(node, start);
   for (const Copy& c : f.copies) {
-    PairBooks& b = pair_books_[{node, c.dst}];
     const bool heard = air_.Heard(f.tx, c.dst);
-    if (heard)
-      ++b.delivered, ++sec.delivered;
-    else if (air_.Hears(node, c.dst))
-      ++b.collided, ++sec.collided;
-    else
-      ++b.out_of_range;
+    if (heard) {
+      Tally(node, c.dst, start, &PairBooks::delivered), ++sec.delivered;
+    } else if (air_.Hears(node, c.dst)) {
+      Tally(node, c.dst, start, &PairBooks::collided), ++sec.collided;
+    } else {
+      Tally(node, c.dst, start, &PairBooks::out_of_range);
+    }
     verdict_(node, c.packet, heard);
     --held_;
   }
@@ -199,10 +200,15 @@ void ChannelMac::Settle(int node) {
 void ChannelMac::Drop(Frame& f, double t) {
   ++SecondOf(f.src, t).queue_dropped;
   for (const Copy& c : f.copies) {
-    ++pair_books_[{f.src, c.dst}].queue_dropped;
+    Tally(f.src, c.dst, t, &PairBooks::queue_dropped);
     verdict_(f.src, c.packet, false);
     --held_;
   }
+}
+
+void ChannelMac::Tally(int src, int dst, double t, long PairBooks::*what) {
+  ++(pair_books_[{src, dst}].*what);
+  ++(pair_seconds_[{src, dst, static_cast<long>(std::floor(t))}].*what);
 }
 
 void ChannelMac::Flush() {

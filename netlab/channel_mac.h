@@ -23,6 +23,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "radio/channel.h"
@@ -49,7 +50,7 @@ struct NodeSecond {
   long collided = 0;       // copies of its frames lost to an overlap (same)
 };
 
-// Per ordered pair (network.csv): copies handed to the channel and what became of them.
+// Per ordered pair (channel_pairs.csv): copies handed to the channel and what became of them.
 struct PairBooks {
   long copies = 0;
   long delivered = 0;
@@ -90,6 +91,11 @@ class ChannelMac {
   // Books: per node, its seconds from 0 (a map: only the seconds it was active).
   const std::vector<std::map<long, NodeSecond>>& node_books() const { return node_books_; }
   const std::map<std::pair<int, int>, PairBooks>& pair_books() const { return pair_books_; }
+  // The same per ordered pair and second (src, dst, second): a copy in the second it arrived,
+  // its outcome in the second its frame started (or was dropped).
+  const std::map<std::tuple<int, int, long>, PairBooks>& pair_seconds() const {
+    return pair_seconds_;
+  }
   long frames() const { return frames_; }
   long flushed() const { return flushed_; }
   long data_frames() const { return data_frames_; }
@@ -121,6 +127,7 @@ class ChannelMac {
   void Settle(int node);          // its oldest frame on the air is settled: the verdicts
   void Drop(Frame& f, double t);
   void ChargeBusy(long tx);
+  void Tally(int src, int dst, double t, long PairBooks::*what);
 
   MacOptions options_;
   Air air_;
@@ -129,6 +136,7 @@ class ChannelMac {
   std::vector<Node> nodes_;
   std::vector<std::map<long, NodeSecond>> node_books_;
   std::map<std::pair<int, int>, PairBooks> pair_books_;
+  std::map<std::tuple<int, int, long>, PairBooks> pair_seconds_;
   double now_ = 0;
   long frames_ = 0, held_ = 0, flushed_ = 0, data_frames_ = 0;
 };

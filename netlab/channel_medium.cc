@@ -25,9 +25,10 @@
 // --books-prefix P: at the end, Pchannel.csv (per node and simulated second: t_s, node,
 // transmissions, attempts, airtime_ms, busy_share, defer_ms, queue_max, queue_dropped, and
 // delivered and collided: the copies of the frames it started that second) and
-// Pchannel_pairs.csv (per ordered pair: src, dst, copies, delivered, collided, out_of_range,
-// queue_dropped). At SIGTERM/SIGINT it lets go what it holds, writes its books and prints one
-// line: frames, copies, the CPU per copy, and how late it ran its events (mean, max).
+// Pchannel_pairs.csv (per ordered pair and simulated second: t_s, src, dst, copies, delivered,
+// collided, out_of_range, queue_dropped). At SIGTERM/SIGINT it lets go what it holds, writes its
+// books and prints one line: frames, copies, the CPU per copy, and how late it ran its events
+// (mean, max).
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <libnetfilter_queue/libnetfilter_queue.h>
@@ -51,19 +52,14 @@
 #include <vector>
 
 #include "netlab/channel_mac.h"
+#include "netlab/tool.h"
 
 namespace {
 
 namespace nl = wildfire::netlab;
 
-volatile sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-double Mono() {
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+using wildfire::netlab::g_stop;
+double Mono() { return wildfire::netlab::MonotonicSeconds(); }
 
 struct NodeSpec {
   std::string netns;
@@ -192,6 +188,9 @@ struct Medium {
   std::unique_ptr<nl::ChannelMac> mac;
   double t0 = 0;
   long copies = 0, passed = 0;
+  // Set once it stops: what the kernel still hands it (while a queue is unbound, its last
+  // messages are read and dispatched) passes at once, on the queue it came from.
+  bool closing = false;
   double late_sum = 0, late_max = 0;
   long late_n = 0;
   long moves = 0, bad_moves = 0;
@@ -208,6 +207,10 @@ int OnPacket(nfq_q_handle* q, nfgenmsg*, nfq_data* nfa, void* data) {
   const nfqnl_msg_packet_hdr* ph = nfq_get_msg_packet_hdr(nfa);
   if (!ph) return 0;
   const uint32_t id = ntohl(ph->packet_id);
+  if (m.closing) {
+    ++m.passed;
+    return nfq_set_verdict(q, id, NF_ACCEPT, 0, nullptr);
+  }
   unsigned char* pkt = nullptr;
   const int len = nfq_get_payload(nfa, &pkt);
   // IPv4, UDP, to a node: on the channel; anything else passes (and so does a runt).
@@ -341,6 +344,7 @@ void Serve(Medium& m) {
     }
     m.mac->Advance(m.SimNow());
   }
+  m.closing = true;
   m.mac->Flush();
 }
 
@@ -362,10 +366,11 @@ void WriteBooks(const Medium& m) {
   }
   f = std::fopen((m.o.books + "channel_pairs.csv").c_str(), "w");
   if (f) {
-    std::fprintf(f, "src,dst,copies,delivered,collided,out_of_range,queue_dropped\n");
-    for (const auto& [pair, b] : m.mac->pair_books())
-      std::fprintf(f, "%d,%d,%ld,%ld,%ld,%ld,%ld\n", pair.first, pair.second, b.copies, b.delivered,
-                   b.collided, b.out_of_range, b.queue_dropped);
+    std::fprintf(f, "t_s,src,dst,copies,delivered,collided,out_of_range,queue_dropped\n");
+    for (const auto& [key, b] : m.mac->pair_seconds())
+      std::fprintf(f, "%ld,%d,%d,%ld,%ld,%ld,%ld,%ld\n", std::get<2>(key), std::get<0>(key),
+                   std::get<1>(key), b.copies, b.delivered, b.collided, b.out_of_range,
+                   b.queue_dropped);
     std::fclose(f);
   }
 }
@@ -420,10 +425,7 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < m.o.nodes.size(); ++i)
     if (home < 0 || !OpenQueue(m, static_cast<int>(i), home)) return 1;
   close(home);
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
+  wildfire::netlab::StopOnSignals();
   prctl(PR_SET_TIMERSLACK, 1UL);  // its timers to the microsecond, not the default 50 us
   m.t0 = Mono();
   std::printf("channel_medium: queue %d in %zu namespaces, %s at %g Mbit/s, speed %g\n", m.o.queue,

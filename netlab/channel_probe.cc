@@ -28,16 +28,12 @@
 #include <string>
 #include <vector>
 
+#include "netlab/tool.h"
+
 namespace {
 
-volatile sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-double Mono() {
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+using wildfire::netlab::g_stop;
+double Mono() { return wildfire::netlab::MonotonicSeconds(); }
 
 [[noreturn]] void Usage(const std::string& why) {
   std::fprintf(stderr,
@@ -144,9 +140,7 @@ int Sink(const Flags& f) {
   a.sin_port = htons(static_cast<uint16_t>(f.port));
   if (bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
     return std::perror("channel_probe: bind"), 1;
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigaction(SIGTERM, &sa, nullptr);
+  wildfire::netlab::StopOnSignals();
   std::printf("channel_probe: listening\n");
   std::fflush(stdout);
   long got = 0;

@@ -41,17 +41,12 @@
 #include <vector>
 
 #include "netlab/delay_hold.h"
+#include "netlab/tool.h"
 
 namespace {
 
-volatile sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-double Now() {
-  timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+using wildfire::netlab::g_stop;
+double Now() { return wildfire::netlab::MonotonicSeconds(); }
 
 // The stage: the hold (netlab/delay_hold.h) on the kernel's queue, and its books.
 struct Stage {
@@ -240,10 +235,7 @@ int main(int argc, char** argv) {
   nfq_set_mode(st.q, NFQNL_COPY_PACKET, 20);  // the IP header only
   nfq_set_queue_maxlen(st.q, static_cast<uint32_t>(st.options.max_held + 1024));
   nfnl_rcvbufsiz(nfq_nfnlh(h), 8 << 20);
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
+  wildfire::netlab::StopOnSignals();
   std::printf(
       "delay_stage: queue %d, delay %.1f ms, jitter +-%.1f ms (uniform), in order per "
       "destination\n",

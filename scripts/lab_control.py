@@ -46,7 +46,8 @@ the other agents (198.18.LAB.128/25) into it (iptables-legacy, mangle POSTROUTIN
 positions. The medium decides, per beacon, one transmission, its collisions and deferral, and the
 range; the distance radio's loss stays the bridge's. At the end it stops the medium, whose books
 are RUN_DIR/channel.csv (per agent and second of the medium's simulated time) and
-RUN_DIR/channel_pairs.csv (per ordered pair), and its log RUN_DIR/logs/lab/channel_medium.log.
+RUN_DIR/channel_pairs.csv (per ordered pair and second), and its log
+RUN_DIR/logs/lab/channel_medium.log.
 
 The session is one long-lived `nft -i` (renewed every thousand commands:
 scripts/wildfire/nft_session.py); "lab_control: ready" on stdout once the start positions are in
@@ -445,7 +446,8 @@ def main(argv):
     ap.add_argument("--books", help="the lab's books (the delay stages' CSVs)")
     ap.add_argument("--initial", help="the team's start positions (uavs.csv's form, step 0)")
     ap.add_argument("--bin", help="the programs' directory (channel_medium)")
-    ap.add_argument("--speed", type=float, default=1.0, help="the run's --speed")
+    ap.add_argument("--speed", type=float, default=10.0,
+                    help="the run's --speed (free running's default: 10)")
     a = ap.parse_args(argv)
     with open(a.scenario) as f:
         doc = json.load(f)

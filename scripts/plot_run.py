@@ -19,6 +19,10 @@ and, for free-running runs only (a lockstep run's network is the link model):
                   network lab (--netns) the configured loss, and the partitions shaded from cut
                   to heal (partitions.csv); lost and rejoined agents marked
   links.png       receiver x sender: delivery ratio and mean age of the states heard (links.csv)
+  channel.png     with the lab's shared channel (channel.csv, channel_pairs.csv): per second of
+                  the medium's simulated time, the share of time each agent sensed the air busy,
+                  the frames put on the air and the attempts, and the copies delivered, collided
+                  and dropped for a full queue
 The four times default to fire snapshots spread over the run (1000/3000/4000/6000 for the paper run).
 Works on the output of both wildfire_sim and run_swarm.sh. Needs only Debian's numpy and matplotlib.
 """
@@ -518,6 +522,34 @@ def fig_network(run, out):
     plt.close(fig)
 
 
+def fig_channel(run, out):
+    """The lab's shared channel, per second of the medium's simulated time."""
+    nodes = load_csv(os.path.join(run.dir, "channel.csv"))
+    pairs = load_csv(os.path.join(run.dir, "channel_pairs.csv"))
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    for i in sorted(set(nodes["node"].astype(int))):
+        sel = nodes["node"] == i
+        axes[0].plot(nodes["t_s"][sel], nodes["busy_share"][sel], lw=0.8, alpha=0.7)
+    axes[0].set_ylabel("busy share, as each agent senses")
+    secs = np.unique(nodes["t_s"])
+    per = lambda table, col: np.array([table[col][table["t_s"] == t].sum() for t in secs])
+    axes[1].plot(secs, per(nodes, "transmissions"), label="frames on the air")
+    axes[1].plot(secs, per(nodes, "attempts"), label="attempts (CSMA: sensings)")
+    axes[1].set_ylabel("per second")
+    for col in ("delivered", "collided", "out_of_range", "queue_dropped"):
+        axes[2].plot(secs, [pairs[col][pairs["t_s"] == t].sum() for t in secs], label=col.replace("_", " "))
+    axes[2].set_ylabel("copies per second")
+    axes[2].set_xlabel("simulated s (the medium's clock, from the lab's start)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        if ax is not axes[0]:
+            ax.legend(fontsize=8, loc="best")
+    fig.suptitle("The shared channel (%s) -- %s" % (run.cfg.get("network.radio.channel.mac", "?"), run.title))
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
 def fig_links(run, out):
     """Free running: receiver x sender delivery ratio and mean age (links.csv)."""
     path = os.path.join(run.dir, "links.csv")
@@ -586,6 +618,8 @@ def main():
     if run.free_running:
         fig_network(run, os.path.join(out, "network.png"))
         fig_links(run, os.path.join(out, "links.png"))
+    if os.path.exists(os.path.join(a.run_dir, "channel.csv")):
+        fig_channel(run, os.path.join(out, "channel.png"))
     if not a.no_animation:
         animate(run, os.path.join(out, "animation.gif"), a.frames)
     print("figures in " + out)

@@ -36,6 +36,8 @@ TIMING = ("deadline_ms", "startup_s", "clock_silence_s", "station_timeout_s")
 # The lab medium's resolution (netlab/channel_medium.cc --min-wall-us): a beacon shorter than this in
 # wall time, at the run's --speed, is refused before anything starts.
 MEDIUM_MIN_WALL_US = 100
+# Free running's --speed when none is given (common/config/mode_flags.h).
+DEFAULT_SPEED = 10.0
 # The network: section that takes effect only in the lab, at its defaults.
 NETWORK_OFF = {"loss": 0.0, "rate_kbit": 0.0, "delay_ms": 0.0, "jitter_ms": 0.0,
                "scope": "agents"}
@@ -197,7 +199,7 @@ class Plan:
                             "in the network lab only (--netns; in software: lockstep, "
                             "wildfire_sim)" % mac)
         if mac != "none" and o.realtime:
-            c, speed = net["radio"]["channel"], float(o.speed or 1)
+            c, speed = net["radio"]["channel"], float(o.speed or DEFAULT_SPEED)
             wall_us = (c["preamble_us"] + c["beacon_bytes"] * 8 / c["rate_mbps"]) / speed
             if wall_us < MEDIUM_MIN_WALL_US:
                 raise PlanError("--speed %g: a beacon (network.radio.channel.beacon_bytes = %d) at "
@@ -380,8 +382,7 @@ class Plan:
         argv = ["/usr/bin/python3", os.path.join(root, "scripts", "lab_control.py"), self.out,
                 str(self.domain), self.scenario_json(), "--books",
                 os.path.join(self.out, "logs", "lab"), "--bin", self.bin]
-        if self.opts.speed is not None:
-            argv += ["--speed", self.opts.speed]
+        argv += ["--speed", str(self.opts.speed or DEFAULT_SPEED)]
         return argv + (["--initial", initial] if initial else [])
 
     def live_relay(self, root):

@@ -71,7 +71,7 @@ send() {
   done
   for p in "${senders[@]}"; do wait "$p" || fail "a sender of $name failed"; done
   stop_medium "$name"
-  sleep 0.2
+  sleep 1  # what it let go last reached the sink's socket long before (in the verdict's own call)
   kill -TERM $sink; wait $sink || fail "the sink of $name failed"
   local got delivered released
   got="$(sed -n 's/^channel_probe: received \([0-9]*\)$/\1/p' "$WORK/$name.sink")"
@@ -120,7 +120,7 @@ for layout in hidden sensed; do
   medium "$layout" csma "wf$LAB-a0=$sink_addr@0,0,0" "wf$LAB-a1=$(nl addr $LAB agent 1)@-80,0,0" \
     "wf$LAB-a2=$(nl addr $LAB agent 2)@$x2,0,0"
   send "$layout" 8 30 1 2
-  eval "$(awk -F, -v l=$layout 'NR > 1 { d += $4; c += $5 } END { printf "%s_share=%.3f %s_collided=%d", l, c / (d + c), l, c }' "$WORK/$layout.channel_pairs.csv")"
+  eval "$(awk -F, -v l=$layout 'NR > 1 { d += $5; c += $6 } END { printf "%s_share=%.3f %s_collided=%d", l, c / (d + c), l, c }' "$WORK/$layout.channel_pairs.csv")"
 done
 # Out of each other's sensing range a frame collides when the other's starts within an airtime
 # either side (1 - e^(-2 * 0.15) = 0.26 of them, as under ALOHA); in range only when it starts

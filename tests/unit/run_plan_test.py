@@ -166,6 +166,7 @@ def test_distance_radio_needs_free_running(tmp_path):
 def test_the_channel_in_free_running_is_the_lab_s(tmp_path):
     cfg = tmp_path / "channel.yaml"
     cfg.write_text("network: {radio: {channel: {mac: aloha, rate_mbps: 0.5}}}\n")
+    (tmp_path / "fast.yaml").write_text("network: {radio: {channel: {mac: csma}}}\n")
     assert not plan(["--config", str(cfg)]).opts.netns  # lockstep: the clock's channel
     with pytest.raises(PlanError) as e:
         plan(["--config", str(cfg), "--realtime"])
@@ -175,6 +176,9 @@ def test_the_channel_in_free_running_is_the_lab_s(tmp_path):
     assert p.needs_start_positions()  # the medium starts from the team's positions
     argv = p.lab_control("/r", "/s/uavs.csv")
     assert argv[argv.index("--bin") + 1] == "/b" and argv[argv.index("--speed") + 1] == "4"
+    with pytest.raises(PlanError) as e:  # free running's default speed is 10
+        plan(["--config", str(tmp_path / "fast.yaml"), "--realtime", "--netns"])
+    assert str(e.value).startswith("--speed 10: a beacon")
     with pytest.raises(PlanError) as e:  # a 128-byte beacon at 0.5 Mbit/s: 2 068 us of air
         plan(["--config", str(cfg), "--realtime", "--netns", "--speed", "40"])
     assert str(e.value).startswith("--speed 40: a beacon (network.radio.channel.beacon_bytes = "

@@ -147,6 +147,15 @@ def test_bad_spec_refused_before_anything_ran(work, spec, expected):
     refuse(work, spec, expected)
 
 
+def test_free_running_rules_are_the_agent_s(work):
+    """A beacon period is free running's (the agent checks realtime points); lockstep refuses it."""
+    spec = "axes:\n  comm.beacon_period_s: [0, 0.5]\nmodes: [%s]\n"
+    refuse(work, spec % "inprocess", "comm.beacon_period_s = 0.5")
+    rc, so, se = sweep(write(os.path.join(work, "beacon.yaml"), spec % "realtime"), "--out",
+                       os.path.join(work, "beacon_out"), "--dry-run")
+    assert rc == 0 and "2 points, 2 to run" in so + se, so + se
+
+
 def test_mode_the_checkout_lacks_refused(work):
     if run_swarm_lists_netns():
         pytest.skip("run_swarm.sh --help lists --netns")

@@ -140,8 +140,13 @@ class Scenarios:
             args = ["--config", os.path.join(tmpdir, "point.yaml")]
             with open(args[1], "w") as f:
                 f.write(point.scenario)
+        checker = self.sim
+        if point.mode.startswith("realtime"):
+            # Free running's own rules (a beacon period, say): the agent checks them.
+            checker = os.path.join(os.path.dirname(self.sim), "uav_agent")
+            args = args + ["--realtime", "--id", "0", "--domain", "0"]
         try:
-            verdict = scenario.check(self.sim, args)
+            verdict = scenario.check(checker, args)
         except (scenario.ProgramError, subprocess.TimeoutExpired) as e:
             raise SpecError("%s: point %s: %s" % (self.spec_path, point.name, e))
         if not verdict["ok"]:

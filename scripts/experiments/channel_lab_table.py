@@ -1,0 +1,96 @@
+#!/usr/bin/python3
+"""The shared channel over the lab: the table of docs/experiments.md ("The shared channel over
+the lab").
+
+usage: scripts/experiments/channel_lab_table.py SWEEP_DIR [BIN_DIR]
+
+Reads SWEEP_DIR/sweep.csv (scripts/sweep.py scripts/experiments/channel_lab.yaml) and, per
+point, its run's channel.csv (the medium's books), links.csv (the agents' neighbour ages) and
+the medium's last log line; prints one markdown row per point: the beacons' offered load
+G = N x airtime / beacon period, the load the medium carried (all its frames' airtime per
+second, Fast DDS's heartbeats and acknacks included), the share of the due states delivered,
+the mean neighbour age (simulated s, over the states heard), border coverage, the minimum
+separation, and for the every-step points the delivered share of the software channel on the
+same scenario (BIN_DIR/wildfire_sim, default build/bin: lockstep's channel, exact).
+"""
+import csv
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+PREAMBLE_US = 20.0  # network.radio.channel.preamble_us's default, as the points leave it
+DT_S = 0.1
+
+
+def airtime_s(nbytes, rate_mbps):
+    return PREAMBLE_US * 1e-6 + nbytes * 8 / (rate_mbps * 1e6)
+
+
+def carried(run):
+    """The medium's frames' airtime per simulated second (all nodes), over its seconds."""
+    total, seconds = 0.0, set()
+    with open(os.path.join(run, "channel.csv")) as f:
+        for r in csv.DictReader(f):
+            total += float(r["airtime_ms"]) / 1000
+            seconds.add(int(r["t_s"]))
+    return total / max(1, len(seconds))
+
+
+def mean_age(run):
+    heard = age = 0.0
+    with open(os.path.join(run, "links.csv")) as f:
+        for r in csv.DictReader(f):
+            h = float(r["heard"])
+            heard += h
+            age += h * float(r["mean_age_s"] or 0)
+    return age / heard if heard else float("nan")
+
+
+def software_share(bin_dir, r, beacon):
+    with tempfile.TemporaryDirectory() as out:
+        argv = [os.path.join(bin_dir, "wildfire_sim"), "--out", out, "--quiet", "--no-plots",
+                "--seed", r["seed"]]
+        for k, v in (("steps", 600), ("output.fire_every", 0), ("team.uavs", r["team.uavs"]),
+                     ("network.radio.channel.mac", r["network.radio.channel.mac"]),
+                     ("network.radio.channel.rate_mbps", r["network.radio.channel.rate_mbps"]),
+                     ("network.radio.channel.beacon_bytes", beacon)):
+            argv += ["--set", "%s=%s" % (k, v)]
+        subprocess.run(argv, check=True)
+        s = json.load(open(os.path.join(out, "summary.json")))
+        return s["msgs_delivered"] / max(1, s["msgs_delivered"] + s["msgs_dropped"])
+
+
+def main(argv):
+    if len(argv) not in (2, 3):
+        sys.exit("usage: channel_lab_table.py SWEEP_DIR [BIN_DIR]")
+    sweep = argv[1]
+    bin_dir = argv[2] if len(argv) == 3 else os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "bin")
+    beacon = 252
+    print("| UAVs | Mbit/s | mac | beacon | G beacons | G carried | delivered | software | "
+          "neighbour age (s) | border coverage | min separation (m) | medium CPU/copy |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    with open(os.path.join(sweep, "sweep.csv")) as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        if r["status"] != "ok":
+            sys.exit("channel_lab_table.py: point %s did not finish (%s)" % (r["point"], r["status"]))
+        run = os.path.join(sweep, r["run_dir"])
+        n, rate = int(r["team.uavs"]), float(r["network.radio.channel.rate_mbps"])
+        period = float(r["comm.beacon_period_s"]) or DT_S
+        d, x = float(r["msgs_delivered"]), float(r["msgs_dropped"])
+        log = open(os.path.join(run, "logs", "lab", "channel_medium.log")).read()
+        cpu = re.search(r"([0-9.]+) us of CPU a copy", log)
+        soft = ("%.3f" % software_share(bin_dir, r, beacon)) if period == DT_S else ""
+        print("| %d | %g | %s | %s | %.2f | %.2f | %.3f | %s | %.3f | %.3f | %.1f | %s us |" % (
+            n, rate, r["network.radio.channel.mac"], "every step" if period == DT_S else "0.5 s",
+            n * airtime_s(beacon, rate) / period, carried(run), d / (d + x), soft, mean_age(run),
+            float(r["mean_border_covered_frac"]), float(r["min_sep_m"]),
+            cpu.group(1) if cpu else "?"))
+
+
+if __name__ == "__main__":
+    main(sys.argv)
