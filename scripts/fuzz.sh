@@ -15,7 +15,7 @@
 #   (default: 10 s each, every harness, OUT = build-address-undefined/fuzz)
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-all=(scenario_fuzz dds_samples_fuzz view_assembler_fuzz npy_fuzz live_query_fuzz delay_packet_fuzz)
+all=(scenario_fuzz dds_samples_fuzz view_assembler_fuzz npy_fuzz live_query_fuzz delay_packet_fuzz channel_packet_fuzz)
 seconds=10 out="" harnesses=()
 while [ $# -gt 0 ]; do
   case "$1" in
