@@ -14,13 +14,13 @@ uint64_t Fnv(uint64_t h, const unsigned char* p, int n) {
 
 }  // namespace
 
-uint64_t FoldKey(const unsigned char* p, int len, bool* has_data) {
-  if (has_data) *has_data = false;
+uint64_t FoldKey(const unsigned char* p, int len, unsigned* carried) {
+  if (carried) *carried = kNoData;
   constexpr int kHeader = 20;  // "RTPS", version, vendor, GUID prefix
   if (len < kHeader || p[0] != 'R' || p[1] != 'T' || p[2] != 'P' || p[3] != 'S')
     return Fnv(kFnvBasis, p, len);
   uint64_t h = Fnv(kFnvBasis, p + 8, 12);
-  bool data = false;
+  unsigned what = kNoData;
   for (int at = kHeader; at + 4 <= len;) {
     const unsigned char id = p[at], flags = p[at + 1];
     const int length = (flags & 1) ? p[at + 2] | p[at + 3] << 8 : p[at + 2] << 8 | p[at + 3];
@@ -30,13 +30,14 @@ uint64_t FoldKey(const unsigned char* p, int len, bool* has_data) {
     const int tail = id == 0x16 ? 20 : 16;
     if ((id == 0x15 || id == 0x16) && body + 4 + tail <= len) {
       h = Fnv(h, p + body + 8, tail - 4);
-      data = true;
+      what |= kData;
+      if ((p[body + 11] & 0xc0) == 0) what |= kUserData;  // the writer id's entity kind
     }
     if (length == 0) break;  // the last submessage runs to the end of the message
     at = body + length;
   }
-  if (has_data) *has_data = data;
-  return data ? h : Fnv(kFnvBasis, p, len);
+  if (carried) *carried = what;
+  return what ? h : Fnv(kFnvBasis, p, len);
 }
 
 ChannelMac::ChannelMac(const MacOptions& options, std::vector<Vec3> nodes, Verdict verdict)
@@ -52,10 +53,11 @@ NodeSecond& ChannelMac::SecondOf(int node, double t) {
 }
 
 void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
-                        bool data) {
+                        unsigned carried) {
   Advance(t);
   Node& n = nodes_[static_cast<size_t>(src)];
-  Tally(src, dst, t, &PairBooks::copies);
+  const bool user = carried & kUserData;
+  Tally(src, dst, t, user, &PairBooks::copies);
   // A copy of a frame still queued, or on the air, joins it.
   for (auto& f : n.queue)
     if (f->key == key) return f->copies.push_back({dst, packet}), ++held_, void();
@@ -65,7 +67,7 @@ void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t ke
   NodeSecond& sec = SecondOf(src, t);
   if (static_cast<int>(n.queue.size()) >= options_.queue_packets) {
     ++sec.queue_dropped;
-    Tally(src, dst, t, &PairBooks::queue_dropped);
+    Tally(src, dst, t, user, &PairBooks::queue_dropped);
     verdict_(src, packet, false);
     return;
   }
@@ -73,13 +75,14 @@ void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t ke
   f->src = src;
   f->key = key;
   f->bytes = bytes;
+  f->user = user;
   // ALOHA: after the node's own frame. CSMA: at once (its own frame on the air is a busy
   // channel it senses, and it backs off like any other).
   f->next_s = options_.params.mac == Mac::kCsma ? t : std::max(t, n.own_end);
   f->copies.push_back({dst, packet});
   ++held_;
   ++frames_;
-  if (data) ++data_frames_;
+  if (carried & kData) ++data_frames_, data_bytes_ += bytes;
   n.queue.push_back(std::move(f));
   sec.queue_max = std::max(sec.queue_max, static_cast<int>(n.queue.size()));
 }
@@ -180,16 +183,16 @@ void ChannelMac::ChargeBusy(long tx) {
 void ChannelMac::Settle(int node) {
   Node& n = nodes_[static_cast<size_t>(node)];
   Frame& f = *n.air.front();
-  const double start = air_.StartOf(f.tx);
+  const double start = air_.StartOf(f.tx), air = air_.EndOf(f.tx) - start;
   NodeSecond& sec = SecondOf(node, start);
   for (const Copy& c : f.copies) {
     const bool heard = air_.Heard(f.tx, c.dst);
     if (heard) {
-      Tally(node, c.dst, start, &PairBooks::delivered), ++sec.delivered;
+      Tally(node, c.dst, start, f.user, &PairBooks::delivered, air), ++sec.delivered;
     } else if (air_.Hears(node, c.dst)) {
-      Tally(node, c.dst, start, &PairBooks::collided), ++sec.collided;
+      Tally(node, c.dst, start, f.user, &PairBooks::collided, air), ++sec.collided;
     } else {
-      Tally(node, c.dst, start, &PairBooks::out_of_range);
+      Tally(node, c.dst, start, f.user, &PairBooks::out_of_range, air);
     }
     verdict_(node, c.packet, heard);
     --held_;
@@ -200,15 +203,22 @@ void ChannelMac::Settle(int node) {
 void ChannelMac::Drop(Frame& f, double t) {
   ++SecondOf(f.src, t).queue_dropped;
   for (const Copy& c : f.copies) {
-    Tally(f.src, c.dst, t, &PairBooks::queue_dropped);
+    Tally(f.src, c.dst, t, f.user, &PairBooks::queue_dropped);
     verdict_(f.src, c.packet, false);
     --held_;
   }
 }
 
-void ChannelMac::Tally(int src, int dst, double t, long PairBooks::*what) {
-  ++(pair_books_[{src, dst}].*what);
-  ++(pair_seconds_[{src, dst, static_cast<long>(std::floor(t))}].*what);
+void ChannelMac::Tally(int src, int dst, double t, bool user, long PairBooks::*what,
+                       double airtime_s) {
+  PairBooks* books[] = {&pair_books_[{src, dst}],
+                        &pair_seconds_[{src, dst, static_cast<long>(std::floor(t))}],
+                        user ? &user_pair_books_[{src, dst}] : nullptr};
+  for (PairBooks* b : books) {
+    if (!b) continue;
+    ++(b->*what);
+    b->airtime_s += airtime_s;
+  }
 }
 
 void ChannelMac::Flush() {

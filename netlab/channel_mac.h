@@ -57,15 +57,24 @@ struct PairBooks {
   long collided = 0;       // in range, lost to an overlap (or the receiver sending)
   long out_of_range = 0;   // beyond the radio's range
   long queue_dropped = 0;  // the sender's queue was full (or the MAC gave up)
+  double airtime_s = 0;    // the airtime of the frames that carried its copies (heard or not)
+};
+
+// What an RTPS message carries, as FoldKey reads it (bits).
+enum Carried : unsigned {
+  kNoData = 0,
+  kData = 1u << 0,      // a DATA or DATA_FRAG: a sample
+  kUserData = 1u << 1,  // a sample of an application's writer (entity kind 0b00xxxxxx), not of
+                        // Fast DDS's builtin discovery and liveliness endpoints (0b11xxxxxx)
 };
 
 // The key under which the copies of one datagram fold into one frame: for an RTPS message, its
 // sender's GUID prefix and every DATA or DATA_FRAG in it (writer id, sequence number, fragment),
 // so that the copies Fast DDS addresses to each reader (INFO_DST and reader ids differ) are one
 // transmission; for an RTPS message without data (heartbeats, acknacks, gaps: each for its own
-// reader) and any other payload, the payload itself. Never reads past len. *data (if given):
-// whether it carried RTPS data.
-uint64_t FoldKey(const unsigned char* payload, int len, bool* data = nullptr);
+// reader) and any other payload, the payload itself. Never reads past len. *carried (if
+// given): what it carried (Carried bits).
+uint64_t FoldKey(const unsigned char* payload, int len, unsigned* carried = nullptr);
 
 class ChannelMac {
  public:
@@ -76,9 +85,10 @@ class ChannelMac {
 
   // A copy that node src sends to node dst at t (not before the last Advance), of `bytes` on
   // the air and payload key `key`. Runs what was due before t first.
-  // `data`: it carries RTPS data (a sample), counted in data_frames().
+  // `carried`: what it carries (FoldKey): frames of data are counted in data_frames(), copies
+  // of user data are booked in user_pair_books() too.
   void Arrive(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
-              bool data = true);
+              unsigned carried = kData | kUserData);
   // Runs every MAC event and verdict due by t, in time order.
   void Advance(double t);
   // When the next event is due (+inf when nothing is queued or on the air).
@@ -91,6 +101,10 @@ class ChannelMac {
   // Books: per node, its seconds from 0 (a map: only the seconds it was active).
   const std::vector<std::map<long, NodeSecond>>& node_books() const { return node_books_; }
   const std::map<std::pair<int, int>, PairBooks>& pair_books() const { return pair_books_; }
+  // The same, of the copies of user data only (the application's samples: the peer states).
+  const std::map<std::pair<int, int>, PairBooks>& user_pair_books() const {
+    return user_pair_books_;
+  }
   // The same per ordered pair and second (src, dst, second): a copy in the second it arrived,
   // its outcome in the second its frame started (or was dropped).
   const std::map<std::tuple<int, int, long>, PairBooks>& pair_seconds() const {
@@ -99,6 +113,7 @@ class ChannelMac {
   long frames() const { return frames_; }
   long flushed() const { return flushed_; }
   long data_frames() const { return data_frames_; }
+  long data_bytes() const { return data_bytes_; }  // of the data frames, summed
   long held() const { return held_; }
 
  private:
@@ -112,7 +127,8 @@ class ChannelMac {
     int bytes = 0;
     double next_s = 0;  // its next MAC event (queued) or its settling (on the air)
     int attempts = 0;
-    long tx = -1;  // on the air: its transmission
+    long tx = -1;       // on the air: its transmission
+    bool user = false;  // it carries user data
     std::vector<Copy> copies;
   };
   struct Node {
@@ -127,7 +143,9 @@ class ChannelMac {
   void Settle(int node);          // its oldest frame on the air is settled: the verdicts
   void Drop(Frame& f, double t);
   void ChargeBusy(long tx);
-  void Tally(int src, int dst, double t, long PairBooks::*what);
+  // One copy's outcome in the pair books (and the user-data books if `user`), with the airtime
+  // of the frame that carried it.
+  void Tally(int src, int dst, double t, bool user, long PairBooks::*what, double airtime_s = 0);
 
   MacOptions options_;
   Air air_;
@@ -135,10 +153,10 @@ class ChannelMac {
   Rng rng_;
   std::vector<Node> nodes_;
   std::vector<std::map<long, NodeSecond>> node_books_;
-  std::map<std::pair<int, int>, PairBooks> pair_books_;
+  std::map<std::pair<int, int>, PairBooks> pair_books_, user_pair_books_;
   std::map<std::tuple<int, int, long>, PairBooks> pair_seconds_;
   double now_ = 0;
-  long frames_ = 0, held_ = 0, flushed_ = 0, data_frames_ = 0;
+  long frames_ = 0, held_ = 0, flushed_ = 0, data_frames_ = 0, data_bytes_ = 0;
 };
 
 }  // namespace wildfire::netlab

@@ -4,12 +4,17 @@
 // into one frame, runs the nodes' MAC on one Air in the run's simulated time (ChannelMac,
 // netlab/channel_mac.h, on common/radio/channel.h) and lets each copy go (NF_ACCEPT) or drops
 // it once its frame is settled. Packets to addresses that are not nodes pass at once.
+// With --carries user-data only the application's samples (RTPS DATA of a writer that is not
+// one of Fast DDS's builtin endpoints: the peer states) go on the channel; discovery,
+// liveliness, heartbeats and acknacks pass at once, as if on a channel of their own (the
+// software channel carries the peer states alone).
 //
 //   channel_medium --mac aloha|csma --rate-mbps R --node NETNS=ADDR@X,Y,Z [--node ...]
 //                  [--queue N] [--range-m M] [--sense-range-m M] [--preamble-us U]
 //                  [--overhead-bytes B] [--latency-us U] [--backoff-us U] [--queue-packets K]
 //                  [--speed X] [--min-wall-us U] [--min-frame-bytes B] [--seed S]
-//                  [--books-prefix P] [--positions-stdin]
+//                  [--books-prefix P] [--live-books FILE] [--carries all|user-data]
+//                  [--positions-stdin]
 //
 // Simulated time is the wall time since start times --speed: at --speed X every airtime,
 // backoff and latency lasts 1/X of its simulated value in wall time. The medium stamps a
@@ -26,9 +31,15 @@
 // transmissions, attempts, airtime_ms, busy_share, defer_ms, queue_max, queue_dropped, and
 // delivered and collided: the copies of the frames it started that second) and
 // Pchannel_pairs.csv (per ordered pair and simulated second: t_s, src, dst, copies, delivered,
-// collided, out_of_range, queue_dropped). At SIGTERM/SIGINT it lets go what it holds, writes its
+// collided, out_of_range, queue_dropped, airtime_ms: the airtime of the frames that carried
+// the pair's copies). At SIGTERM/SIGINT it lets go what it holds, writes its
 // books and prints one line: frames, copies, the CPU per copy, and how late it ran its events
 // (mean, max).
+//
+// --live-books FILE: every 0.25 s of wall time, and at the end, FILE is replaced (written
+// aside, then renamed) by the running totals per ordered pair of the copies of user data:
+// src,dst,copies,delivered,collided,out_of_range,queue_dropped,airtime_ms. The lab's controller
+// reads it into network.csv, and a killed run keeps the last.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <libnetfilter_queue/libnetfilter_queue.h>
@@ -75,6 +86,8 @@ struct Options {
   double min_wall_s = 100e-6;
   int min_frame_bytes = 64;
   std::string books;
+  std::string live_books;
+  bool user_data_only = false;  // --carries user-data
   bool positions_stdin = false;
 };
 
@@ -85,7 +98,8 @@ struct Options {
                "[--sense-range-m M] [--preamble-us U] [--overhead-bytes B] [--latency-us U] "
                "[--backoff-us U] [--queue-packets K] [--speed X] [--min-wall-us U] "
                "[--min-frame-bytes B] [--seed S] "
-               "[--books-prefix P]\n",
+               "[--books-prefix P] [--live-books FILE] [--carries all|user-data] "
+               "[--positions-stdin]\n",
                why.c_str());
   std::exit(2);
 }
@@ -162,6 +176,12 @@ Options ParseFlags(int argc, char** argv) {
       o.mac.seed = static_cast<uint64_t>(Number(f, v, 0, 1e15));
     } else if (f == "--books-prefix") {
       o.books = v;
+    } else if (f == "--live-books") {
+      o.live_books = v;
+    } else if (f == "--carries") {
+      const std::string c = v;
+      if (c != "all" && c != "user-data") Usage("--carries " + c + ": must be all or user-data");
+      o.user_data_only = c == "user-data";
     } else if (f == "--positions-stdin") {
       o.positions_stdin = true;
       --i;  // a switch: no value
@@ -187,7 +207,7 @@ struct Medium {
   std::unordered_map<uint32_t, int> node_of;  // address (network order) -> node
   std::unique_ptr<nl::ChannelMac> mac;
   double t0 = 0;
-  long copies = 0, passed = 0;
+  long copies = 0, passed = 0, off_channel = 0;
   // Set once it stops: what the kernel still hands it (while a queue is unbound, its last
   // messages are read and dispatched) passes at once, on the queue it came from.
   bool closing = false;
@@ -226,10 +246,14 @@ int OnPacket(nfq_q_handle* q, nfgenmsg*, nfq_data* nfa, void* data) {
     ++m.passed;
     return nfq_set_verdict(q, id, NF_ACCEPT, 0, nullptr);
   }
+  unsigned carried = nl::kNoData;
+  const uint64_t key = nl::FoldKey(pkt + ihl + 8, len - ihl - 8, &carried);
+  if (m.o.user_data_only && !(carried & nl::kUserData)) {
+    ++m.passed, ++m.off_channel;
+    return nfq_set_verdict(q, id, NF_ACCEPT, 0, nullptr);
+  }
   ++m.copies;
-  bool rtps_data = false;
-  const uint64_t key = nl::FoldKey(pkt + ihl + 8, len - ihl - 8, &rtps_data);
-  m.mac->Arrive(m.SimNow(), src, it->second, id, key, len, rtps_data);
+  m.mac->Arrive(m.SimNow(), src, it->second, id, key, len, carried);
   return 0;
 }
 
@@ -304,13 +328,29 @@ void ReadPositions(Medium& m, pollfd& in) {
   if (m.stdin_rest.size() > (1 << 20)) m.stdin_rest.clear(), ++m.bad_moves;
 }
 
+// The running totals of the user data's copies per pair (--live-books), replaced whole.
+void WriteLiveBooks(const Medium& m) {
+  if (m.o.live_books.empty()) return;
+  const std::string aside = m.o.live_books + ".part";
+  FILE* f = std::fopen(aside.c_str(), "w");
+  if (!f) return;
+  std::fprintf(f, "src,dst,copies,delivered,collided,out_of_range,queue_dropped,airtime_ms\n");
+  for (const auto& [pair, b] : m.mac->user_pair_books())
+    std::fprintf(f, "%d,%d,%ld,%ld,%ld,%ld,%ld,%.3f\n", pair.first, pair.second, b.copies,
+                 b.delivered, b.collided, b.out_of_range, b.queue_dropped, 1e3 * b.airtime_s);
+  if (std::fclose(f) == 0) std::rename(aside.c_str(), m.o.live_books.c_str());
+}
+
 void Serve(Medium& m) {
   std::vector<pollfd> fds;
   for (const Queue& q : m.queues) fds.push_back({nfq_fd(q.h), POLLIN, 0});
   const size_t queues = fds.size();
   if (m.o.positions_stdin) fds.push_back({0, POLLIN, 0});
   alignas(8) static char buf[1 << 17];
+  constexpr double kLiveEvery = 0.25;  // wall seconds between two live books
+  double next_live = Mono() + kLiveEvery;
   while (!g_stop) {
+    if (Mono() >= next_live) WriteLiveBooks(m), next_live = Mono() + kLiveEvery;
     const double next = m.mac->NextEvent();
     const double now = m.SimNow();
     timespec ts{0, 200'000'000};
@@ -366,11 +406,12 @@ void WriteBooks(const Medium& m) {
   }
   f = std::fopen((m.o.books + "channel_pairs.csv").c_str(), "w");
   if (f) {
-    std::fprintf(f, "t_s,src,dst,copies,delivered,collided,out_of_range,queue_dropped\n");
+    std::fprintf(f,
+                 "t_s,src,dst,copies,delivered,collided,out_of_range,queue_dropped,airtime_ms\n");
     for (const auto& [key, b] : m.mac->pair_seconds())
-      std::fprintf(f, "%ld,%d,%d,%ld,%ld,%ld,%ld,%ld\n", std::get<2>(key), std::get<0>(key),
+      std::fprintf(f, "%ld,%d,%d,%ld,%ld,%ld,%ld,%ld,%.3f\n", std::get<2>(key), std::get<0>(key),
                    std::get<1>(key), b.copies, b.delivered, b.collided, b.out_of_range,
-                   b.queue_dropped);
+                   b.queue_dropped, 1e3 * b.airtime_s);
     std::fclose(f);
   }
 }
@@ -385,12 +426,15 @@ void PrintBooks(const Medium& m) {
     delivered += b.delivered, collided += b.collided, out += b.out_of_range,
         dropped += b.queue_dropped;
   std::printf(
-      "channel_medium: %ld frames (%ld of RTPS data), %ld copies (%ld delivered, %ld collided, %ld "
+      "channel_medium: %ld frames (%ld of RTPS data, %.0f bytes on average), %ld copies (%ld "
+      "delivered, %ld collided, %ld "
       "out of range, "
-      "%ld queue dropped, %ld released at stop), %ld passed, %.1f us of CPU a copy, events late by "
-      "%.3f ms mean %.3f ms max, %ld moves (%ld malformed)\n",
-      m.mac->frames(), m.mac->data_frames(), m.copies, delivered, collided, out, dropped,
-      m.mac->flushed(), m.passed, m.copies ? 1e6 * cpu / static_cast<double>(m.copies) : 0.0,
+      "%ld queue dropped, %ld released at stop), %ld passed (%ld off the channel), %.1f us of CPU "
+      "a copy, events late by %.3f ms mean %.3f ms max, %ld moves (%ld malformed)\n",
+      m.mac->frames(), m.mac->data_frames(),
+      m.mac->data_frames() ? static_cast<double>(m.mac->data_bytes()) / m.mac->data_frames() : 0.0,
+      m.copies, delivered, collided, out, dropped, m.mac->flushed(), m.passed, m.off_channel,
+      m.copies ? 1e6 * cpu / static_cast<double>(m.copies) : 0.0,
       m.late_n ? 1e3 * m.late_sum / static_cast<double>(m.late_n) : 0.0, 1e3 * m.late_max, m.moves,
       m.bad_moves);
 }
@@ -434,6 +478,7 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   Serve(m);
   WriteBooks(m);
+  WriteLiveBooks(m);
   PrintBooks(m);
   for (Queue& q : m.queues) {
     nfq_destroy_queue(q.q);

@@ -219,6 +219,7 @@ void VisitScenario(Scenario& s, V& v) {
   v.Int("network.radio.channel.beacon_bytes", ch.beacon_bytes, Closed(1, 65507));
   v.Double("network.radio.channel.preamble_us", ch.preamble_us, Closed(0, 1e6));
   v.Double("network.radio.channel.backoff_us", ch.backoff_us, Open(0, 1e6));
+  v.Choice("network.radio.channel.carries", ch.carries, {"all", "user_data"});
   v.Int("output.metrics_every", s.output.metrics_every, AtLeast(1));
   v.Int("output.fire_every", s.output.fire_every, AtLeast(0));
   v.Bool("battery.enabled", s.battery.enabled);

@@ -184,6 +184,10 @@ struct NetworkConfig {
       int beacon_bytes = 128;    // one state on the air: CDR, RTPS, UDP and IP headers
       double preamble_us = 20;   // added to every airtime
       double backoff_us = 100;   // csma: mean of the exponential wait before sensing again
+      // The lab's medium: all (every UDP packet between agents, Fast DDS's discovery,
+      // liveliness, heartbeats and acknacks too) or user_data (the peer states only, the rest
+      // off the channel, as the software channel, which carries the peer states alone).
+      std::string carries = "all";
     } channel;
   } radio;
 };

@@ -99,6 +99,8 @@ network:                    # the network lab (run_swarm.sh --netns) only: real 
       beacon_bytes: 128     # one peer state on the air, headers (RTPS, UDP, IP) included
       preamble_us: 20.0     # added to every airtime
       backoff_us: 100.0     # csma: mean of the exponential wait before sensing again
+      carries: all          # the lab's medium: all (Fast DDS's own traffic on the air too) |
+                            # user_data (the peer states alone, as the software channel)
 
 battery:                    # limited flight time (not in the paper; its future work): off
   enabled: false            # on: each UAV flies on a battery, returns to its pad, charges, and

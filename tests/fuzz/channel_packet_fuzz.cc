@@ -8,7 +8,8 @@
 //   - no fault (FoldKey never reads past a packet, whatever it claims of itself);
 //   - every packet gets exactly one verdict, never before it arrived;
 //   - at the end, after Flush, nothing is held and verdicts = arrivals; the pair books add up
-//     (copies = delivered + collided + out of range + queue dropped + released at the end).
+//     (copies = delivered + collided + out of range + queue dropped + released at the end), and
+//     the user data's books lie within them.
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -60,11 +61,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const unsigned char* payload = data + at + 1;
     at += 1 + static_cast<size_t>(len);
     if (src == dst) continue;
-    bool rtps = false;
-    const uint64_t key = wildfire::netlab::FoldKey(payload, len, &rtps);
+    unsigned carried = wildfire::netlab::kNoData;
+    const uint64_t key = wildfire::netlab::FoldKey(payload, len, &carried);
+    if ((carried & wildfire::netlab::kUserData) && !(carried & wildfire::netlab::kData))
+      Bug("user data that is not data");
     const uint32_t id = next_id++;
     arrived[{src, id}] = now;
-    mac.Arrive(now, src, dst, id, key, 28 + len, rtps);
+    mac.Arrive(now, src, dst, id, key, 28 + len, carried);
   }
   mac.Flush();
   if (mac.held() != 0) Bug("packets held after the flush");
@@ -76,5 +79,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   if (copies != static_cast<long>(arrived.size()) || accounted + mac.flushed() != copies)
     Bug("the pair books do not add up");
+  for (const auto& [pair, u] : mac.user_pair_books()) {
+    const auto& b = mac.pair_books().at(pair);
+    if (u.copies > b.copies || u.delivered > b.delivered || u.collided > b.collided ||
+        u.airtime_s > b.airtime_s + 1e-9 ||
+        u.delivered + u.collided + u.out_of_range + u.queue_dropped > u.copies)
+      Bug("the user data's books are not within the pair's");
+  }
   return 0;
 }

@@ -34,14 +34,17 @@ struct Verdicts {
 
 // An RTPS message as Fast DDS sends a best-effort sample to one reader: header (sender's GUID
 // prefix), INFO_DST (the reader's participant), DATA (reader id, writer id, sequence number).
-std::vector<unsigned char> Rtps(unsigned char dst, unsigned char reader, uint32_t sn) {
+// `kind`: the writer's entity kind (0x03: an application's writer without a key; 0xc2: a
+// builtin one, e.g. discovery's).
+std::vector<unsigned char> Rtps(unsigned char dst, unsigned char reader, uint32_t sn,
+                                unsigned char kind = 0x03) {
   std::vector<unsigned char> m = {'R', 'T', 'P', 'S', 2, 3, 1, 15};
   m.insert(m.end(), 12, 0xaa);                          // GUID prefix
   m.insert(m.end(), {0x0e, 0x01, 12, 0});               // INFO_DST, little endian, 12 bytes
   m.insert(m.end(), 12, dst);                           //   the reader's participant
   m.insert(m.end(), {0x15, 0x05, 24, 0, 0, 0, 16, 0});  // DATA, 24 bytes; extra flags, to QoS
   m.insert(m.end(), {0, 0, 0, reader});                 //   reader id
-  m.insert(m.end(), {0, 0, 1, 3});                      //   writer id
+  m.insert(m.end(), {0, 0, 1, kind});                   //   writer id
   m.insert(m.end(), {0, 0, 0, 0, static_cast<unsigned char>(sn), 0, 0, 0});  // SN
   m.insert(m.end(), {0, 1, 0, 0});                                           //   payload
   return m;
@@ -49,9 +52,9 @@ std::vector<unsigned char> Rtps(unsigned char dst, unsigned char reader, uint32_
 
 TEST(FoldKeyTest, TheCopiesOfOneSampleForTwoReadersShareAKeyAndNothingElseDoes) {
   const auto a = Rtps(1, 7, 5), b = Rtps(2, 9, 5), next = Rtps(1, 7, 6);
-  bool data = false;
+  unsigned data = kNoData;
   const uint64_t ka = FoldKey(a.data(), static_cast<int>(a.size()), &data);
-  EXPECT_TRUE(data);
+  EXPECT_EQ(data, kData | kUserData);
   EXPECT_EQ(ka, FoldKey(b.data(), static_cast<int>(b.size()))) << "other reader, same sample";
   EXPECT_NE(ka, FoldKey(next.data(), static_cast<int>(next.size()))) << "the next sample";
   // No data (an acknack or heartbeat is for its reader alone): the whole payload is the key.
@@ -61,7 +64,11 @@ TEST(FoldKeyTest, TheCopiesOfOneSampleForTwoReadersShareAKeyAndNothingElseDoes) 
   hb2[30] = 2;  // another reader's participant
   EXPECT_NE(FoldKey(hb.data(), static_cast<int>(hb.size()), &data),
             FoldKey(hb2.data(), static_cast<int>(hb2.size())));
-  EXPECT_FALSE(data);
+  EXPECT_EQ(data, kNoData);
+  // A builtin endpoint's sample (discovery, liveliness) is data, not user data.
+  const auto spdp = Rtps(1, 7, 5, 0xc2);
+  FoldKey(spdp.data(), static_cast<int>(spdp.size()), &data);
+  EXPECT_EQ(data, kData);
   // A message that claims more than it has: read within its bytes (ASan would say).
   for (size_t n = 0; n < a.size(); ++n) FoldKey(a.data(), static_cast<int>(n));
 }
@@ -83,6 +90,29 @@ TEST(ChannelMacTest, TheCopiesOfOneDatagramAreOneFrameAndEachReceiverHearsIt) {
   EXPECT_EQ(mac.node_books()[0].at(0).transmissions, 1);
   EXPECT_EQ(mac.node_books()[0].at(0).delivered, 2);
   EXPECT_EQ(mac.held(), 0);
+  // Each pair's books carry the frame's airtime once (1 ms); the user data's books are these.
+  for (int dst : {1, 2}) {
+    EXPECT_NEAR(mac.pair_books().at({0, dst}).airtime_s, 1e-3, 1e-12);
+    EXPECT_EQ(mac.user_pair_books().at({0, dst}).delivered, 1);
+  }
+}
+
+TEST(ChannelMacTest, OnlyCopiesOfUserDataAreInTheUserDataBooks) {
+  Verdicts v;
+  ChannelMac mac(Options(Mac::kAloha), kClique, v.Sink());
+  mac.Arrive(0.0, 0, 1, 1, 42, 125, kData);    // a builtin sample (discovery)
+  mac.Arrive(0.0, 0, 2, 2, 43, 125, kNoData);  // a heartbeat
+  mac.Arrive(0.0, 0, 1, 3, 44, 125);           // a peer state
+  mac.Advance(1.0);
+  EXPECT_EQ(mac.data_frames(), 2);
+  EXPECT_EQ(mac.data_bytes(), 250);
+  EXPECT_EQ(mac.pair_books().at({0, 1}).delivered, 2);
+  ASSERT_EQ(mac.user_pair_books().size(), 1u);
+  const PairBooks& user = mac.user_pair_books().at({0, 1});
+  EXPECT_EQ(user.copies, 1);
+  EXPECT_EQ(user.delivered, 1);
+  EXPECT_NEAR(user.airtime_s, 1e-3, 1e-12);
+  EXPECT_EQ(v.got.size(), 3u);
 }
 
 TEST(ChannelMacTest, AlohaLosesOverlapsAndANodeSendsItsFramesOneAtATime) {
