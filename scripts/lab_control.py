@@ -32,11 +32,16 @@ confirmed it).
 
 The books. Every second of wall time, and once at the end, the bridge's counters (RTPS user-data
 packets per ordered pair, before and after its drops) go to RUN_DIR/network.csv:
-t_s,src,dst,dist_m,packets,dropped,delay_ms_mean, a row for each pair that carried a packet in
-the interval (t_s: the run's simulated time at the sample; dist_m: the pair's mean distance over
-the steps of the interval; delay_ms_mean: what the sender's delay stage, whose books are
-DIR/delay_wf<LAB>-a<i>.csv, held the pair's packets for in its seconds that ended in the
-interval, empty without a stage).
+t_s,src,dst,dist_m,packets,dropped,delay_ms_mean,collided,queue_dropped,out_of_range,airtime_ms,
+a row for each pair that carried a packet in the interval (t_s: the run's simulated time at the
+sample; dist_m: the pair's mean distance over the steps of the interval; delay_ms_mean: what the
+sender's delay stage, whose books are DIR/delay_wf<LAB>-a<i>.csv, held the pair's packets for in
+its seconds that ended in the interval, empty without a stage). The last four are the channel's,
+empty without one: of the peer states' copies the pair offered the medium, those it dropped
+before the bridge (collided; its sender's queue full; beyond the range) and the airtime of the
+frames that carried them, in simulated ms, from the medium's live books (DIR/channel_live.csv,
+running totals per pair, replaced every 0.25 s); with a channel, packets and dropped are what
+passed the medium and what the bridge's p(d) dropped of those.
 
 The channel. With network.radio.channel.mac aloha or csma this process starts the lab's medium
 (DIR/channel_medium of --bin, netlab/channel_medium.cc: one process holding an NFQUEUE in every
@@ -46,7 +51,8 @@ the other agents (198.18.LAB.128/25) into it (iptables-legacy, mangle POSTROUTIN
 positions. The medium decides, per beacon, one transmission, its collisions and deferral, and the
 range; the distance radio's loss stays the bridge's. At the end it stops the medium, whose books
 are RUN_DIR/channel.csv (per agent and second of the medium's simulated time) and
-RUN_DIR/channel_pairs.csv (per ordered pair and second), and its log
+RUN_DIR/channel_pairs.csv (per ordered pair and second), its running totals the channel
+columns of network.csv (above), and its log
 RUN_DIR/logs/lab/channel_medium.log.
 
 The session is one long-lived `nft -i` (renewed every thousand commands:
@@ -55,6 +61,7 @@ place. Ends when the run ends (its summary is written) or on SIGTERM, after the 
 bounded by a day.
 """
 import argparse
+import csv
 import json
 import math
 import os
@@ -206,12 +213,15 @@ class Medium:
                 "--queue-packets", str(c["queue_packets"]), "--range-m", repr(range_m),
                 "--queue", str(MEDIUM_QUEUE), "--speed", repr(speed), "--seed", str(doc["seed"]),
                 "--min-frame-bytes", str(c["beacon_bytes"]),
+                "--carries", c["carries"].replace("_", "-"),
                 "--books-prefix", os.path.join(run, ""), "--positions-stdin"]
         for i in range(uavs):
             p = initial.get(i, (0.0, 0.0, 0.0))
             argv += ["--node", "%s=%s@%r,%r,%r" % (lab_plan.namespace(lab, "agent", i),
                                                    lab_plan.address(lab, "agent", i), *p)]
         self.log_path = os.path.join(books_dir or run, "channel_medium.log")
+        self.live_path = os.path.join(books_dir or run, "channel_live.csv")
+        argv += ["--live-books", self.live_path]
         self.log = open(self.log_path, "w")
         self.proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=self.log,
                                      stderr=subprocess.STDOUT, text=True)
@@ -238,6 +248,21 @@ class Medium:
     def text(self):
         with open(self.log_path, errors="replace") as f:
             return f.read()
+
+    def totals(self):
+        """(src, dst) -> [copies, collided, queue_dropped, out_of_range, airtime_ms] of the peer
+        states so far (the medium's live books: replaced whole every 0.25 s, and at its end)."""
+        out = {}
+        try:
+            with open(self.live_path) as f:
+                rows = list(csv.DictReader(f))
+        except OSError:
+            return out
+        for r in rows:
+            out[(int(r["src"]), int(r["dst"]))] = [
+                int(r["copies"]), int(r["collided"]), int(r["queue_dropped"]),
+                int(r["out_of_range"]), float(r["airtime_ms"])]
+        return out
 
     def move(self, pos):
         if len(pos) < self.uavs or self.proc.poll() is not None:
@@ -280,8 +305,9 @@ class LabController:
         self.radio_f = open(os.path.join(run, "radio.csv"), "w", buffering=1)
         self.radio_f.write("wall_s,step,lag_steps,pairs_changed,apply_ms\n")
         self.books = open(os.path.join(run, "network.csv"), "w", buffering=1)
-        self.books.write("t_s,src,dst,dist_m,packets,dropped,delay_ms_mean\n")
-        self.last_tx, self.last_rx = {}, {}
+        self.books.write("t_s,src,dst,dist_m,packets,dropped,delay_ms_mean,"
+                         "collided,queue_dropped,out_of_range,airtime_ms\n")
+        self.last_tx, self.last_rx, self.last_channel = {}, {}, {}
         self.t0 = time.monotonic()
         self.dist_sum = {}  # by ordered pair: [sum, steps] of its distance over the books' interval
         self.stages = [(i, Tail(os.path.join(books_dir, "delay_%s.csv"
@@ -374,21 +400,40 @@ class LabController:
             started - self.t0, applied, max(0, self.positions.seen - applied),
             max(len(old), len(new)), apply_ms))
 
+    def channel_books(self):
+        """(src, dst) -> the channel's columns of network.csv over the interval (the peer states'
+        copies it dropped, by cause, and the airtime that carried them), for each pair that
+        offered it a copy; {} without a channel."""
+        if self.medium is None:
+            return {}
+        out = {}
+        totals = self.medium.totals()
+        for pair, now in totals.items():
+            last = self.last_channel.get(pair, [0, 0, 0, 0, 0.0])
+            if now != last:
+                out[pair] = "%d,%d,%d,%.3f" % (now[1] - last[1], now[2] - last[2],
+                                               now[3] - last[3], now[4] - last[4])
+        self.last_channel.update(totals)
+        return out
+
     def take_books(self):
         tx, rx = self.counters("tx"), self.counters("rx")
         delays = self.stage_delays()
+        channel = self.channel_books()
+        none = ",,," if self.medium is None else "0,0,0,0.000"  # no channel; nothing dropped
         t_s = max(self.positions.step, 0) * self.dt
-        for pair in sorted(tx):
-            sent = tx[pair] - self.last_tx.get(pair, 0)
-            if sent <= 0:
+        for pair in sorted(set(tx) | set(channel)):
+            sent = tx.get(pair, 0) - self.last_tx.get(pair, 0)
+            if sent <= 0 and pair not in channel:
                 continue
             got = rx.get(pair, 0) - self.last_rx.get(pair, 0)
             acc = self.dist_sum.get(pair)
             d = acc[0] / acc[1] if acc and acc[1] else self.dist(*pair)
             held = delays.get(pair)
-            self.books.write("%g,%d,%d,%s,%d,%d,%s\n" % (
-                t_s, pair[0], pair[1], "" if d is None else "%.2f" % d, sent, max(0, sent - got),
-                "%.2f" % (held[1] / held[0]) if held else ""))
+            self.books.write("%g,%d,%d,%s,%d,%d,%s,%s\n" % (
+                t_s, pair[0], pair[1], "" if d is None else "%.2f" % d, max(0, sent),
+                max(0, sent - got), "%.2f" % (held[1] / held[0]) if held else "",
+                channel.get(pair, none)))
         self.last_tx.update(tx)
         self.last_rx.update(rx)
         self.dist_sum.clear()

@@ -484,9 +484,11 @@ def load_partitions(run):
 
 
 def fig_network(run, out):
-    """Free running: what the network delivered, over time."""
+    """Free running: what the network delivered, over time (and, over the lab with a shared
+    channel, what became of the peer states' copies: network.csv's channel columns)."""
     m = run.m
-    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    books = channel_books(run)
+    fig, axes = plt.subplots(4 if books else 3, 1, figsize=(10, 12 if books else 9), sharex=True)
     axes[0].step(m["step"], m["comm_components"], where="post", label="range-only components (|p_i - p_j| <= %g m)" % run.r)
     axes[0].step(m["step"], m["heard_components"], where="post",
                  label="components of the links that delivered (state younger than %g s)" % run.max_age)
@@ -498,9 +500,23 @@ def fig_network(run, out):
     axes[1].set_ylabel("age [simulated s]")
     axes[2].plot(m["step"], m["overruns"], label="agent loops that missed their period (cumulative)")
     axes[2].set_ylabel("overruns")
-    axes[2].set_xlabel("step")
+    if books:
+        steps, fates, airtime = books
+        # Each row closes its interval: its counts are of the steps before it.
+        for name, counts in fates.items():
+            axes[3].step(steps, counts, where="pre", label=name)
+        axes[3].set_ylabel("peer-state copies per interval")
+        top = max(1.0, max(float(np.max(c)) for c in fates.values()))
+        axes[3].set_ylim(-0.4 * top, 1.05 * top)  # room below for the legend
+        twin = axes[3].twinx()
+        twin.step(steps, airtime, where="pre", color="0.4", lw=0.8, ls="--",
+                  label="airtime that carried them")
+        twin.set_ylabel("airtime [simulated ms]")
+        twin.set_ylim(bottom=0)
+    axes[-1].set_xlabel("step")
     loss = run.cfg.get("network.loss", 0.0)
-    lab = os.path.exists(os.path.join(run.dir, "partitions.csv")) or loss
+    lab = os.path.exists(os.path.join(run.dir, "network.csv")) or \
+        os.path.exists(os.path.join(run.dir, "partitions.csv")) or loss
     for k, (cut, heal, groups) in enumerate(load_partitions(run)):
         end = heal if heal is not None else run.steps
         for ax in axes:
@@ -514,12 +530,42 @@ def fig_network(run, out):
     for ax in axes:
         ax.legend(fontsize=8, loc="best")
         ax.grid(alpha=0.3)
-    where = ("network lab: packet loss %g%s" % (loss, ", a partition" if load_partitions(run) else "")) if lab \
+    if books:  # one legend for both of the channel panel's axes
+        (h0, l0), (h1, l1) = axes[3].get_legend_handles_labels(), twin.get_legend_handles_labels()
+        axes[3].legend(h0 + h1, l0 + l1, fontsize=8, loc="lower left", ncol=3)
+    mac = run.cfg.get("network.radio.channel.mac", "none")
+    where = ("network lab: packet loss %g%s%s" % (
+        loss, ", a partition" if load_partitions(run) else "",
+        ", a shared %s channel" % mac if mac != "none" else "")) if lab \
         else "loopback (comm.loss %g, the seeded model)" % run.cfg.get("comm.loss", 0.0)
     fig.suptitle("The network -- %s -- %s" % (where, run.title))
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
+
+
+def channel_books(run):
+    """network.csv's channel columns summed over the pairs per books interval: (steps, {fate:
+    copies}, airtime ms), or None (no lab, or no channel)."""
+    path = os.path.join(run.dir, "network.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(f) if r.get("collided")]
+    if not rows:
+        return None
+    times = sorted({float(r["t_s"]) for r in rows})
+    at = {t: k for k, t in enumerate(times)}
+    fates = {"passed the channel (to the bridge)": "packets", "lost on the bridge (p(d))": "dropped",
+             "collided": "collided", "sender's queue full": "queue_dropped", "beyond the range": "out_of_range"}
+    counts = {name: np.zeros(len(times)) for name in fates}
+    airtime = np.zeros(len(times))
+    for r in rows:
+        k = at[float(r["t_s"])]
+        for name, col in fates.items():
+            counts[name][k] += float(r[col])
+        airtime[k] += float(r["airtime_ms"])
+    return np.array(times) / run.dt, counts, airtime
 
 
 def fig_channel(run, out):
