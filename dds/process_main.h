@@ -39,7 +39,7 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
     }
     o.scenario.CheckJsonUse(check_only);
     const Scenario s = o.scenario.Resolve();
-    if (o.scenario.dump_config) {
+    if (o.scenario.Dumps()) {
       std::fputs(o.scenario.Dump(s).c_str(), stdout);
       return 0;
     }

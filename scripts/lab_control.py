@@ -5,6 +5,9 @@ with one nftables session (run_swarm.sh --netns runs it in every lab run).
   lab_control.py RUN_DIR LAB SCENARIO_JSON [--books DIR] [--initial UAVS_CSV]
                  [--bin DIR] [--speed X]
 
+DIR (--bin, else $WILDFIRE_BIN, else build/bin) holds the programs it asks: wildfire_sim (the
+radio's p(d)) and channel_medium.
+
 SCENARIO_JSON is the run's scenario as the programs print it (`--dump-config --json`): the team's
 size, dt_s and the network: section are read from it, nothing is re-derived. Addresses and the
 bridge's statements are the lab's plan (scripts/wildfire/lab.py).
@@ -15,9 +18,10 @@ up sets every pair to network.loss). With network.radio.model = distance this pr
 pair's level at 200 p(d), moved when it is HYSTERESIS levels off (or the pair crosses the
 range), where d is the pair's distance in the ground station's latest complete step of
 RUN_DIR/uavs.csv (complete when every UAV has its row, or the next step begins; before the
-first, the team's start positions, step 0 of UAVS_CSV) and
-
-    p(d) = loss + (loss_at_range - loss) (d / range_m)^exponent   for d <= range_m, 1 beyond.
+first, the team's start positions, step 0 of UAVS_CSV) and p(d) is the software radio's own
+(common/comm/link_model.cc, 1 beyond the range): DIR/wildfire_sim of --bin prints it from the
+scenario (`--radio-table`: p at 2001 distances from 0 to the range), and this process
+interpolates between them, so the formula is written once, in C++.
 
 Each update is one nftables transaction holding only the pairs whose interval changed, so the
 network always has one consistent picture. Every update is a row of RUN_DIR/radio.csv: wall_s,
@@ -140,23 +144,42 @@ class Positions:
             self.step, self.pos, self.open = self.open_step, self.open, {}
 
 
+class RadioTable:
+    """The distance radio's p(d) as the programs print it (--radio-table): range_m, step_m,
+    loss[k] = p(k step_m)."""
+
+    def __init__(self, table):
+        self.range_m, self.step_m, self.loss = table["range_m"], table["step_m"], table["loss"]
+        if not (self.range_m > 0 and self.step_m > 0 and len(self.loss) >= 2):
+            raise ValueError("a radio table without a range or distances: %r" % table)
+
+    def p(self, d):
+        """p(d), linear between the table's distances; 1 beyond the range."""
+        if d > self.range_m:
+            return 1.0
+        x = max(0.0, d) / self.step_m
+        k = min(int(x), len(self.loss) - 2)
+        return self.loss[k] + (x - k) * (self.loss[k + 1] - self.loss[k])
+
+
 def level(d, loss, radio):
     if radio is None:
         return int(loss * LEVELS + 0.5)
-    range_m, at_range, exponent = radio
-    if d > range_m:
+    if d > radio.range_m:
         return LEVELS
-    p = loss + (at_range - loss) * (d / range_m) ** exponent
-    return min(LEVELS - 1, max(0, int(p * LEVELS + 0.5)))  # within range never all
+    return min(LEVELS - 1, max(0, int(radio.p(d) * LEVELS + 0.5)))  # within range never all
 
 
-def distance_radio(doc):
-    """(range_m, loss_at_range, exponent) of the scenario's distance radio (range_m 0: the
-    controller's comm.range_m), None for the fixed one."""
-    r = doc["network"]["radio"]
-    if r["model"] != "distance":
+def distance_radio(doc, scenario_path, bin_dir):
+    """The scenario's distance radio (RadioTable, from DIR/wildfire_sim of bin_dir on the
+    scenario's file), None for the fixed one."""
+    if doc["network"]["radio"]["model"] != "distance":
         return None
-    return (r["range_m"] or doc["comm"]["range_m"], r["loss_at_range"], r["exponent"])
+    out = subprocess.run([os.path.join(bin_dir, "wildfire_sim"), "--config", scenario_path,
+                          "--radio-table"], capture_output=True, text=True, timeout=60)
+    if out.returncode != 0:
+        raise ValueError("the radio's table: %s" % (out.stderr.strip() or out.returncode))
+    return RadioTable(json.loads(out.stdout))
 
 
 class Schedule:
@@ -291,12 +314,12 @@ class LabController:
     """One lab run's controller: the nft verdict map from the live positions, the partition
     schedule and the books, through one nftables session."""
 
-    def __init__(self, run, lab, doc, books_dir):
+    def __init__(self, run, lab, doc, books_dir, radio):
         self.medium = None
         net = doc["network"]
         uavs, dt, loss = doc["team"]["uavs"], doc["dt_s"], net["loss"]
         self.run_dir, self.lab, self.uavs, self.dt, self.loss = run, lab, uavs, dt, loss
-        self.radio = distance_radio(doc)
+        self.radio = radio
         self.nft = NftSession(lab_plan.bridge(lab))
         self.schedule = Schedule(run, lab, dt, net["partitions"])
         self.positions = Positions(os.path.join(run, "uavs.csv"), uavs)
@@ -490,7 +513,7 @@ def main(argv):
     ap.add_argument("scenario", help="the run's scenario: --dump-config --json")
     ap.add_argument("--books", help="the lab's books (the delay stages' CSVs)")
     ap.add_argument("--initial", help="the team's start positions (uavs.csv's form, step 0)")
-    ap.add_argument("--bin", help="the programs' directory (channel_medium)")
+    ap.add_argument("--bin", help="the programs' directory (wildfire_sim, channel_medium)")
     ap.add_argument("--speed", type=float, default=10.0,
                     help="the run's --speed (free running's default: 10)")
     a = ap.parse_args(argv)
@@ -498,13 +521,14 @@ def main(argv):
         doc = json.load(f)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-    control = LabController(a.run_dir, a.lab, doc, a.books)
+    bin_dir = a.bin or os.environ.get("WILDFIRE_BIN") or os.path.join(
+        os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin")
+    control = LabController(a.run_dir, a.lab, doc, a.books,
+                            distance_radio(doc, a.scenario, bin_dir))
     if a.initial and control.radio is not None:
         control.start_from(a.initial)
     if doc["network"]["radio"]["channel"]["mac"] != "none":
         initial = start_positions(a.initial) if a.initial else {}
-        bin_dir = a.bin or os.environ.get("WILDFIRE_BIN") or os.path.join(
-            os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin")
         control.medium = Medium(a.run_dir, a.lab, doc, bin_dir, a.speed, a.books, initial)
     print("lab_control: ready", flush=True)
     try:

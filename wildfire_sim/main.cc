@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     }
     o.scenario.CheckJsonUse(check_only);
     const Scenario s = o.scenario.Resolve();
-    if (o.scenario.dump_config) {
+    if (o.scenario.Dumps()) {
       std::fputs(o.scenario.Dump(s).c_str(), stdout);
       return 0;
     }

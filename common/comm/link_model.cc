@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "config/load_scenario.h"
 #include "util/rng.h"
 
 namespace wildfire {
@@ -74,6 +76,30 @@ std::vector<NeighborPose> LinkModel::Receive(int receiver, const Vec3& self_then
     out.push_back({s.id, s.p, s.phase});
   }
   return out;
+}
+
+}  // namespace wildfire
+
+namespace wildfire {
+
+std::string RadioTableJson(const Scenario& s) {
+  if (!RadioByDistance(s.network))
+    throw ConfigError("--radio-table: network.radio.model is " + s.network.radio.model +
+                          ", not distance: the lab's loss is network.loss at every distance",
+                      "--radio-table");
+  const LinkModel link(s);
+  constexpr int kIntervals = 2000;
+  const double step = link.range_m() / kIntervals;
+  std::string out;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "{\"range_m\": %.17g, \"step_m\": %.17g, \"loss\": [",
+                link.range_m(), step);
+  out += buf;
+  for (int k = 0; k <= kIntervals; ++k) {
+    std::snprintf(buf, sizeof buf, "%s%.17g", k ? ", " : "", link.LossAt(k * step));
+    out += buf;
+  }
+  return out + "]}\n";
 }
 
 }  // namespace wildfire

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "config/scenario.h"
@@ -50,5 +51,11 @@ class LinkModel {
   double dt_s_ = 0.1;
   std::vector<Partition> partitions_;
 };
+
+// The distance radio's loss by distance, for the network lab's controller (which programs the
+// bridge from it, so that the formula is this file's alone): one JSON object, {"range_m": r,
+// "step_m": r / 2000, "loss": [p(0), p(step), ..., p(r)]}; beyond r every packet is lost.
+// Throws ConfigError unless network.radio.model is distance.
+std::string RadioTableJson(const Scenario& s);
 
 }  // namespace wildfire

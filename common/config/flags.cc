@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "comm/link_model.h"
 #include "config/load_scenario.h"
 #include "util/exit_code.h"
 
@@ -196,6 +197,9 @@ void ScenarioFlags::AddTo(FlagSet* f) {
   f->Uint64("seed", &seed, "S", "scenario seed (seed)");
   f->Double("loss", &loss, 0, 1, "P", "link loss probability (comm.loss)");
   f->Bool("dump-config", &dump_config, "print the resolved scenario as YAML and exit");
+  f->Bool("radio-table", &radio_table,
+          "print the distance radio's loss p(d) from 0 m to its range, as JSON (the network "
+          "lab's controller programs its bridge from it), and exit");
   f->Bool("json", &json,
           "with --dump-config: the scenario as JSON; with --check: the verdict as one JSON object "
           "on stdout ({\"ok\": true}, or the error's key, value, rule and message)");
@@ -207,6 +211,7 @@ void ScenarioFlags::CheckJsonUse(bool check) const {
 }
 
 std::string ScenarioFlags::Dump(const Scenario& s) const {
+  if (radio_table) return RadioTableJson(s);
   return json ? DumpScenarioJson(s) : DumpScenario(s);
 }
 

@@ -89,7 +89,8 @@ struct ScenarioFlags {
   std::optional<uint64_t> seed;
   std::optional<double> loss;
   bool dump_config = false;
-  bool json = false;  // --dump-config and --check answer in JSON
+  bool radio_table = false;  // --radio-table: the distance radio's p(d), as JSON (the lab's)
+  bool json = false;         // --dump-config and --check answer in JSON
 
   void AddTo(FlagSet* flags);
   // Loads, overrides and validates (throws ConfigError naming the source).
@@ -98,7 +99,10 @@ struct ScenarioFlags {
   Scenario Override(Scenario s, const std::string& source) const;
   // Throws ConfigError for --json without --dump-config or --check (`check`: --check given).
   void CheckJsonUse(bool check) const;
-  // What --dump-config prints: YAML, or JSON with --json.
+  // --dump-config or --radio-table: the program prints Dump(s) and exits.
+  bool Dumps() const { return dump_config || radio_table; }
+  // What --dump-config prints: YAML, or JSON with --json; with --radio-table the distance
+  // radio's RadioTableJson (comm/link_model.h).
   std::string Dump(const Scenario& s) const;
   // A passed --check: prints {"ok": true} with --json; returns the exit status (0).
   int CheckPassed() const;

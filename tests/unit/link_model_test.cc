@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "config/load_scenario.h"
 
 namespace wildfire {
 namespace {
@@ -92,6 +95,24 @@ TEST(LinkModelTest, DistanceRadioLosesByTheCurveAndNothingBeyondRange) {
   const LinkModel fixed(f);
   EXPECT_DOUBLE_EQ(fixed.range_m(), 100);
   EXPECT_EQ(fixed.Lost(1, 2, 3, 0), fixed.Lost(1, 2, 3, 99));
+}
+
+TEST(LinkModelTest, TheRadioTableIsTheCurveTheLabProgramsItsBridgeFrom) {
+  Scenario s;
+  s.network.radio.model = "distance";
+  s.network.radio.range_m = 200;
+  s.network.loss = 0.1;
+  s.network.radio.loss_at_range = 0.7;
+  const nlohmann::json t = nlohmann::json::parse(RadioTableJson(s));
+  EXPECT_DOUBLE_EQ(t["range_m"].get<double>(), 200);
+  EXPECT_DOUBLE_EQ(t["step_m"].get<double>(), 0.1);
+  const auto& loss = t["loss"];
+  ASSERT_EQ(loss.size(), 2001u);
+  const LinkModel link(s);
+  for (size_t k : {0, 1, 777, 1000, 2000})
+    EXPECT_DOUBLE_EQ(loss[k].get<double>(), link.LossAt(0.1 * static_cast<double>(k))) << k;
+  s.network.radio.model = "fixed";
+  EXPECT_THROW(RadioTableJson(s), ConfigError);
 }
 
 TEST(LinkModelTest, APartitionCutsBetweenItsGroupsWhileInEffect) {

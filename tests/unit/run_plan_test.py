@@ -233,10 +233,26 @@ def test_controller_resolves_the_radio(tmp_path):
         "lab_control", os.path.join(ROOT, "scripts", "lab_control.py"))
     control = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(control)
-    assert control.distance_radio(dump()) is None
+    fixed = tmp_path / "fixed.json"
+    fixed.write_text(json.dumps(dump()))
+    assert control.distance_radio(dump(), str(fixed), BIN) is None
+    # The distance radio: p(d) as the C++ link model computes it (the formula is only there),
+    # read from wildfire_sim --radio-table and interpolated.
     cfg = tmp_path / "radio.yaml"
-    cfg.write_text("comm: {range_m: 80}\nnetwork: {radio: {model: distance, exponent: 3}}\n")
-    assert control.distance_radio(dump("--config", str(cfg))) == (80.0, 0.6, 3.0)
+    cfg.write_text("comm: {range_m: 80}\n"
+                   "network: {loss: 0.1, radio: {model: distance, exponent: 3}}\n")
+    doc = dump("--config", str(cfg))
+    path = tmp_path / "radio.json"
+    path.write_text(json.dumps(doc))
+    radio = control.distance_radio(doc, str(path), BIN)
+    assert radio.range_m == 80.0
+    for d in (0.0, 0.013, 17.3, 40.0, 79.99, 80.0):
+        assert radio.p(d) == pytest.approx(0.1 + 0.5 * (d / 80) ** 3, abs=1e-6), d
+    assert radio.p(80.01) == 1.0
+    assert control.level(40.0, 0.1, radio) == 33  # p = 0.1625: 32.5 levels, rounded up
+    assert control.level(81.0, 0.1, radio) == control.LEVELS
+    with pytest.raises(ValueError, match="not distance"):
+        control.distance_radio({"network": {"radio": {"model": "distance"}}}, str(fixed), BIN)
 
 
 # 6. --launcher srun: the processes over an allocation's nodes.
