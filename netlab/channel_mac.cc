@@ -58,12 +58,15 @@ void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t ke
   Node& n = nodes_[static_cast<size_t>(src)];
   const bool user = carried & kUserData;
   Tally(src, dst, t, user, &PairBooks::copies);
-  // A copy of a frame still queued, or on the air, joins it.
+  // A copy of a frame still queued, on the air, or settled within the fold window joins it.
+  const Copy copy{dst, packet};
   for (auto& f : n.queue)
-    if (f->key == key) return f->copies.push_back({dst, packet}), ++held_, void();
+    if (f->key == key) return Join(*f, t, copy, false);
   for (auto& f : n.air)
-    if (f->key == key && t < air_.EndOf(f->tx))
-      return f->copies.push_back({dst, packet}), ++held_, void();
+    if (f->key == key && (t < air_.EndOf(f->tx) || t - f->first_s <= options_.fold_s))
+      return Join(*f, t, copy, false);
+  for (auto& f : n.recent)
+    if (f->key == key && t - f->first_s <= options_.fold_s) return Join(*f, t, copy, true);
   NodeSecond& sec = SecondOf(src, t);
   if (static_cast<int>(n.queue.size()) >= options_.queue_packets) {
     ++sec.queue_dropped;
@@ -76,6 +79,7 @@ void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t ke
   f->key = key;
   f->bytes = bytes;
   f->user = user;
+  f->first_s = t;
   // ALOHA: after the node's own frame. CSMA: at once (its own frame on the air is a busy
   // channel it senses, and it backs off like any other).
   f->next_s = options_.params.mac == Mac::kCsma ? t : std::max(t, n.own_end);
@@ -119,9 +123,14 @@ void ChannelMac::Advance(double t) {
       Step(who, when);
   }
   now_ = std::max(now_, t);
+  // What the air must still remember: the frames on it, and those a late copy may still join.
   double oldest = now_;
-  for (const Node& n : nodes_)
-    if (!n.air.empty()) oldest = std::min(oldest, air_.StartOf(n.air.front()->tx));
+  for (Node& n : nodes_) {
+    while (!n.recent.empty() && now_ - n.recent.front()->first_s > options_.fold_s)
+      n.recent.pop_front();
+    for (const auto* q : {&n.air, &n.recent})
+      if (!q->empty()) oldest = std::min(oldest, air_.StartOf(q->front()->tx));
+  }
   air_.Forget(oldest);
 }
 
@@ -180,23 +189,34 @@ void ChannelMac::ChargeBusy(long tx) {
   }
 }
 
+void ChannelMac::Join(Frame& f, double t, const Copy& c, bool settled) {
+  max_spread_s_ = std::max(max_spread_s_, t - f.first_s);
+  if (f.tx >= 0 && t >= air_.EndOf(f.tx)) ++late_copies_;
+  if (settled) return Judge(f, c);
+  f.copies.push_back(c);
+  ++held_;
+}
+
+void ChannelMac::Judge(const Frame& f, const Copy& c) {
+  const double start = air_.StartOf(f.tx), air = air_.EndOf(f.tx) - start;
+  const bool heard = air_.Heard(f.tx, c.dst);
+  NodeSecond& sec = SecondOf(f.src, start);
+  if (heard) {
+    Tally(f.src, c.dst, start, f.user, &PairBooks::delivered, air), ++sec.delivered;
+  } else if (air_.Hears(f.src, c.dst)) {
+    Tally(f.src, c.dst, start, f.user, &PairBooks::collided, air), ++sec.collided;
+  } else {
+    Tally(f.src, c.dst, start, f.user, &PairBooks::out_of_range, air);
+  }
+  verdict_(f.src, c.packet, heard);
+}
+
 void ChannelMac::Settle(int node) {
   Node& n = nodes_[static_cast<size_t>(node)];
   Frame& f = *n.air.front();
-  const double start = air_.StartOf(f.tx), air = air_.EndOf(f.tx) - start;
-  NodeSecond& sec = SecondOf(node, start);
-  for (const Copy& c : f.copies) {
-    const bool heard = air_.Heard(f.tx, c.dst);
-    if (heard) {
-      Tally(node, c.dst, start, f.user, &PairBooks::delivered, air), ++sec.delivered;
-    } else if (air_.Hears(node, c.dst)) {
-      Tally(node, c.dst, start, f.user, &PairBooks::collided, air), ++sec.collided;
-    } else {
-      Tally(node, c.dst, start, f.user, &PairBooks::out_of_range, air);
-    }
-    verdict_(node, c.packet, heard);
-    --held_;
-  }
+  for (const Copy& c : f.copies) Judge(f, c), --held_;
+  f.copies.clear();
+  if (options_.fold_s > 0) n.recent.push_back(std::move(n.air.front()));
   n.air.pop_front();
 }
 

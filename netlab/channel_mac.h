@@ -35,6 +35,11 @@ struct MacOptions {
   ChannelParams params;
   int queue_packets = 50;
   uint64_t seed = 1;
+  // A copy that arrives at most this long after the first copy of its frame belongs to it, even
+  // once the frame has ended or been settled (then its verdict is given at once, by what its
+  // receiver heard of the frame): the copies of one sample are one transmission, however long
+  // the sender's kernel took to hand them over.
+  double fold_s = 0;
 };
 
 // Per node and second of simulated time (channel.csv).
@@ -114,6 +119,10 @@ class ChannelMac {
   long flushed() const { return flushed_; }
   long data_frames() const { return data_frames_; }
   long data_bytes() const { return data_bytes_; }  // of the data frames, summed
+  // Copies that joined their frame after its airtime (within fold_s), and the longest time
+  // from a frame's first copy to one that joined it.
+  long late_copies() const { return late_copies_; }
+  double max_spread_s() const { return max_spread_s_; }
   long held() const { return held_; }
 
  private:
@@ -127,13 +136,15 @@ class ChannelMac {
     int bytes = 0;
     double next_s = 0;  // its next MAC event (queued) or its settling (on the air)
     int attempts = 0;
-    long tx = -1;       // on the air: its transmission
-    bool user = false;  // it carries user data
+    long tx = -1;        // on the air: its transmission
+    bool user = false;   // it carries user data
+    double first_s = 0;  // its first copy's arrival
     std::vector<Copy> copies;
   };
   struct Node {
-    std::deque<std::unique_ptr<Frame>> queue;  // not yet on the air, head first
-    std::deque<std::unique_ptr<Frame>> air;    // on the air or settling, in start order
+    std::deque<std::unique_ptr<Frame>> queue;   // not yet on the air, head first
+    std::deque<std::unique_ptr<Frame>> air;     // on the air or settling, in start order
+    std::deque<std::unique_ptr<Frame>> recent;  // settled within fold_s of their first copy
     double own_end = -std::numeric_limits<double>::infinity();
     double busy_end = -std::numeric_limits<double>::infinity();  // as it senses the air
   };
@@ -141,6 +152,10 @@ class ChannelMac {
   NodeSecond& SecondOf(int node, double t);
   void Step(int node, double t);  // the node's head frame's event, due at t
   void Settle(int node);          // its oldest frame on the air is settled: the verdicts
+  // One copy's verdict by what its receiver heard of the frame's transmission.
+  void Judge(const Frame& f, const Copy& c);
+  // A copy of frame f (queued, on the air or settled) arriving at t.
+  void Join(Frame& f, double t, const Copy& c, bool settled);
   void Drop(Frame& f, double t);
   void ChargeBusy(long tx);
   // One copy's outcome in the pair books (and the user-data books if `user`), with the airtime
@@ -157,6 +172,8 @@ class ChannelMac {
   std::map<std::tuple<int, int, long>, PairBooks> pair_seconds_;
   double now_ = 0;
   long frames_ = 0, held_ = 0, flushed_ = 0, data_frames_ = 0, data_bytes_ = 0;
+  long late_copies_ = 0;
+  double max_spread_s_ = 0;
 };
 
 }  // namespace wildfire::netlab

@@ -14,7 +14,21 @@
 //                  [--overhead-bytes B] [--latency-us U] [--backoff-us U] [--queue-packets K]
 //                  [--speed X] [--min-wall-us U] [--min-frame-bytes B] [--seed S]
 //                  [--books-prefix P] [--live-books FILE] [--carries all|user-data]
-//                  [--positions-stdin]
+//                  [--fold-us U] [--rt-priority P] [--positions-stdin]
+//
+// --rt-priority P (default 10; 0: none): the medium runs SCHED_FIFO at P. It stamps a packet
+// when it reads it; a normal process on a machine busy with the team reads late and in batches,
+// so frames of different senders look simultaneous (30 agents on 2 cores: 24% of the gaps
+// between frame starts under a quarter airtime where Poisson times give 7%, and ALOHA
+// delivered 0.43 where the software channel delivers 0.59; at SCHED_FIFO 8% and 0.60). Bounded:
+// RLIMIT_RTTIME 0.2 s of CPU without blocking drops it back to normal scheduling (SIGXCPU),
+// 1 s kills it; a medium not allowed real time says so on its first line and runs as it can.
+//
+// --fold-us U (wall time, default 50000): a copy that the kernel hands over at most U after the
+// first copy of its frame belongs to that frame even once it has ended (Fast DDS sends a sample
+// to its readers one sendto after another: with 30 agents on 2 cores, 29 copies took up to 20 ms,
+// far longer than a frame is on the air); its verdict is then what its receiver heard of the frame.
+// The log line counts such late copies and the longest spread seen.
 //
 // Simulated time is the wall time since start times --speed: at --speed X every airtime,
 // backoff and latency lasts 1/X of its simulated value in wall time. The medium stamps a
@@ -83,6 +97,8 @@ struct Options {
   std::vector<NodeSpec> nodes;
   int queue = 1;
   double speed = 1;
+  double fold_wall_s = 50e-3;
+  int rt_priority = 10;
   double min_wall_s = 100e-6;
   int min_frame_bytes = 64;
   std::string books;
@@ -99,7 +115,7 @@ struct Options {
                "[--backoff-us U] [--queue-packets K] [--speed X] [--min-wall-us U] "
                "[--min-frame-bytes B] [--seed S] "
                "[--books-prefix P] [--live-books FILE] [--carries all|user-data] "
-               "[--positions-stdin]\n",
+               "[--fold-us U] [--rt-priority P] [--positions-stdin]\n",
                why.c_str());
   std::exit(2);
 }
@@ -176,6 +192,10 @@ Options ParseFlags(int argc, char** argv) {
       o.mac.seed = static_cast<uint64_t>(Number(f, v, 0, 1e15));
     } else if (f == "--books-prefix") {
       o.books = v;
+    } else if (f == "--rt-priority") {
+      o.rt_priority = static_cast<int>(Number(f, v, 0, 99));
+    } else if (f == "--fold-us") {
+      o.fold_wall_s = Number(f, v, 0, 1e6) * 1e-6;
     } else if (f == "--live-books") {
       o.live_books = v;
     } else if (f == "--carries") {
@@ -191,6 +211,7 @@ Options ParseFlags(int argc, char** argv) {
   }
   if (!have_mac) Usage("--mac is required");
   if (!have_rate) Usage("--rate-mbps is required");
+  o.mac.fold_s = o.fold_wall_s * o.speed;
   if (o.nodes.size() < 2) Usage("at least two --node are needed");
   return o;
 }
@@ -429,14 +450,33 @@ void PrintBooks(const Medium& m) {
       "channel_medium: %ld frames (%ld of RTPS data, %.0f bytes on average), %ld copies (%ld "
       "delivered, %ld collided, %ld "
       "out of range, "
-      "%ld queue dropped, %ld released at stop), %ld passed (%ld off the channel), %.1f us of CPU "
+      "%ld queue dropped, %ld released at stop; %ld late, spread up to %.2f ms), %ld passed (%ld "
+      "off the channel), %.1f us of CPU "
       "a copy, events late by %.3f ms mean %.3f ms max, %ld moves (%ld malformed)\n",
       m.mac->frames(), m.mac->data_frames(),
       m.mac->data_frames() ? static_cast<double>(m.mac->data_bytes()) / m.mac->data_frames() : 0.0,
-      m.copies, delivered, collided, out, dropped, m.mac->flushed(), m.passed, m.off_channel,
+      m.copies, delivered, collided, out, dropped, m.mac->flushed(), m.mac->late_copies(),
+      1e3 * m.mac->max_spread_s() / m.o.speed, m.passed, m.off_channel,
       m.copies ? 1e6 * cpu / static_cast<double>(m.copies) : 0.0,
       m.late_n ? 1e3 * m.late_sum / static_cast<double>(m.late_n) : 0.0, 1e3 * m.late_max, m.moves,
       m.bad_moves);
+}
+
+// SCHED_FIFO at `priority`, bounded by RLIMIT_RTTIME (above). Returns what it runs at, for the
+// first line.
+std::string RealTime(int priority) {
+  if (priority <= 0) return "normal scheduling";
+  const rlimit bound{200'000, 1'000'000};  // us of CPU without a blocking call: soft, hard
+  if (setrlimit(RLIMIT_RTTIME, &bound) != 0)
+    return std::string("normal scheduling (no RLIMIT_RTTIME: ") + std::strerror(errno) + ")";
+  signal(SIGXCPU, [](int) {
+    const sched_param normal{0};
+    sched_setscheduler(0, SCHED_OTHER, &normal);  // a plain system call
+  });
+  const sched_param fifo{priority};
+  if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &fifo) != 0)
+    return std::string("normal scheduling (SCHED_FIFO refused: ") + std::strerror(errno) + ")";
+  return "SCHED_FIFO " + std::to_string(priority);
 }
 
 }  // namespace
@@ -471,10 +511,12 @@ int main(int argc, char** argv) {
   close(home);
   wildfire::netlab::StopOnSignals();
   prctl(PR_SET_TIMERSLACK, 1UL);  // its timers to the microsecond, not the default 50 us
+  const std::string scheduling = RealTime(m.o.rt_priority);
   m.t0 = Mono();
-  std::printf("channel_medium: queue %d in %zu namespaces, %s at %g Mbit/s, speed %g\n", m.o.queue,
-              m.o.nodes.size(), m.o.mac.params.mac == wildfire::Mac::kCsma ? "csma" : "aloha",
-              m.o.mac.params.rate_mbps, m.o.speed);
+  std::printf("channel_medium: queue %d in %zu namespaces, %s at %g Mbit/s, speed %g, %s\n",
+              m.o.queue, m.o.nodes.size(),
+              m.o.mac.params.mac == wildfire::Mac::kCsma ? "csma" : "aloha",
+              m.o.mac.params.rate_mbps, m.o.speed, scheduling.c_str());
   std::fflush(stdout);
   Serve(m);
   WriteBooks(m);

@@ -15,8 +15,11 @@
 #   - two senders out of each other's sensing range and a sink between them collide at the
 #     sink under csma too (hidden terminals); in each other's range they do not;
 #   - a free-running team over the lab with the channel (run_swarm.sh --netns --realtime): one
-#     frame per peer state, the medium's books in the run, CSMA's delivered fraction within 0.03
-#     of the software channel's (lockstep, the same scenario);
+#     frame per peer state, the medium's books in the run and in network.csv (its channel
+#     columns add up to the medium's totals), the delivered fraction within 0.03 of the software
+#     channel's (lockstep, the same scenario, beacon_bytes the lab's datagram) for CSMA, and for
+#     ALOHA with the peer states alone on the channel (carries: user_data); with Fast DDS's own
+#     traffic on the air too (carries: all) ALOHA delivers less;
 #   - bad input: an unknown mac, a rate of 0, a speed beyond the medium's resolution (the medium
 #     and run_swarm.sh), a channel in free running without the lab: one line, exit 2.
 source "$(dirname "$0")/lib.sh"
@@ -75,7 +78,7 @@ send() {
   kill -TERM $sink; wait $sink || fail "the sink of $name failed"
   local got delivered released
   got="$(sed -n 's/^channel_probe: received \([0-9]*\)$/\1/p' "$WORK/$name.sink")"
-  read -r delivered released <<< "$(sed -n 's/^channel_medium: .*(\([0-9]*\) delivered, .* \([0-9]*\) released at stop).*/\1 \2/p' "$WORK/$name.log")"
+  read -r delivered released <<< "$(sed -n 's/^channel_medium: .*(\([0-9]*\) delivered, .* \([0-9]*\) released at stop;[^)]*).*/\1 \2/p' "$WORK/$name.log")"
   [ -n "$got" ] && [ -n "$released" ] || fail "$name: no count: $(cat "$WORK/$name.sink" "$WORK/$name.log")"
   [ "$got" -eq $((delivered + released)) ] ||
     fail "$name: the sink received $got packets, the medium let $delivered + $released go"
@@ -129,45 +132,77 @@ awk -v h="$hidden_share" -v s="$sensed_share" 'BEGIN { exit !(h > 0.15 && s < 0.
   fail "hidden terminals under csma: $hidden_share of the frames collided ($hidden_collided); in sensing range $sensed_share ($sensed_collided)"
 ok "hidden terminals collide under csma: $hidden_share of the frames collided at the sink ($hidden_collided); in each other's sensing range $sensed_share ($sensed_collided)"
 
-# A free-running team over the lab with the channel: 6 agents at --speed 2, 252-byte beacons
-# (a peer state's datagram) at 0.5 Mbit/s, each state at its seeded offset in its step. The
-# medium folds each peer state's five copies into one frame, follows the team's positions, and
-# writes its books in the run; ALOHA loses what overlaps, CSMA defers instead. The software
-# channel (lockstep) on the same scenario is the yardstick: CSMA's delivered fraction within
-# 0.03 of it; ALOHA's below it, for the lab's channel also carries Fast DDS's own traffic.
+# A free-running team over the lab with the channel: 6 agents at --speed 2, at 0.5 Mbit/s,
+# each state at its seeded offset in its step. The medium folds each peer state's five copies
+# into one frame, follows the team's positions, and writes its books in the run; ALOHA loses
+# what overlaps, CSMA defers instead. The software channel (lockstep) on the same scenario is
+# the yardstick, its beacon_bytes the mean datagram the lab's medium put on the air for a peer
+# state (a state carries its links: its size is the team's). With carries: all the lab's
+# channel also carries Fast DDS's discovery and liveliness traffic, which the software channel
+# does not model; with user_data the peer states alone, as in software.
 nl down $LAB > /dev/null || fail "netlab down"
 delivered_share() {
   /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1] + "/summary.json"))
 print("%.3f" % (s["msgs_delivered"] / max(1, s["msgs_delivered"] + s["msgs_dropped"])))' "$1"
 }
 channel=(--set network.radio.channel.rate_mbps=0.5 --set network.radio.channel.beacon_bytes=252)
-for mac in aloha csma; do
-  run="$WORK/run_$mac"
+for run in aloha aloha_ud csma; do
+  mac=${run%_ud}
+  carries=all; [ $run = aloha_ud ] && carries=user_data
   "$ROOT/scripts/run_swarm.sh" --netns --realtime --speed 2 --uavs 6 --steps 300 --domain $DOMAIN \
-    --out "$run" --no-plots --quiet --set network.radio.channel.mac=$mac "${channel[@]}" \
-    > "$WORK/run_$mac.log" 2>&1 || { cat "$WORK/run_$mac.log"; fail "the team over the lab's $mac channel failed"; }
-  "$ROOT/scripts/run_swarm.sh" --uavs 6 --steps 300 --domain $DOMAIN --out "$WORK/soft_$mac" --no-plots --quiet \
-    --set network.radio.channel.mac=$mac "${channel[@]}" > "$WORK/soft_$mac.log" 2>&1 ||
-    { cat "$WORK/soft_$mac.log"; fail "lockstep with the $mac channel failed"; }
-  books="$(tail -1 "$run/logs/lab/channel_medium.log")"
-  read -r frames data copies moves <<< "$(sed -n 's/^channel_medium: \([0-9]*\) frames (\([0-9]*\) of RTPS data), \([0-9]*\) copies.*, \([0-9]*\) moves.*/\1 \2 \3 \4/p' <<< "$books")"
-  [ -n "$moves" ] || fail "$mac: the medium wrote no books: $books"
-  # Each of the 1800 peer states to its 5 peers is one frame (the medium also carries Fast
-  # DDS's heartbeats and acknacks, one per reader).
+    --out "$WORK/run_$run" --no-plots --quiet --set network.radio.channel.mac=$mac "${channel[@]}" \
+    --set network.radio.channel.carries=$carries > "$WORK/run_$run.log" 2>&1 ||
+    { cat "$WORK/run_$run.log"; fail "the team over the lab's $mac channel ($carries) failed"; }
+  books="$(tail -1 "$WORK/run_$run/logs/lab/channel_medium.log")"
+  read -r frames data bytes copies delivered collided released off moves <<< "$(sed -n 's/^channel_medium: \([0-9]*\) frames (\([0-9]*\) of RTPS data, \([0-9]*\) bytes on average), \([0-9]*\) copies (\([0-9]*\) delivered, \([0-9]*\) collided,.* \([0-9]*\) released at stop;[^)]*), [0-9]* passed (\([0-9]*\) off the channel).*, \([0-9]*\) moves.*/\1 \2 \3 \4 \5 \6 \7 \8 \9/p' <<< "$books")"
+  [ -n "$moves" ] || fail "$run: the medium wrote no books: $books"
+  # Each of the 1800 peer states to its 5 peers is one frame (with carries: all the medium also
+  # carries Fast DDS's heartbeats and acknacks, one per reader; with user_data they pass).
   awk -v c="$copies" -v d="$data" 'BEGIN { exit !(d >= 1700 && d <= 2000 && c >= 5 * 1700) }' ||
-    fail "$mac: the copies of a peer state were not one frame: $books"
-  [ "$moves" -ge 150 ] || fail "$mac: the medium heard $moves positions of 300 steps: $books"
-  nodes=$(awk -F, 'NR > 1 { print $2 }' "$run/channel.csv" | sort -u | wc -l)
-  [ "$nodes" -eq 6 ] || fail "$mac: channel.csv has $nodes agents of 6"
-  eval "lab_$mac=$(delivered_share "$run") soft_$mac=$(delivered_share "$WORK/soft_$mac") books_$mac='$books'"
+    fail "$run: the copies of a peer state were not one frame: $books"
+  [ "$moves" -ge 150 ] || fail "$run: the medium heard $moves positions of 300 steps: $books"
+  if [ $carries = user_data ]; then
+    [ "$frames" -eq "$data" ] && [ "$off" -gt 0 ] || fail "$run: more than the peer states on the channel: $books"
+    beacon=$bytes
+  fi
+  nodes=$(awk -F, 'NR > 1 { print $2 }' "$WORK/run_$run/channel.csv" | sort -u | wc -l)
+  [ "$nodes" -eq 6 ] || fail "$run: channel.csv has $nodes agents of 6"
+  # network.csv's channel columns: the peer states' copies, per pair and interval, add up to the
+  # medium's running totals; with user_data (every copy a peer state's) to its own books, and
+  # what passed it is what the bridge counted.
+  /usr/bin/python3 - "$WORK/run_$run" $carries "$delivered" "$collided" "$released" <<'PYEOF' ||
+import csv, sys
+run, carries, delivered, collided, released = sys.argv[1], sys.argv[2], *map(int, sys.argv[3:])
+net = list(csv.DictReader(open(run + "/network.csv")))
+live = list(csv.DictReader(open(run + "/logs/lab/channel_live.csv")))
+total = lambda rows, col: sum(float(r[col]) for r in rows)
+for col in ("collided", "queue_dropped", "out_of_range"):
+    assert total(net, col) == total(live, col), (col, total(net, col), total(live, col))
+assert abs(total(net, "airtime_ms") - total(live, "airtime_ms")) < 1, "airtime"
+assert "aloha" not in run or total(live, "collided") > 0, "no collision under aloha"
+if carries == "user_data":
+    assert (total(live, "collided"), total(live, "delivered")) == (collided, delivered), "live books"
+    passed = total(net, "packets")
+    assert delivered <= passed <= delivered + released, ("bridge", passed, delivered, released)
+PYEOF
+    fail "$run: network.csv's channel columns do not add up: $books"
+  eval "lab_$run=$(delivered_share "$WORK/run_$run") books_$run='$books'"
 done
-awk -v l=$lab_csma -v s=$soft_csma -v la=$lab_aloha -v sa=$soft_aloha \
-  'BEGIN { exit !(l - s <= 0.03 && s - l <= 0.03 && la < l - 0.2 && la <= sa + 0.03) }' ||
-  fail "delivered in the lab: aloha $lab_aloha, csma $lab_csma; in software: aloha $soft_aloha, csma $soft_csma"
+for mac in aloha csma; do
+  "$ROOT/scripts/run_swarm.sh" --uavs 6 --steps 300 --domain $DOMAIN --out "$WORK/soft_$mac" --no-plots --quiet \
+    --set network.radio.channel.mac=$mac "${channel[@]}" --set network.radio.channel.beacon_bytes="$beacon" \
+    > "$WORK/soft_$mac.log" 2>&1 || { cat "$WORK/soft_$mac.log"; fail "lockstep with the $mac channel failed"; }
+  eval "soft_$mac=$(delivered_share "$WORK/soft_$mac")"
+done
+awk -v l="$lab_csma" -v s="$soft_csma" -v la="$lab_aloha" -v lu="$lab_aloha_ud" -v sa="$soft_aloha" \
+  'function near(x, y) { return x - y <= 0.03 && y - x <= 0.03 }
+   BEGIN { exit !(near(l, s) && near(lu, sa) && la < lu && lu < l - 0.2) }' ||
+  fail "delivered in the lab: aloha $lab_aloha (the peer states alone: $lab_aloha_ud), csma $lab_csma; in software ($beacon-byte beacons): aloha $soft_aloha, csma $soft_csma"
 pgrep -f "channel_medium.*$WORK" > /dev/null && fail "a medium outlived its run"
 [ -z "$(ip netns list | grep "^wf$DOMAIN-")" ] || fail "the runs left their lab behind"
-ok "a team over the lab's channel: delivered aloha $lab_aloha (software $soft_aloha), csma $lab_csma (software $soft_csma)
-  aloha: $books_aloha
+ok "a team over the lab's channel, delivered (software with $beacon-byte beacons): csma $lab_csma ($soft_csma), aloha with the peer states alone $lab_aloha_ud ($soft_aloha), with Fast DDS's traffic too $lab_aloha
+  aloha, carries all: $books_aloha
+  aloha, carries user_data: $books_aloha_ud
   csma: $books_csma"
 
 # Free running with a channel and no lab, or too fast for the medium: one line, exit 2.
