@@ -1,8 +1,8 @@
 // The lab's channel (netlab/channel_mac.h, what netlab/channel_medium runs on the kernel's
 // queues) fed packets of any bytes from any node at any times. The input: the MAC (even:
-// aloha, odd: csma) and the sender's queue size, then operations of four bytes each (kind,
-// sender, receiver, time step in 10 us) and, for a packet, a length byte and its bytes (an
-// RTPS message or anything else: FoldKey reads them).
+// aloha, odd: csma; its other bits the fold window) and the sender's queue size, then
+// operations of four bytes each (kind, sender, receiver, time step in 10 us) and, for a
+// packet, a length byte and its bytes (an RTPS message or anything else: FoldKey reads them).
 //
 // What must hold:
 //   - no fault (FoldKey never reads past a packet, whatever it claims of itself);
@@ -38,6 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.params.backoff_mean_s = 1e-4;
   o.params.max_attempts = 20;
   o.queue_packets = 1 + data[1] % 8;
+  o.fold_s = (data[0] / 2 % 4) * 2e-3;  // 0 to 6 ms: late copies join ended and settled frames
   const std::vector<wildfire::Vec3> nodes = {wildfire::Vec3(0, 0, 0), wildfire::Vec3(60, 0, 0),
                                              wildfire::Vec3(120, 0, 0), wildfire::Vec3(0, 50, 0)};
   std::map<std::pair<int, uint32_t>, int> verdicts;

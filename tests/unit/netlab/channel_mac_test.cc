@@ -97,6 +97,38 @@ TEST(ChannelMacTest, TheCopiesOfOneDatagramAreOneFrameAndEachReceiverHearsIt) {
   }
 }
 
+TEST(ChannelMacTest, ALateCopyWithinTheFoldWindowTakesItsFramesVerdict) {
+  Verdicts v;
+  MacOptions o = Options(Mac::kAloha);
+  o.fold_s = 5e-3;
+  ChannelMac mac(o, kClique, v.Sink());
+  // Node 0's frame alone on the air (0-1 ms), settled; its copy for node 2 reaches the kernel
+  // 4 ms after the first: the same transmission, which node 2 heard.
+  mac.Arrive(0.0, 0, 1, 1, 42, 125);
+  mac.Advance(3e-3);
+  mac.Arrive(4e-3, 0, 2, 2, 42, 125);
+  EXPECT_TRUE(v.got.at({0, 2}));
+  EXPECT_EQ(mac.frames(), 1) << "a late copy made a frame of its own";
+  EXPECT_EQ(mac.late_copies(), 1);
+  EXPECT_NEAR(mac.max_spread_s(), 4e-3, 1e-12);
+  // Two frames that overlap (10-11 ms and 10.5-11.5 ms): lost at node 0; the first's late copy
+  // for node 2 is lost too (node 2 was sending while it was on the air).
+  mac.Arrive(10e-3, 1, 0, 3, 50, 125);
+  mac.Arrive(10.5e-3, 2, 0, 4, 51, 125);
+  mac.Advance(13e-3);
+  mac.Arrive(14e-3, 1, 2, 5, 50, 125);
+  EXPECT_FALSE(v.got.at({1, 3}));
+  EXPECT_FALSE(v.got.at({2, 4}));
+  EXPECT_FALSE(v.got.at({1, 5}));
+  EXPECT_EQ(mac.frames(), 3);
+  // Past the window the same key is a new frame.
+  mac.Arrive(20e-3, 0, 1, 6, 42, 125);
+  mac.Advance(1.0);
+  EXPECT_EQ(mac.frames(), 4);
+  EXPECT_TRUE(v.got.at({0, 6}));
+  EXPECT_EQ(mac.held(), 0);
+}
+
 TEST(ChannelMacTest, OnlyCopiesOfUserDataAreInTheUserDataBooks) {
   Verdicts v;
   ChannelMac mac(Options(Mac::kAloha), kClique, v.Sink());
