@@ -246,8 +246,10 @@ class Medium:
         self.live_path = os.path.join(books_dir or run, "channel_live.csv")
         argv += ["--live-books", self.live_path]
         self.log = open(self.log_path, "w")
+        # Its own session, as the nft session's: stopped by this process after it took the
+        # medium's last books (the end of its stdin stops it if this process is killed).
         self.proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=self.log,
-                                     stderr=subprocess.STDOUT, text=True)
+                                     stderr=subprocess.STDOUT, text=True, start_new_session=True)
         try:
             self.rules(lab, uavs)
         except (OSError, subprocess.CalledProcessError):

@@ -65,9 +65,12 @@ class NftSession:
             self._stop()
 
     def _start(self):
+        # Its own session: a signal to its owner's process group (run_swarm.sh stopping the
+        # lab's controller) must leave the owner its last statements; the owner gone, nft reads
+        # the end of its stdin and exits.
         self.proc = subprocess.Popen(self.cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                      stderr=subprocess.STDOUT, text=True, bufsize=1,
-                                     env=dict(os.environ, HOME=NO_HOME))
+                                     env=dict(os.environ, HOME=NO_HOME), start_new_session=True)
         self.started += 1
         self.commands = 0
 
