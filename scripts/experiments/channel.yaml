@@ -2,8 +2,8 @@
 # docs/model.md 6.1), in software: every state of a step is one 1024-byte transmission at a
 # seeded offset within the step; a receiver loses it when another transmission it hears
 # overlaps it (ALOHA), or the sender first waits while it senses one (non-persistent CSMA;
-# hidden terminals still collide). The offered load G = N x airtime / dt runs from 0.14
-# (10 UAVs at 6 Mbit/s) to 8.2 (100 UAVs at 1 Mbit/s). mac: none is the independent pipes of
+# hidden terminals still collide). The offered load G = N x airtime / dt runs from 0.04
+# (10 UAVs at 24 Mbit/s) to 8.2 (100 UAVs at 1 Mbit/s). mac: none is the independent pipes of
 # before (the rate does nothing there). Exact and replayable: lockstep gives the same bytes.
 #   scripts/sweep.py scripts/experiments/channel.yaml --out runs/sweep-channel   (about 4 min)
 title: shared channel
@@ -14,7 +14,7 @@ set:
   network.radio.channel.beacon_bytes: 1024
 axes:
   team.uavs: [10, 30, 60, 100]
-  network.radio.channel.rate_mbps: [1, 6]
+  network.radio.channel.rate_mbps: [1, 6, 24]
   network.radio.channel.mac: [none, aloha, csma]
 seeds: [1, 2]
 modes: [inprocess]

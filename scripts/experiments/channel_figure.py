@@ -56,7 +56,8 @@ def main(argv):
         pts = sorted((load(n, rate), v) for (n, rate, mc), v in mean.items() if mc == mac)
         axes[0].plot([g for g, _ in pts], [v[0] for _, v in pts], style, label=mac)
         axes[1].plot([g for g, _ in pts], [v[2] for _, v in pts], style, label=mac)
-    gs = [0.1 * 1.1 ** i for i in range(50)]
+    g0 = min(load(n, rate) for n, rate, _ in mean)
+    gs = [g0 * 1.1 ** i for i in range(int(math.log(10 / g0) / math.log(1.1)) + 1)]
     axes[0].plot(gs, [math.exp(-2 * g) for g in gs], "--", color="gray", label="e^-2G (pure ALOHA)")
     axes[0].set_ylabel("states delivered / due in range")
     axes[1].axhline(spec.get("safe_distance_m", 30), color="r", ls="--", lw=0.8, label="d = 30 m")
@@ -66,8 +67,10 @@ def main(argv):
         ax.set_xlabel("offered load G (beacons x airtime / step)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("A shared channel in software: %d-byte beacons every step, 10-100 UAVs, 1 and 6 Mbit/s"
-                 % beacon)
+    teams = sorted({n for n, _, _ in mean})
+    rates = sorted({rate for _, rate, _ in mean})
+    fig.suptitle("A shared channel in software: %d-byte beacons every step, %d-%d UAVs, %s Mbit/s"
+                 % (beacon, teams[0], teams[-1], ", ".join("%g" % r for r in rates)))
     fig.tight_layout()
     fig.savefig(fig_path, dpi=110)
     print("figure: " + os.path.relpath(fig_path))
