@@ -13,8 +13,13 @@
 //     HZ (best effort) and takes what arrived once a period, as an agent's loop
 //     does. Prints deliveries per second, CPU per delivery and the share of
 //     loops that started more than a period late.
+//     --senders K: only workers 0..K-1 publish (all take); it then prints the
+//     senders' CPU per sample apart (with K = 1, what one beacon costs its sender).
+//     --peer-multicast GROUP: the peer readers also listen on GROUP, so a writer
+//     sends a sample once, to the group, not once per reader (DdsOptions).
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -44,6 +49,7 @@ struct Options {
   double rate_hz = 100;
   double seconds = 10;
   std::string answer = "waitset";
+  int senders = 0;  // exchange: the workers that publish (0: all)
   DdsOptions dds;
 };
 
@@ -52,6 +58,12 @@ double CpuSeconds() {
   getrusage(RUSAGE_SELF, &u);
   return u.ru_utime.tv_sec + u.ru_utime.tv_usec * 1e-6 + u.ru_stime.tv_sec +
          u.ru_stime.tv_usec * 1e-6;
+}
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + t.tv_nsec * 1e-9;
 }
 
 Scenario TeamOf(int n) {
@@ -238,11 +250,16 @@ int BarrierCoordinator(const Options& o) {
 struct ExchangeFigures {
   long loops = 0, late = 0, deliveries = 0, sent = 0, failed = 0;
   double cpu_s = 0, wall_s = 0;
+  double write_cpu_s = 0;  // the calling thread's CPU inside write() (a synchronous writer's sends)
+  int sender = 0;
 };
+
+int SendersOf(const Options& o) { return o.senders > 0 ? o.senders : o.agents; }
 
 int ExchangeWorker(const Options& o, int id, int out_fd) {
   const Scenario s = TeamOf(o.agents);
   ExchangeFigures f;
+  f.sender = id < SendersOf(o);
   {
     DdsNode node(o.dds, Role::kAgent, "floor_peer_" + std::to_string(id), s, id);
     dds::DataWriter* w = node.Writer(Endpoint::kPeerWriter);
@@ -277,16 +294,58 @@ int ExchangeWorker(const Options& o, int id, int out_fd) {
       while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
         if (info.valid_data && m.uav_id() != id) ++f.deliveries;
       mine.step(static_cast<int32_t>(f.loops));
-      if (w->write(&mine))
-        ++f.sent;
-      else
-        ++f.failed;
+      if (f.sender) {
+        const double cpu = ThreadCpuSeconds();
+        if (w->write(&mine))
+          ++f.sent;
+        else
+          ++f.failed;
+        f.write_cpu_s += ThreadCpuSeconds() - cpu;
+      }
       next += period;
     }
     f.wall_s = NowSeconds() - start;
     f.cpu_s = CpuSeconds() - cpu0;
   }
   if (write(out_fd, &f, sizeof f) != static_cast<ssize_t>(sizeof f)) return 1;
+  return 0;
+}
+
+// Reads every worker's figures from `fd` and prints the exchange's line; 1 if some are missing.
+int ReportExchange(const Options& o, int fd) {
+  ExchangeFigures total, senders, f;
+  int got = 0;
+  while (read(fd, &f, sizeof f) == static_cast<ssize_t>(sizeof f)) {
+    ++got;
+    for (ExchangeFigures* t : {&total, &senders}) {
+      if (t == &senders && !f.sender) continue;
+      t->loops += f.loops;
+      t->late += f.late;
+      t->deliveries += f.deliveries;
+      t->sent += f.sent;
+      t->failed += f.failed;
+      t->cpu_s += f.cpu_s;
+      t->write_cpu_s += f.write_cpu_s;
+      t->wall_s = std::max(t->wall_s, f.wall_s);
+    }
+  }
+  if (got != o.agents) {
+    std::fprintf(stderr, "dds_floor: %d of %d workers reported\n", got, o.agents);
+    return 1;
+  }
+  const double due = o.rate_hz * total.wall_s * o.agents;
+  std::printf(
+      "exchange agents=%d senders=%d multicast=%s rate_hz=%g transport=%s wall_s=%.2f "
+      "deliveries_per_s=%.0f delivered_of_sent=%.3f cpu_cores=%.2f cpu_us_per_delivery=%.1f "
+      "sender_cpu_us_per_sample=%.1f write_cpu_us_per_sample=%.1f late_loops=%.2f%% "
+      "loops_run=%.1f%%\n",
+      o.agents, SendersOf(o), o.dds.peer_multicast.empty() ? "no" : o.dds.peer_multicast.c_str(),
+      o.rate_hz, Name(o.dds.transport), total.wall_s, total.deliveries / total.wall_s,
+      total.sent ? static_cast<double>(total.deliveries) / (total.sent * (o.agents - 1)) : 0,
+      total.cpu_s / total.wall_s, 1e6 * total.cpu_s / std::max(1L, total.deliveries),
+      1e6 * senders.cpu_s / std::max(1L, senders.sent),
+      1e6 * senders.write_cpu_s / std::max(1L, senders.sent),
+      100.0 * total.late / std::max(1L, total.loops), 100.0 * total.loops / due);
   return 0;
 }
 
@@ -325,33 +384,7 @@ int Run(const Options& o) {
     const Scenario s = TeamOf(o.agents);
     DdsNode server(o.dds, Role::kClock, "floor_server", s);
     close(fds[1]);
-    ExchangeFigures total;
-    ExchangeFigures f;
-    int got = 0;
-    while (read(fds[0], &f, sizeof f) == static_cast<ssize_t>(sizeof f)) {
-      ++got;
-      total.loops += f.loops;
-      total.late += f.late;
-      total.deliveries += f.deliveries;
-      total.sent += f.sent;
-      total.failed += f.failed;
-      total.cpu_s += f.cpu_s;
-      total.wall_s = std::max(total.wall_s, f.wall_s);
-    }
-    if (got != o.agents) {
-      std::fprintf(stderr, "dds_floor: %d of %d workers reported\n", got, o.agents);
-      rc = 1;
-    } else {
-      const double due = o.rate_hz * total.wall_s * o.agents;
-      std::printf(
-          "exchange agents=%d rate_hz=%g transport=%s wall_s=%.2f deliveries_per_s=%.0f "
-          "delivered_of_sent=%.3f cpu_cores=%.2f cpu_us_per_delivery=%.1f late_loops=%.2f%% "
-          "loops_run=%.1f%%\n",
-          o.agents, o.rate_hz, Name(o.dds.transport), total.wall_s, total.deliveries / total.wall_s,
-          total.sent ? static_cast<double>(total.deliveries) / (total.sent * (o.agents - 1)) : 0,
-          total.cpu_s / total.wall_s, 1e6 * total.cpu_s / std::max(1L, total.deliveries),
-          100.0 * total.late / std::max(1L, total.loops), 100.0 * total.loops / due);
-    }
+    rc = ReportExchange(o, fds[0]);
   }
   for (pid_t p : kids) {
     int st = 0;
@@ -385,6 +418,11 @@ int main(int argc, char** argv) {
   f.Double("seconds", &o.seconds, 1, 600, "S", "exchange: timed seconds (default 10)");
   f.Choice("answer", &o.answer, {"waitset", "listener"},
            "barrier: agents wait on a WaitSet (as the project's) or answer from the listener");
+  f.Int("senders", &o.senders, 0, 200, "K",
+        "exchange: only workers 0..K-1 publish, all take (default 0: all publish)");
+  f.String("peer-multicast", &o.dds.peer_multicast, "GROUP",
+           "exchange: the peer readers also listen on GROUP (239.255.0.0/16), so a writer "
+           "sends each sample once, to the group");
   o.dds.AddTo(&f);
   try {
     if (!f.Parse(argc, argv)) {
@@ -395,6 +433,9 @@ int main(int argc, char** argv) {
     if (o.mode.empty()) throw ConfigError("--mode barrier or --mode exchange is required");
     if (o.mode == "exchange" && o.agents < 2)
       throw ConfigError("--agents: exchange needs 2 or more");
+    if (o.senders > o.agents)
+      throw ConfigError("--senders " + std::to_string(o.senders) + ": more than --agents " +
+                        std::to_string(o.agents));
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "dds_floor: %s\n", e.what());
     return 2;

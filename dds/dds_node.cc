@@ -316,6 +316,14 @@ void DdsOptions::Check(const FlagSet& flags) const {
     throw ConfigError("--secure needs --keystore DIR (scripts/make_keystore.sh DIR)");
   if (!secure && (!keystore.empty() || !identity.empty()))
     throw ConfigError("--keystore and --identity take effect only with --secure");
+  if (!peer_multicast.empty()) {
+    // Administratively scoped (RFC 2365): a group that stays on the link it is sent on.
+    if (!ValidIPv4(peer_multicast) || peer_multicast.rfind("239.255.", 0) != 0)
+      throw ConfigError("--peer-multicast = " + peer_multicast +
+                        ": must be an IPv4 address in 239.255.0.0/16");
+    if (transport != Transport::kUdp)
+      throw ConfigError("--peer-multicast takes effect only with --transport udp");
+  }
 }
 
 std::string DdsOptions::Interface() const {
@@ -632,7 +640,13 @@ dds::DataReader* DdsNode::Reader(Endpoint e, int receiver, const Vec3* centre, d
   const EndpointRow& row = RowOf(e);
   if (row.writer) throw std::logic_error(std::string(row.profile) + " is not a reader");
   dds::Subscriber* sub = e_->subscribers[static_cast<size_t>(RowOf(row.topic).partition)];
-  const auto q = ProfileQos<dds::DataReaderQos>(sub, row, "data_reader");
+  auto q = ProfileQos<dds::DataReaderQos>(sub, row, "data_reader");
+  if (e == Endpoint::kPeerReader && !o_.peer_multicast.empty()) {
+    rtps::Locator_t group;
+    rtps::IPLocator::setIPv4(group, o_.peer_multicast);
+    group.port = static_cast<uint32_t>(o_.PeerMulticastPort());
+    q.endpoint().multicast_locator_list.push_back(group);
+  }
   dds::TopicDescription* topic = RowOf(row.topic).per_receiver
                                      ? TopicOf(row.topic, receiver)
                                      : FilteredTopic(row, centre, radius_m);

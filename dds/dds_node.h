@@ -74,6 +74,11 @@ struct DdsOptions {
   std::string keystore;   // made by scripts/make_keystore.sh (required with --secure)
   std::string identity;   // the keystore identity (default: the role's own)
   bool simple_discovery = false;  // every participant discovers every other (no server)
+  // A multicast group (239.255.0.0/16, udp only; empty: none) the peer-state readers also
+  // listen on, at PeerMulticastPort(). A writer whose readers share the group sends each
+  // sample once, to the group, instead of once per reader (Fast DDS's locator selection).
+  // Only dds_floor sets it today (--peer-multicast: the sender's CPU per beacon).
+  std::string peer_multicast;
   // Standard SPDP/SEDP discovery (--discovery simple, or secured, or simple_discovery):
   // any DDS implementation or tool on the host can discover and read the team.
   bool SimpleDiscovery() const { return simple_discovery || secure || discovery.simple; }
@@ -82,6 +87,7 @@ struct DdsOptions {
   // Checks what the flags cannot (the domain given, the flags that go together).
   void Check(const FlagSet& flags) const;
   int DiscoveryPort() const { return 7400 + 250 * domain + 2; }
+  int PeerMulticastPort() const { return 7400 + 250 * domain + 1; }  // RTPS's user multicast
   std::string Interface() const;
 };
 
