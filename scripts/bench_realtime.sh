@@ -10,17 +10,20 @@
 #   cpu        user + system CPU seconds of all processes per wall second
 # --beacon S: one more run per case with comm.beacon_period_s S (a UAV's state to its
 # peers every S simulated s; interest shown as range/bS).
+# --multicast: one more run per case with --peer-multicast (each state one datagram to a
+# group the peer readers share; interest shown as range/mc).
 #
-#   scripts/bench_realtime.sh [--steps K] [--compare] [--beacon S] N:X ...
+#   scripts/bench_realtime.sh [--steps K] [--compare] [--beacon S] [--multicast] N:X ...
 #                                                    (default 10:10 30:10 30:5 30:2)
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-steps=1500 compare=0 beacon=""
+steps=1500 compare=0 beacon="" multicast=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps="$2"; shift 2 ;;
     --compare) compare=1; shift ;;
     --beacon) beacon="$2"; shift 2 ;;
+    --multicast) multicast=1; shift ;;
     *) break ;;
   esac
 done
@@ -35,9 +38,11 @@ for c in "${cases[@]}"; do
   n="${c%%:*}" x="${c##*:}"
   interests=(range); [ $compare -eq 1 ] && interests+=(none)
   [ -n "$beacon" ] && interests+=("range/b$beacon")
+  [ $multicast -eq 1 ] && interests+=("range/mc")
   for interest in "${interests[@]}"; do
     out="$work/n$n-x$x-${interest//\//-}"
     cfg=(); [ "${interest#*/b}" != "$interest" ] && cfg=(--config "$work/beacon.yaml")
+    [ "$interest" = range/mc ] && cfg=(--peer-multicast 239.255.0.4)
     t0=$(date +%s.%N)
     bash "$root/scripts/run_swarm.sh" --realtime --uavs "$n" --speed "$x" --interest "${interest%%/*}" --steps "$steps" \
       "${cfg[@]}" --no-plots --quiet --out "$out" > "$out.log" 2>&1

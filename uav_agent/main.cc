@@ -12,5 +12,7 @@ int main(int argc, char** argv) {
     if (o.id >= s.team.uavs)
       throw ConfigError("--id = " + std::to_string(o.id) +
                         ": must be in [0, team.uavs = " + std::to_string(s.team.uavs) + ")");
+    if (!o.dds.peer_multicast.empty() && !o.mode.free_running())
+      throw ConfigError("--peer-multicast takes effect only in free-running mode (--realtime)");
   });
 }

@@ -18,6 +18,11 @@ void AgentOptions::AddTo(FlagSet* f) {
       "interest", &interest, {"range", "none"},
       "free-running mode: which peer states are sent to this agent: range (only those within "
       "comm.range_m plus a margin, filtered by the sender; the default) or none (every state)");
+  f->String("peer-multicast", &dds.peer_multicast, "GROUP",
+            "free-running mode over UDP on one host: this agent's peer-state reader also listens "
+            "on the multicast group GROUP (239.255.0.0/16), so a peer sends each state once, to "
+            "the group, not once per reader; the range filter is then applied by the reader "
+            "(Fast DDS does not filter for a multicast reader)");
   f->Double("net-delay-ms", &net_delay_ms, 0, 10000, "MS",
             "free-running mode: hear each peer state this much later than it arrives (a fallback "
             "for a host whose lab cannot hold packets; run_swarm.sh --netns delays the packets "

@@ -25,6 +25,7 @@ VALUE_FLAGS = {
     "--startup-s": ("startup_s", "text"), "--clock-silence-s": ("clock_silence_s", "text"),
     "--station-timeout-s": ("station_timeout_s", "text"), "--speed": ("speed", "text"),
     "--pace": ("pace", "text"), "--interest": ("interest", "text"),
+    "--peer-multicast": ("peer_multicast", "text"),
     "--transport": ("transport", "text"), "--discovery": ("discovery", "text"),
     "--keystore": ("keystore", "text"), "--live": ("live", "text"),
     "--live-bind": ("live_bind", "text"), "--launcher": ("launcher", "text"),
@@ -63,6 +64,7 @@ class Options:
     speed: str = None
     pace: str = None
     interest: str = None
+    peer_multicast: str = None
     transport: str = None
     discovery: str = "server"
     keystore: str = None
@@ -127,6 +129,8 @@ class Options:
             raise PlanError("--pace is for lockstep (free running: --speed)")
         if self.interest not in (None, "range", "none"):
             raise PlanError("--interest %s: must be range or none" % self.interest)
+        if self.peer_multicast is not None:
+            self.check_peer_multicast()
         if self.transport not in (None, "shm", "udp"):
             raise PlanError("--transport %s: must be shm or udp" % self.transport)
         if self.launcher not in ("local", "srun"):
@@ -139,6 +143,25 @@ class Options:
             if self.transport not in (None, "udp"):
                 raise PlanError("--launcher srun runs Fast DDS over UDPv4 between the nodes "
                                 "(no --transport %s)" % self.transport)
+
+    def check_peer_multicast(self):
+        """--peer-multicast: free running over UDP on this host's loopback, nowhere else."""
+        g = self.peer_multicast
+        parts = g.split(".")
+        if not (len(parts) == 4 and g.startswith("239.255.") and all(
+                p.isdigit() and int(p) <= 255 for p in parts)):
+            raise PlanError("--peer-multicast %s: must be an IPv4 address in 239.255.0.0/16" % g)
+        if not self.realtime:
+            raise PlanError("--peer-multicast takes effect only with --realtime (lockstep's "
+                            "states go through the fire server's radio)")
+        if self.transport == "shm":
+            raise PlanError("--peer-multicast runs over UDPv4 (no --transport shm)")
+        # The lab's radio, channel and books decide per unicast copy (a pair's addresses): a
+        # group's packets would pass them. Across hosts a group needs routes the lab lacks.
+        for flag, given in (("--netns", self.netns), ("--launcher srun", self.launcher == "srun")):
+            if given:
+                raise PlanError("--peer-multicast is for one host's loopback (not with %s: the "
+                                "lab's radio and books decide per unicast copy)" % flag)
 
 
 @dataclasses.dataclass
@@ -289,7 +312,8 @@ class Plan:
             return ["--pace", o.pace] if o.pace is not None else []
         if role == "ground_station":
             return ["--out", self.out]
-        return ["--interest", o.interest] if o.interest is not None else []
+        return (["--interest", o.interest] if o.interest is not None else []) + \
+            (["--peer-multicast", o.peer_multicast] if o.peer_multicast is not None else [])
 
     def tail_args(self, role, uav=0, for_check=False):
         """The flags a program takes last: an agent's id, the station's live view."""

@@ -5,7 +5,8 @@ talking over Fast DDS, in lockstep. Builds first if needed.
   scripts/run_swarm.sh [--uavs N] [--config FILE] [--set KEY=VALUE ...] [--out DIR]
                        [--steps K] [--seed S] [--loss P] [--domain D] [--deadline-ms MS] [--startup-s S]
                        [--clock-silence-s S] [--station-timeout-s S]
-                       [--realtime [--speed X] [--interest range|none]] [--pace X]
+                       [--realtime [--speed X] [--interest range|none] [--peer-multicast G]]
+                       [--pace X]
                        [--transport shm|udp] [--discovery server|simple] [--netns]
                        [--secure [--keystore DIR]]
                        [--live PORT [--live-bind ADDR] [--live-hold]]
@@ -34,7 +35,10 @@ station is in the lab and a relay in this namespace serves the port (docs/live.m
 simulated seconds per wall second, default 10) in place of lockstep. There an
 agent is sent only the peers' states it could hear (within comm.range_m plus a
 margin, filtered by the sender); --interest none sends it every state (to
-measure what the filter saves).
+measure what the filter saves). --peer-multicast GROUP (239.255.0.0/16; UDP on this host's
+loopback, not with --netns or srun): the agents' peer-state readers share a multicast group, so
+each state is sent once, to the group, not once per reader (the range filter is then the
+reader's: Fast DDS does not filter for a multicast reader).
 --launcher srun (inside a Slurm allocation: salloc -N K, or an sbatch script) starts each
 process as a step of the allocation with srun: the fire server and the ground station on the
 first node, the agents over the others in turn (over all, with one node), every process's log

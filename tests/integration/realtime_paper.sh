@@ -77,6 +77,39 @@ msg="$("$ROOT/scripts/run_swarm.sh" --config "$WORK/beacon.yaml" --uavs 2 --step
 [ $rc -eq 2 ] && grep -q "comm.beacon_period_s = 0.5: free-running only" <<< "$msg" || fail "lockstep with a beacon period: rc $rc: $msg"
 ok "comm.beacon_period_s: peers every 5th step, telemetry every step, lockstep refuses"
 
+# --peer-multicast: the peer-state readers share a multicast group, so each state is one
+# datagram to the group (Fast DDS sends to a locator two readers share, not to their unicast
+# ones). The team must hear what it heard before, and the machine's multicast counter must
+# have grown by at least the states sent (the default path sends next to no multicast).
+out_mcast() {
+  awk '/^IpExt:/ { if (n++) { for (i = 1; i <= NF; i++) if (h[i] == "OutMcastPkts") print $i; exit }
+                   for (i = 1; i <= NF; i++) h[i] = $i }' /proc/net/netstat
+}
+m0="$(out_mcast)"
+"$ROOT/scripts/run_swarm.sh" --realtime --speed 10 --uavs 6 --steps 300 --peer-multicast 239.255.0.3 --domain $DOMAIN \
+  --out "$WORK/mcast" --no-plots --quiet > "$WORK/mcast.log" 2>&1 || { cat "$WORK/mcast.log"; fail "the multicast run failed"; }
+m1="$(out_mcast)"
+/usr/bin/python3 - "$WORK/mcast" "$m0" "$m1" <<'PY' || fail "peer states over multicast"
+import csv, json, sys
+run, m0, m1 = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+s = json.load(open(run + "/summary.json"))
+assert s["completed"] and s["uavs"] == 6, s
+links = [r for r in csv.DictReader(open(run + "/links.csv")) if int(r["sent_in_range"]) > 0]
+heard = sum(int(r["heard"]) for r in links)
+due = sum(int(r["sent_in_range"]) for r in links)
+assert links and heard >= 0.95 * due, (heard, due)
+# 6 agents x 301 steps: one datagram a state, to the group (unicast would be 5 a state, none to it).
+assert m1 - m0 >= 0.9 * 6 * 300, ("multicast datagrams sent during the run", m1 - m0)
+print("ok: multicast: heard %d of %d due, %d multicast datagrams sent" % (heard, due, m1 - m0))
+PY
+for bad in "--netns" "--transport shm" "" "--peer-multicast 10.1.1.1"; do
+  realtime="--realtime"; [ -n "$bad" ] || realtime=""
+  # shellcheck disable=SC2086
+  msg="$("$ROOT/scripts/run_swarm.sh" $realtime --peer-multicast 239.255.0.3 $bad --uavs 2 --steps 10 --domain $DOMAIN --out "$WORK/mcast_bad" 2>&1)"; rc=$?
+  [ $rc -eq 2 ] && grep -q "peer-multicast" <<< "$msg" && [ ! -e "$WORK/mcast_bad" ] || fail "--peer-multicast with '$bad': rc $rc: $msg"
+done
+ok "--peer-multicast: one datagram a state to the group, the team hears as before; refused in lockstep, the lab, shm"
+
 # Limited flight time, free running: 3 flying, 1 spare, a battery for one sortie. The spare
 # hears the others turn home through the peer states (their phase) and takes off: it flies
 # and comes home too, and no UAV eats into its reserve.

@@ -67,6 +67,17 @@ def test_bad_command_lines(argv, message):
     (["--discovery", "mdns"], "--discovery = mdns: must be server or simple"),
     (["--live-hold"], "--live-hold needs --live PORT"),
     (["--live-bind", "0.0.0.0"], "--live-bind needs --live PORT"),
+    (["--realtime", "--peer-multicast", "239.0.0.1"],
+     "--peer-multicast 239.0.0.1: must be an IPv4 address in 239.255.0.0/16"),
+    (["--realtime", "--peer-multicast", "239.255.0.256"],
+     "--peer-multicast 239.255.0.256: must be an IPv4 address in 239.255.0.0/16"),
+    (["--peer-multicast", "239.255.0.1"], "--peer-multicast takes effect only with --realtime "
+     "(lockstep's states go through the fire server's radio)"),
+    (["--realtime", "--peer-multicast", "239.255.0.1", "--transport", "shm"],
+     "--peer-multicast runs over UDPv4 (no --transport shm)"),
+    (["--realtime", "--peer-multicast", "239.255.0.1", "--netns"],
+     "--peer-multicast is for one host's loopback (not with --netns: the lab's radio and books "
+     "decide per unicast copy)"),
 ])
 def test_bad_combinations(argv, message):
     with pytest.raises(PlanError) as e:
@@ -89,6 +100,15 @@ def test_lockstep_processes():
     assert [q.name for q in procs[:3]] == ["fire_server_0", "ground_station_0", "uav_agent_0"]
     assert p.memory_cap_mib() == 768 + 4 * 3
     assert [argv[-1] for _, argv in p.checks()] == ["--check"] * 3
+
+
+def test_peer_multicast_goes_to_the_agents_alone():
+    p = plan(["--uavs", "2", "--realtime", "--peer-multicast", "239.255.0.7"])
+    procs = p.processes()
+    for q in procs:
+        assert ("--peer-multicast" in q.argv) == (q.role == "uav_agent"), (q.role, q.argv)
+    agent = procs[-1].argv
+    assert agent[agent.index("--peer-multicast") + 1] == "239.255.0.7"
 
 
 def test_lab_processes_listen_on_their_addresses():
