@@ -106,7 +106,10 @@ class Tail:
 
 
 class Positions:
-    """The UAVs' positions of the station's latest complete step (uavs.csv)."""
+    """The UAVs' positions of the station's latest complete step (uavs.csv). A UAV missing from
+    that step (lost, frozen, not back yet) keeps its last known position: the medium needs every
+    node's (it took none short of the whole team, and once an agent was lost kept the start
+    positions for the rest of the run: 0 moves at 60 agents with 23 lost)."""
 
     def __init__(self, path, uavs):
         self.tail, self.uavs = Tail(path), uavs
@@ -130,7 +133,7 @@ class Positions:
             step, uav = int(f[0]), int(f[1])
             if step != self.open_step:
                 if self.open:
-                    self.step, self.pos, new = self.open_step, self.open, True
+                    self.step, self.pos, new = self.open_step, {**self.pos, **self.open}, True
                 self.open_step, self.open = step, {}
             self.open[uav] = (float(f[2]), float(f[3]), float(f[4]))
             self.seen = step
@@ -141,7 +144,7 @@ class Positions:
 
     def close(self):
         if self.open:
-            self.step, self.pos, self.open = self.open_step, self.open, {}
+            self.step, self.pos, self.open = self.open_step, {**self.pos, **self.open}, {}
 
 
 class RadioTable:

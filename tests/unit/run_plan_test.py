@@ -275,6 +275,30 @@ def test_controller_resolves_the_radio(tmp_path):
         control.distance_radio({"network": {"radio": {"model": "distance"}}}, str(fixed), BIN)
 
 
+def test_controller_keeps_a_lost_uavs_last_position(tmp_path):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        "lab_control", os.path.join(ROOT, "scripts", "lab_control.py"))
+    control = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(control)
+    csv_path = tmp_path / "uavs.csv"
+    csv_path.write_text("step,uav_id,x_m,y_m,z_m\n1,0,1,0,10\n1,1,2,0,10\n1,2,3,0,10\n")
+    pos = control.Positions(str(csv_path), 3)
+    pos.poll()
+    assert pos.take_fresh() and pos.step == 1 and sorted(pos.pos) == [0, 1, 2]
+    # UAV 1 is lost from step 2 on: steps 2 and 3 complete when the next begins, and it keeps
+    # where it was last seen (the medium takes only the whole team's positions).
+    with open(csv_path, "a") as f:
+        f.write("2,0,5,0,10\n2,2,6,0,10\n3,0,7,0,10\n3,2,8,0,10\n4,0,9,0,10\n")
+    pos.poll()
+    assert pos.take_fresh() and pos.step == 3
+    assert pos.pos == {0: (7.0, 0.0, 10.0), 1: (2.0, 0.0, 10.0), 2: (8.0, 0.0, 10.0)}
+    with open(csv_path, "a") as f:  # back at step 4
+        f.write("4,1,4,4,10\n4,2,9,1,10\n")
+    pos.poll()
+    assert pos.step == 4 and pos.pos[1] == (4.0, 4.0, 10.0)
+
+
 # 6. --launcher srun: the processes over an allocation's nodes.
 
 def test_srun_places_the_team_over_the_nodes():
