@@ -89,6 +89,20 @@ addr_of() {  # lab role [id]
   esac
 }
 namespaces() { ip netns list 2>/dev/null | awk '{print $1}' | grep -E "^wf$1-" ; }
+# A node's MAC, fixed by its address (locally administered: 02:00 and the address's 4 bytes).
+mac_of() { local IFS=.; set -- $1; printf '02:00:%02x:%02x:%02x:%02x' "$1" "$2" "$3" "$4"; }
+# Every address a node of lab L may have (the fire server, the station, the watcher, each agent
+# id), as `ip -batch` lines making each one's neighbour entry permanent, but `own`'s.
+neighbours() {  # lab own
+  local a i
+  for a in "$(host "$1" $LAB_FS)" "$(host "$1" $LAB_GS)" "$(host "$1" $LAB_WATCH)"; do
+    [ "$a" = "$2" ] || echo "neigh replace $a lladdr $(mac_of "$a") dev eth0 nud permanent"
+  done
+  for ((i = 0; i < LAB_MAX_AGENTS; ++i)); do
+    a="$(agent_addr "$1" $i)"
+    [ "$a" = "$2" ] || echo "neigh replace $a lladdr $(mac_of "$a") dev eth0 nud permanent"
+  done
+}
 
 # Adds a node: namespace, veth into the bridge, address, loopback, multicast route.
 add_node() {  # lab role id
@@ -96,8 +110,15 @@ add_node() {  # lab role id
   ns="$(ns_of "$1" "$2" "$3")" addr="$(addr_of "$1" "$2" "$3")"
   port="${ns#wf$lab-}"
   ip netns add "$ns" || return 1
-  ip -n "$ns" link add eth0 type veth peer name "$port" netns "wf$lab-br" || return 1
+  ip -n "$ns" link add eth0 address "$(mac_of "$addr")" type veth peer name "$port" netns "wf$lab-br" || return 1
   ip -n "$ns" addr add "$addr/24" dev eth0 || return 1
+  # Neighbours known, not learnt: the kernel keeps one ARP table for all namespaces, its
+  # entries learnt by ARP capped at gc_thresh3 (1024 here) together; a lab of N nodes learns
+  # N x (N - 1). Past 1024 (33 nodes: 30 agents and the rest) the kernel refuses new entries
+  # ("neighbor table overflow") and the packets to those neighbours fail at once with ENOBUFS
+  # (UdpSndbufErrors): at 60 agents the station lost 25 agents' telemetry, and the agents 45%
+  # of the states due. Permanent entries do not count against the cap.
+  neighbours "$lab" "$addr" | ip -n "$ns" -batch - || return 1
   ip -n "$ns" link set lo up || return 1
   ip -n "$ns" link set eth0 up || return 1
   ip -n "$ns" route add 224.0.0.0/4 dev eth0 || return 1
