@@ -7,8 +7,13 @@
 #include <fastrtps/utils/IPFinder.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/utils/md5.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -229,6 +234,34 @@ void SetDiscovery(const DdsOptions& o, Role role, const GuidPrefix_t& clock_pref
   }
 }
 
+// The MTU of the interface that holds `ipv4`, or 0 if none does.
+int InterfaceMtu(const std::string& ipv4) {
+  ifaddrs* all = nullptr;
+  if (getifaddrs(&all) != 0) return 0;
+  int mtu = 0;
+  for (ifaddrs* a = all; a != nullptr && mtu == 0; a = a->ifa_next) {
+    if (a->ifa_addr == nullptr || a->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+    if (inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) == nullptr || ipv4 != text) continue;
+    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+    if (fd < 0) break;
+    ifreq r{};
+    std::snprintf(r.ifr_name, sizeof r.ifr_name, "%s", a->ifa_name);
+    if (ioctl(fd, SIOCGIFMTU, &r) == 0) mtu = r.ifr_mtu;
+    close(fd);
+  }
+  freeifaddrs(all);
+  return mtu;
+}
+
+// A UDP datagram's largest size on `ipv4`'s interface: one frame, with room for the IP and UDP
+// headers (1400 on Ethernet's 1500, 8900 in the lab's jumbo frames, 65000 on loopback).
+uint32_t MaxMessageSize(const std::string& ipv4) {
+  const int mtu = InterfaceMtu(ipv4);
+  return static_cast<uint32_t>(std::clamp(mtu > 0 ? mtu - 100 : 1400, 1400, 65000));
+}
+
 // The one transport, shared memory or UDPv4 on one interface.
 void SetTransport(const DdsOptions& o, Role role, dds::DomainParticipantQos* pq) {
   auto& transport = pq->transport();
@@ -247,7 +280,7 @@ void SetTransport(const DdsOptions& o, Role role, dds::DomainParticipantQos* pq)
   } else {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->sendBufferSize = udp->receiveBufferSize = 4u << 20;
-    // One datagram per Ethernet frame: a 16 KiB tile is then sent as RTPS
+    // One datagram per frame of the interface (MaxMessageSize): a 16 KiB tile is then sent as RTPS
     // fragments, each repaired on its own, not as 11 IP fragments of which any
     // lost one loses the whole datagram (at 10% loss, 31% of tile datagrams got
     // through and a lockstep agent once missed its deadline in the lab).
@@ -256,7 +289,7 @@ void SetTransport(const DdsOptions& o, Role role, dds::DomainParticipantQos* pq)
     // out of order (DataReaderHistory::update_instance_nts; fixed upstream in
     // 2.10.x / 2.14.x, eProsima/Fast-DDS#4261), which a frozen agent hit on
     // resume (docs/protocol.md, "Faults").
-    udp->maxMessageSize = o.Interface() == "127.0.0.1" ? 65000 : 1400;
+    udp->maxMessageSize = MaxMessageSize(o.Interface());
     udp->interfaceWhiteList.push_back(o.Interface());
     transport.user_transports.push_back(udp);
   }

@@ -89,6 +89,11 @@ addr_of() {  # lab role [id]
   esac
 }
 namespaces() { ip netns list 2>/dev/null | awk '{print $1}' | grep -E "^wf$1-" ; }
+# The lab's MTU: jumbo frames, so that a datagram of up to 8900 bytes is one frame (Fast DDS
+# sizes its datagrams by the interface's MTU, dds_node.cc). With 1500, a state sample of 60
+# agents (a state carries its links) needs RTPS fragments, which Fast DDS 2.9.1 failed to send
+# for the agents' telemetry ("Cannot add RTPS submesage ... Buffer too small").
+LAB_MTU=9000
 # A node's MAC, fixed by its address (locally administered: 02:00 and the address's 4 bytes).
 mac_of() { local IFS=.; set -- $1; printf '02:00:%02x:%02x:%02x:%02x' "$1" "$2" "$3" "$4"; }
 # Every address a node of lab L may have (the fire server, the station, the watcher, each agent
@@ -110,7 +115,7 @@ add_node() {  # lab role id
   ns="$(ns_of "$1" "$2" "$3")" addr="$(addr_of "$1" "$2" "$3")"
   port="${ns#wf$lab-}"
   ip netns add "$ns" || return 1
-  ip -n "$ns" link add eth0 address "$(mac_of "$addr")" type veth peer name "$port" netns "wf$lab-br" || return 1
+  ip -n "$ns" link add eth0 address "$(mac_of "$addr")" mtu $LAB_MTU type veth peer name "$port" netns "wf$lab-br" mtu $LAB_MTU || return 1
   ip -n "$ns" addr add "$addr/24" dev eth0 || return 1
   # Neighbours known, not learnt: the kernel keeps one ARP table for all namespaces, its
   # entries learnt by ARP capped at gc_thresh3 (1024 here) together; a lab of N nodes learns
@@ -239,7 +244,7 @@ case "$cmd" in
     fi
     fail() { echo "netlab: up $lab failed at: $1; removing the lab" >&2; "$0" down "$lab" > /dev/null 2>&1; exit 1; }
     ip netns add "wf$lab-br" || fail "namespace wf$lab-br"
-    ip -n "wf$lab-br" link add br0 type bridge mcast_snooping 0 || fail "bridge"
+    ip -n "wf$lab-br" link add br0 mtu $LAB_MTU type bridge mcast_snooping 0 || fail "bridge"
     ip -n "wf$lab-br" link set br0 up || fail "bridge up"
     # The bridge carries every packet between two agents, once: it keeps the network's
     # books (tx, rx: RTPS user-data packets per ordered pair, the odd ports of the
