@@ -70,6 +70,7 @@ import json
 import math
 import os
 import re
+import resource
 import select
 import signal
 import subprocess
@@ -223,6 +224,18 @@ class Schedule:
 
 MEDIUM_QUEUE = 1
 MEDIUM_READY_S = 10.0
+FOLD_MIN_S = 0.05  # the medium's default fold window (wall time)
+
+
+def fold_wall_us(dt_s, speed):
+    """The medium's fold window (--fold-us): the copies of one sample that come this long after its
+    first copy still join its frame. Fast DDS hands its copies over one sendto after another, and
+    their spread grows with the readers and the machine's load: 29 copies took up to 20 ms at 30
+    agents, 99 copies more than 50 ms at 100 agents at --speed 0.25 on 2 cores (24 493 frames for
+    20 000 states, each late copy a frame of its own). So half a step of wall time, at least 50 ms:
+    the copies of one state come before the agent's next state (a peer state is best effort:
+    no repair can come as a copy), and every run at --speed 2 and above keeps 50 ms."""
+    return int(round(max(FOLD_MIN_S, 0.5 * dt_s / speed) * 1e6))
 
 
 class Medium:
@@ -240,6 +253,7 @@ class Medium:
                 "--queue", str(MEDIUM_QUEUE), "--speed", repr(speed), "--seed", str(doc["seed"]),
                 "--min-frame-bytes", str(c["beacon_bytes"]),
                 "--carries", c["carries"].replace("_", "-"),
+                "--fold-us", str(fold_wall_us(doc["dt_s"], speed)),
                 "--books-prefix", os.path.join(run, ""), "--positions-stdin"]
         for i in range(uavs):
             p = initial.get(i, (0.0, 0.0, 0.0))
@@ -336,6 +350,7 @@ class LabController:
         self.books.write("t_s,src,dst,dist_m,packets,dropped,delay_ms_mean,"
                          "collided,queue_dropped,out_of_range,airtime_ms\n")
         self.last_tx, self.last_rx, self.last_channel = {}, {}, {}
+        self.moves = 0  # fresh positions taken (complete steps; several at once count once)
         self.t0 = time.monotonic()
         self.dist_sum = {}  # by ordered pair: [sum, steps] of its distance over the books' interval
         self.stages = [(i, Tail(os.path.join(books_dir, "delay_%s.csv"
@@ -481,6 +496,7 @@ class LabController:
             self.schedule.fire_due(self.nft)
             self.positions.poll()
             if self.positions.take_fresh():
+                self.moves += 1
                 self.add_distances()
                 if self.medium is not None:
                     self.medium.move(self.positions.pos)
@@ -498,6 +514,10 @@ class LabController:
             self.medium.stop()
         self.take_books()
         self.nft.close()
+        cpu = resource.getrusage(resource.RUSAGE_SELF)
+        print("lab_control: %d fresh positions (to step %d), %.1f s of CPU in %.1f s" % (
+            self.moves, self.positions.step, cpu.ru_utime + cpu.ru_stime,
+            time.monotonic() - self.t0), flush=True)
 
 
 def start_positions(path):

@@ -299,6 +299,18 @@ def test_controller_keeps_a_lost_uavs_last_position(tmp_path):
     assert pos.step == 4 and pos.pos[1] == (4.0, 4.0, 10.0)
 
 
+def test_the_mediums_fold_window_is_half_a_step_of_wall_time_at_least_50_ms():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location(
+        "lab_control", os.path.join(ROOT, "scripts", "lab_control.py"))
+    control = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(control)
+    assert control.fold_wall_us(0.1, 2) == 50000  # the tests' speed: the medium's default
+    assert control.fold_wall_us(0.1, 10) == 50000
+    assert control.fold_wall_us(0.1, 0.5) == 100000
+    assert control.fold_wall_us(0.1, 0.25) == 200000
+
+
 # 6. --launcher srun: the processes over an allocation's nodes.
 
 def test_srun_places_the_team_over_the_nodes():
