@@ -247,12 +247,18 @@ def test_partition_statement_is_netlab_s():
 
 # 5. The controller's reading of the dump.
 
-def test_controller_resolves_the_radio(tmp_path):
+def lab_control():
+    """scripts/lab_control.py as a module (it is a script, not a package's)."""
     import importlib.util
     spec = importlib.util.spec_from_file_location(
         "lab_control", os.path.join(ROOT, "scripts", "lab_control.py"))
     control = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(control)
+    return control
+
+
+def test_controller_resolves_the_radio(tmp_path):
+    control = lab_control()
     fixed = tmp_path / "fixed.json"
     fixed.write_text(json.dumps(dump()))
     assert control.distance_radio(dump(), str(fixed), BIN) is None
@@ -276,11 +282,7 @@ def test_controller_resolves_the_radio(tmp_path):
 
 
 def test_controller_keeps_a_lost_uavs_last_position(tmp_path):
-    import importlib.util
-    spec = importlib.util.spec_from_file_location(
-        "lab_control", os.path.join(ROOT, "scripts", "lab_control.py"))
-    control = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(control)
+    control = lab_control()
     csv_path = tmp_path / "uavs.csv"
     csv_path.write_text("step,uav_id,x_m,y_m,z_m\n1,0,1,0,10\n1,1,2,0,10\n1,2,3,0,10\n")
     pos = control.Positions(str(csv_path), 3)
@@ -300,11 +302,7 @@ def test_controller_keeps_a_lost_uavs_last_position(tmp_path):
 
 
 def test_the_mediums_fold_window_is_half_a_step_of_wall_time_at_least_50_ms():
-    import importlib.util
-    spec = importlib.util.spec_from_file_location(
-        "lab_control", os.path.join(ROOT, "scripts", "lab_control.py"))
-    control = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(control)
+    control = lab_control()
     assert control.fold_wall_us(0.1, 2) == 50000  # the tests' speed: the medium's default
     assert control.fold_wall_us(0.1, 10) == 50000
     assert control.fold_wall_us(0.1, 0.5) == 100000
