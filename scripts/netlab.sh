@@ -98,14 +98,15 @@ LAB_MTU=9000
 mac_of() { local IFS=.; set -- $1; printf '02:00:%02x:%02x:%02x:%02x' "$1" "$2" "$3" "$4"; }
 # Every address a node of lab L may have (the fire server, the station, the watcher, each agent
 # id), as `ip -batch` lines making each one's neighbour entry permanent, but `own`'s.
+# No subshell a line (mac_of's form, inline): with two a line, 34 nodes took 24 s of forks to
+# add their 130 entries each (a lab of 31 agents came up in 31 s, where it had taken 7).
 neighbours() {  # lab own
-  local a i
-  for a in "$(host "$1" $LAB_FS)" "$(host "$1" $LAB_GS)" "$(host "$1" $LAB_WATCH)"; do
-    [ "$a" = "$2" ] || echo "neigh replace $a lladdr $(mac_of "$a") dev eth0 nud permanent"
-  done
-  for ((i = 0; i < LAB_MAX_AGENTS; ++i)); do
-    a="$(agent_addr "$1" $i)"
-    [ "$a" = "$2" ] || echo "neigh replace $a lladdr $(mac_of "$a") dev eth0 nud permanent"
+  local h i p
+  IFS=. read -ra p <<< "$LAB_PREFIX"
+  for h in $LAB_FS $LAB_GS $LAB_WATCH $(for ((i = 0; i < LAB_MAX_AGENTS; ++i)); do echo $((LAB_AGENT_BASE + i)); done); do
+    [ "$LAB_PREFIX.$1.$h" = "$2" ] ||
+      printf 'neigh replace %s.%s.%s lladdr 02:00:%02x:%02x:%02x:%02x dev eth0 nud permanent\n' \
+        "$LAB_PREFIX" "$1" "$h" "${p[0]}" "${p[1]}" "$1" "$h"
   done
 }
 
