@@ -58,7 +58,7 @@ if(WILDFIRE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# The tests' timeouts, t60 ... t240 (seconds, scaled in a sanitized build).
-foreach(base 60 120 180 240)
+# The tests' timeouts, t60 ... t480 (seconds, scaled in a sanitized build).
+foreach(base 60 120 180 240 480)
   math(EXPR t${base} "${base} * ${WILDFIRE_TIMEOUT_SCALE}")
 endforeach()

@@ -1,5 +1,5 @@
 find_package(GTest REQUIRED)
-# (Timeouts: t60 ... t240 seconds, scaled in a sanitized build: cmake/sanitizers.cmake.)
+# (Timeouts: t60 ... t480 seconds, scaled in a sanitized build: cmake/sanitizers.cmake.)
 include(GoogleTest)
 
 # A C++ unit test's registration: its gtest cases as ctest tests, labelled unit and cpp (the
@@ -72,6 +72,10 @@ if(WILDFIRE_WITH_DDS)
       SKIP_RETURN_CODE 77
       ENVIRONMENT "WILDFIRE_BIN=${CMAKE_BINARY_DIR}/bin;WILDFIRE_ROOT=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # netns_channel takes 208 s on an idle machine (its textbook: 10 points of 12 s of sending):
+  # 240 s left no room for a busy one. A timeout is a hang's bound, not a performance check;
+  # and a test ctest kills at its timeout cannot clean up (its trap does not run).
+  set_tests_properties(netns_channel PROPERTIES TIMEOUT ${t480})
   # Faults as a user makes them (kill and restart, freeze), one run per mode.
   foreach(m lockstep realtime secure)
     add_test(NAME faults_${m} COMMAND ${WILDFIRE_TEST_LAUNCHER} bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/faults.sh ${m})
