@@ -55,6 +55,9 @@ use_lab() {
   LAB_USED=1
   trap lab_cleanup EXIT
   [ "$(id -u)" -eq 0 ] || { echo "SKIP: the network lab needs root"; exit 0; }
+  # A lab of this number now is a test's that ctest killed at its timeout (its trap never ran):
+  # the lab tests run one at a time (RUN_SERIAL), so none is using it.
+  nl down "$LAB" > /dev/null 2>&1
 }
 # A test of the Slurm paths: a private Slurm (scripts/slurm_here.sh, its ports below the DDS
 # range, a pair per test domain) under $WORK/slurm, SLURM_CONF exported; stopped on exit, even
