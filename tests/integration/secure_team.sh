@@ -33,8 +33,12 @@ refused "--secure needs --keystore" -- "$BIN/fire_server" --uavs 4 --domain $DOM
 ok "refused: uav 2 claiming uav 3, a foreign CA, an expired certificate, a missing keystore"
 
 out="$WORK/secure"
-# Paced (6 s or more), so that the attackers (5-8 s) meet a live run on any machine.
-"$ROOT/scripts/run_swarm.sh" --steps 6000 --pace 100 "${team[@]}" --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
+# Paced (24 s or more), so that the attackers (5-8 s) meet a live run on any machine, the forger
+# even after two new participants: a secured participant that Fast DDS 2.9.1 leaves without key
+# material hears no tick, and the forger replaces it after DiscoveryWatchdog::Seconds (6 s for
+# 4 UAVs). Paced 6 s, the run had ended before the forger's second participant (CI, once in 4:
+# four participants, "heard no tick of the run in 28 s").
+"$ROOT/scripts/run_swarm.sh" --steps 6000 --pace 25 "${team[@]}" --out "$out" --no-plots --quiet > "$WORK/swarm.log" 2>&1 &
 PIDS+=($!); swarm=$!
 wait_rows "$out" 20 60 || { tail -n 3 "$out"/logs/*.log; fail "the secured run did not start"; }
 "$BIN/hostile_participant" --uavs 4 --domain $DOMAIN --simple-discovery --listen --seconds 5 > "$WORK/outsider.log" 2>&1 &
