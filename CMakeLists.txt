@@ -52,7 +52,7 @@ endif()
 # libnetfilter-queue, Debian's libnetfilter-queue-dev.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)
-add_library(wildfire_netlab STATIC netlab/delay_hold.cc netlab/channel_mac.cc)
+add_library(wildfire_netlab STATIC netlab/delay_hold.cc)
 target_include_directories(wildfire_netlab PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wildfire_netlab PUBLIC wildfire_core)
 wildfire_warnings(wildfire_netlab)

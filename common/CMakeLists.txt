@@ -3,6 +3,7 @@
 add_library(wildfire_core STATIC
   comm/link_model.cc
   radio/channel.cc
+  radio/channel_mac.cc
   config/flags.cc
   config/load_scenario.cc
   control/baselines.cc

@@ -76,12 +76,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "netlab/channel_mac.h"
+#include "radio/channel_mac.h"
 #include "netlab/tool.h"
 
 namespace {
-
-namespace nl = wildfire::netlab;
 
 using wildfire::netlab::g_stop;
 double Mono() { return wildfire::netlab::MonotonicSeconds(); }
@@ -93,7 +91,7 @@ struct NodeSpec {
 };
 
 struct Options {
-  nl::MacOptions mac;
+  wildfire::MacOptions mac;
   std::vector<NodeSpec> nodes;
   int queue = 1;
   double speed = 1;
@@ -226,7 +224,7 @@ struct Medium {
   Options o;
   std::vector<Queue> queues;
   std::unordered_map<uint32_t, int> node_of;  // address (network order) -> node
-  std::unique_ptr<nl::ChannelMac> mac;
+  std::unique_ptr<wildfire::ChannelMac> mac;
   double t0 = 0;
   long copies = 0, passed = 0, off_channel = 0;
   // Set once it stops: what the kernel still hands it (while a queue is unbound, its last
@@ -267,9 +265,9 @@ int OnPacket(nfq_q_handle* q, nfgenmsg*, nfq_data* nfa, void* data) {
     ++m.passed;
     return nfq_set_verdict(q, id, NF_ACCEPT, 0, nullptr);
   }
-  unsigned carried = nl::kNoData;
-  const uint64_t key = nl::FoldKey(pkt + ihl + 8, len - ihl - 8, &carried);
-  if (m.o.user_data_only && !(carried & nl::kUserData)) {
+  unsigned carried = wildfire::kNoData;
+  const uint64_t key = wildfire::FoldKey(pkt + ihl + 8, len - ihl - 8, &carried);
+  if (m.o.user_data_only && !(carried & wildfire::kUserData)) {
     ++m.passed, ++m.off_channel;
     return nfq_set_verdict(q, id, NF_ACCEPT, 0, nullptr);
   }
@@ -495,7 +493,7 @@ int main(int argc, char** argv) {
     nfq_set_verdict(m.queues[static_cast<size_t>(node)].q, packet, accept ? NF_ACCEPT : NF_DROP, 0,
                     nullptr);
   };
-  m.mac = std::make_unique<nl::ChannelMac>(m.o.mac, pos, verdict);
+  m.mac = std::make_unique<wildfire::ChannelMac>(m.o.mac, pos, verdict);
   const double wall_air = m.mac->Airtime(m.o.min_frame_bytes) / m.o.speed;
   if (wall_air < m.o.min_wall_s) {
     std::fprintf(stderr,

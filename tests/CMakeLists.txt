@@ -95,8 +95,8 @@ target_link_libraries(delay_hold_test PRIVATE wildfire_netlab GTest::gtest_main)
 wildfire_warnings(delay_hold_test)
 wildfire_gtest(delay_hold_test)
 # The lab's channel MAC, on a fake clock.
-add_executable(channel_mac_test unit/netlab/channel_mac_test.cc)
-target_link_libraries(channel_mac_test PRIVATE wildfire_netlab GTest::gtest_main)
+add_executable(channel_mac_test unit/channel_mac_test.cc)
+target_link_libraries(channel_mac_test PRIVATE wildfire_core GTest::gtest_main)
 wildfire_warnings(channel_mac_test)
 wildfire_gtest(channel_mac_test)
 

@@ -1,4 +1,4 @@
-// The lab's channel (netlab/channel_mac.h, what netlab/channel_medium runs on the kernel's
+// The lab's channel (common/radio/channel_mac.h, what netlab/channel_medium runs on the kernel's
 // queues) fed packets of any bytes from any node at any times. The input: the MAC (even:
 // aloha, odd: csma; its other bits the fold window) and the sender's queue size, then
 // operations of four bytes each (kind, sender, receiver, time step in 10 us) and, for a
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "invariant.h"
-#include "netlab/channel_mac.h"
+#include "radio/channel_mac.h"
 
 namespace {
 
@@ -28,9 +28,9 @@ namespace {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using wildfire::netlab::ChannelMac;
+  using wildfire::ChannelMac;
   if (size < 2) return 0;
-  wildfire::netlab::MacOptions o;
+  wildfire::MacOptions o;
   o.params.mac = data[0] % 2 ? wildfire::Mac::kCsma : wildfire::Mac::kAloha;
   o.params.rate_mbps = 1;
   o.params.range_m = 100;
@@ -62,9 +62,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const unsigned char* payload = data + at + 1;
     at += 1 + static_cast<size_t>(len);
     if (src == dst) continue;
-    unsigned carried = wildfire::netlab::kNoData;
-    const uint64_t key = wildfire::netlab::FoldKey(payload, len, &carried);
-    if ((carried & wildfire::netlab::kUserData) && !(carried & wildfire::netlab::kData))
+    unsigned carried = wildfire::kNoData;
+    const uint64_t key = wildfire::FoldKey(payload, len, &carried);
+    if ((carried & wildfire::kUserData) && !(carried & wildfire::kData))
       Bug("user data that is not data");
     const uint32_t id = next_id++;
     arrived[{src, id}] = now;

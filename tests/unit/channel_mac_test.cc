@@ -1,6 +1,6 @@
-// The lab's online MAC (netlab/channel_mac.h) on a fake clock: folding, order, queues,
+// The shared channel's online MAC (common/radio/channel_mac.h) on a fake clock: folding, order, queues,
 // collisions and deferral, decided as the shared Air decides them.
-#include "netlab/channel_mac.h"
+#include "radio/channel_mac.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace wildfire::netlab {
+namespace wildfire {
 namespace {
 
 // 1 Mbit/s, no preamble: a 125-byte frame is on the air for 1 ms.
@@ -207,4 +207,4 @@ TEST(ChannelMacTest, FlushLetsGoEverythingHeldAndOutOfRangeIsCounted) {
 }
 
 }  // namespace
-}  // namespace wildfire::netlab
+}  // namespace wildfire

@@ -1,9 +1,9 @@
-#include "netlab/channel_mac.h"
+#include "radio/channel_mac.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace wildfire::netlab {
+namespace wildfire {
 namespace {
 
 constexpr uint64_t kFnvBasis = 1469598103934665603ULL;
@@ -252,4 +252,4 @@ void ChannelMac::Flush() {
   }
 }
 
-}  // namespace wildfire::netlab
+}  // namespace wildfire

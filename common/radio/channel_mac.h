@@ -29,7 +29,7 @@
 #include "radio/channel.h"
 #include "util/rng.h"
 
-namespace wildfire::netlab {
+namespace wildfire {
 
 struct MacOptions {
   ChannelParams params;
@@ -176,4 +176,4 @@ class ChannelMac {
   double max_spread_s_ = 0;
 };
 
-}  // namespace wildfire::netlab
+}  // namespace wildfire
