@@ -231,6 +231,7 @@ void ChannelMac::Drop(Frame& f, double t) {
 
 void ChannelMac::Tally(int src, int dst, double t, bool user, long PairBooks::*what,
                        double airtime_s) {
+  if (!options_.pair_books) return;
   PairBooks* books[] = {&pair_books_[{src, dst}],
                         &pair_seconds_[{src, dst, static_cast<long>(std::floor(t))}],
                         user ? &user_pair_books_[{src, dst}] : nullptr};

@@ -40,6 +40,9 @@ struct MacOptions {
   // receiver heard of the frame): the copies of one sample are one transmission, however long
   // the sender's kernel took to hand them over.
   double fold_s = 0;
+  // Keep the per-pair books (pair_books() and the rest; the lab's network.csv). The software
+  // channel, which needs only the verdicts, turns them off.
+  bool pair_books = true;
 };
 
 // Per node and second of simulated time (channel.csv).

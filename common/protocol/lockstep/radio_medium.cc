@@ -1,5 +1,9 @@
 #include "protocol/lockstep/radio_medium.h"
 
+#include <algorithm>
+#include <map>
+#include <memory>
+
 #include "util/rng.h"
 
 namespace wildfire {
@@ -7,39 +11,73 @@ namespace wildfire {
 RadioMedium::RadioMedium(uint64_t seed, const CommConfig& comm) : link_(seed, comm) {}
 
 RadioMedium::RadioMedium(const Scenario& s)
-    : link_(s), channel_(ChannelOn(s.network)), seed_(s.seed), dt_s_(s.dt_s) {
+    : link_(s), channel_(ChannelOn(s.network)), nodes_(s.team.uavs), seed_(s.seed), dt_s_(s.dt_s) {
   if (!channel_) return;
   const auto& c = s.network.radio.channel;
-  params_.mac = MacFromName(c.mac);
-  params_.rate_mbps = c.rate_mbps;
-  params_.preamble_s = c.preamble_us * 1e-6;
-  params_.range_m = link_.range_m();
-  params_.sense_range_m = c.sense_range_m;
-  params_.backoff_mean_s = c.backoff_us * 1e-6;
+  ChannelParams& p = mac_options_.params;
+  p.mac = MacFromName(c.mac);
+  p.rate_mbps = c.rate_mbps;
+  p.preamble_s = c.preamble_us * 1e-6;
+  p.range_m = link_.range_m();
+  p.sense_range_m = c.sense_range_m;
+  p.backoff_mean_s = c.backoff_us * 1e-6;
+  mac_options_.queue_packets = c.queue_packets;
+  mac_options_.seed = HashWords(seed_, static_cast<uint64_t>(Stream::kChannel), ~0ULL);
+  mac_options_.pair_books = false;
   beacon_bytes_ = c.beacon_bytes;
 }
 
-std::vector<uint8_t> RadioMedium::RunChannel(int step, const std::vector<UavState>& states) {
-  std::vector<Vec3> nodes;
-  std::vector<Offer> offers;
-  nodes.reserve(states.size());
-  offers.reserve(states.size());
+void RadioMedium::RunChannel(int step, const std::vector<UavState>& states,
+                             SettledByReceiver* settled) {
+  if (!mac_) {
+    std::vector<Vec3> nodes(static_cast<size_t>(nodes_), Vec3::Zero());
+    for (const UavState& u : states) nodes[static_cast<size_t>(u.id)] = u.p;
+    mac_ = std::make_unique<
+        ChannelMac>(mac_options_, std::move(nodes), [this](int, uint32_t packet, bool heard) {
+      auto it = copies_.find(packet);
+      if (it == copies_.end()) return;  // a beacon's copy to its sender: airtime alone
+      (*settling_)[static_cast<size_t>(it->second.receiver)].push_back({heard, *it->second.state});
+      copies_.erase(it);
+    });
+  }
+  settled->assign(static_cast<size_t>(nodes_), {});
+  settling_ = settled;
+  for (const UavState& u : states) mac_->Move(u.id, u.p);
+  // The step's beacons in time order (ties by id), each offered to the receivers then in
+  // range; a beacon no one is in range of still takes the air (a copy to its sender, which
+  // never hears itself).
+  std::vector<std::pair<double, size_t>> order;
+  order.reserve(states.size());
   for (size_t i = 0; i < states.size(); ++i) {
-    nodes.push_back(states[i].p);
     const double offset =
         ToUnit(HashWords(seed_, static_cast<uint64_t>(Stream::kChannel), step, states[i].id));
-    offers.push_back({(step + offset) * dt_s_, static_cast<int>(i), beacon_bytes_});
+    order.push_back({(step + offset) * dt_s_, i});
   }
-  beacons_ += static_cast<long>(offers.size());
-  const Channel channel(params_, std::move(nodes),
-                        HashWords(seed_, static_cast<uint64_t>(Stream::kChannel), step, ~0ULL));
-  return channel.Run(offers).received;
+  std::sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : states[a.second].id < states[b.second].id;
+  });
+  for (const auto& [t, i] : order) {
+    const UavState& u = states[i];
+    auto state = std::make_shared<const UavState>(u);
+    const uint64_t key = HashWords(seed_, static_cast<uint64_t>(Stream::kChannel), step, u.id);
+    bool offered = false;
+    for (const UavState& r : states) {
+      if (r.id == u.id || !link_.InRange(u.p, r.p)) continue;
+      copies_[next_packet_] = {r.id, state};
+      mac_->Arrive(t, u.id, r.id, next_packet_++, key, beacon_bytes_);
+      offered = true;
+    }
+    if (!offered) mac_->Arrive(t, u.id, u.id, next_packet_++, key, beacon_bytes_);
+    ++beacons_;
+  }
+  mac_->Advance((step + 1) * dt_s_);
+  settling_ = nullptr;
 }
 
 void RadioMedium::Record(int step, std::vector<UavState> states) {
   Sent sent;
   sent.step = step;
-  if (channel_) sent.received = RunChannel(step, states);
+  if (channel_) RunChannel(step, states, &sent.settled);
   sent.states = std::move(states);
   history_.push_back(std::move(sent));
   while (!history_.empty() && history_.front().step < step - link_.delay_steps())
@@ -53,29 +91,30 @@ void RadioMedium::Deliver(int receiver, int step, const Vec3& self_now,
     if (sent.step != sent_at) continue;
     const std::vector<UavState>& states = sent.states;
     const size_t n = states.size();
-    Vec3 self_then = self_now;
-    size_t self = n;  // the receiver's node on the channel (n: it sent nothing then)
+    Vec3 self_then = self_now;  // where it was then (where it is now if it sent nothing)
     for (size_t i = 0; i < n; ++i)
-      if (states[i].id == receiver) {
-        self_then = states[i].p;
-        self = i;
-      }
+      if (states[i].id == receiver) self_then = states[i].p;
     int delivered = 0;
     std::vector<NeighborPose> got;
-    if (sent.received.empty() || self == n) {
+    if (!channel_) {
       got = link_.Receive(receiver, self_then, states, &delivered, dropped);
     } else {
-      // The channel first: a state in range it did not carry to us is lost (a collision).
-      std::vector<UavState> carried;
-      carried.reserve(n);
-      for (size_t j = 0; j < n; ++j) {
-        if (j != self && !sent.received[j * n + self] && link_.InRange(self_then, states[j].p)) {
+      // The channel first: what it settled for us by this step's end, the newest state of
+      // each sender (its queue is a FIFO: the last); a copy it did not carry is lost.
+      std::map<int, const UavState*> newest;
+      for (const Settled& c : sent.settled[static_cast<size_t>(receiver)]) {
+        if (!c.heard) {
           ++*dropped;
           ++collided_;
           continue;
         }
-        carried.push_back(states[j]);
+        const UavState*& at = newest[c.state.id];
+        if (at) ++superseded_;
+        at = &c.state;
       }
+      std::vector<UavState> carried;
+      carried.reserve(newest.size());
+      for (const auto& [id, state] : newest) carried.push_back(*state);
       got = link_.Receive(receiver, self_then, carried, &delivered, dropped);
     }
     heard->insert(heard->end(), got.begin(), got.end());

@@ -4,19 +4,26 @@
 // published for step k reaches UAV i at step k + delay_steps when
 // |p_j(k) - p_i(k)| <= r and the seeded link model does not lose it (nor cut it).
 // With a shared channel (network.radio.channel.mac aloha or csma), each state of
-// step k is first one transmission on the channel (common/radio/channel.h) at a
-// seeded offset within the step, from the positions of step k: a receiver that
-// heard another transmission overlap it (or was itself on the air) loses it.
+// step k is first a frame its sender offers the channel's MAC at a seeded offset within
+// the step (common/radio/channel_mac.h, the MAC the lab's medium runs, on the positions of
+// step k): it waits in the sender's queue (a full queue drops it), defers (csma), goes on
+// the air, and a receiver in range that heard another transmission overlap it (or was
+// itself on the air) loses it. The MAC runs on across steps, so a frame that leaves its
+// sender late, or ends after its step does, is heard at the first step by whose end it has
+// settled (plus delay_steps): past saturation the states heard are older, as in the lab.
 #pragma once
 
 #include <cstdint>
 #include <deque>
+#include <map>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "comm/link_model.h"
 #include "config/scenario.h"
 #include "radio/channel.h"
+#include "radio/channel_mac.h"
 #include "types/uav_state.h"
 
 namespace wildfire {
@@ -26,6 +33,8 @@ class RadioMedium {
   RadioMedium(uint64_t seed, const CommConfig& comm);
   // The scenario's whole software radio (LinkModel(s) and the shared channel): the clock's.
   explicit RadioMedium(const Scenario& s);
+  RadioMedium(const RadioMedium&) = delete;  // the MAC's verdicts come back to this one
+  RadioMedium& operator=(const RadioMedium&) = delete;
 
   // The roster's states of `step` (every member's state of that step).
   void Record(int step, std::vector<UavState> states);
@@ -38,27 +47,46 @@ class RadioMedium {
                int* dropped) const;
 
   int delay_steps() const { return link_.delay_steps(); }
-  // The channel's count so far: beacons sent, and receptions in range lost to it.
+  // The channel's count so far: beacons sent, and receptions in range lost to it (to an
+  // overlap, a full queue or the MAC giving up), and states heard after a newer one of
+  // their sender in the same step (superseded: neither delivered nor lost).
   long beacons() const { return beacons_; }
   long collided() const { return collided_; }
+  long superseded() const { return superseded_; }
 
  private:
+  // What the channel settled for a receiver during one step: a copy heard (the state) or lost.
+  struct Settled {
+    bool heard = false;
+    UavState state;
+  };
+  using SettledByReceiver = std::vector<std::vector<Settled>>;  // by the receiver's id
   struct Sent {
     int step = 0;
     std::vector<UavState> states;
-    std::vector<uint8_t> received;  // the channel's verdict (sender * n + receiver); empty: off
+    SettledByReceiver settled;  // the channel's verdicts settled by this step's end
   };
-  std::vector<uint8_t> RunChannel(int step, const std::vector<UavState>& states);
+  // A copy on the channel: its receiver and its frame's state.
+  struct Copy {
+    int receiver = 0;
+    std::shared_ptr<const UavState> state;
+  };
+  void RunChannel(int step, const std::vector<UavState>& states, SettledByReceiver* settled);
 
   LinkModel link_;
   bool channel_ = false;
-  ChannelParams params_;
+  MacOptions mac_options_;
+  std::unique_ptr<ChannelMac> mac_;        // the channel's MAC, from the first step on
+  std::map<uint32_t, Copy> copies_;        // copies the MAC holds, by their packet number
+  SettledByReceiver* settling_ = nullptr;  // where the MAC's verdicts go (RunChannel's)
+  uint32_t next_packet_ = 0;
+  int nodes_ = 0;  // the channel's nodes: the team's ids 0 .. team.uavs - 1
   uint64_t seed_ = 0;
   double dt_s_ = 0.1;
   int beacon_bytes_ = 0;
   std::deque<Sent> history_;  // last delay + 1 steps
   long beacons_ = 0;
-  mutable long collided_ = 0;
+  mutable long collided_ = 0, superseded_ = 0;
 };
 
 }  // namespace wildfire

@@ -56,12 +56,14 @@ TEST(RadioMediumTest, LossIsTheLinkModelsSeededDecision) {
   EXPECT_GT(heard.size(), 3u);
 }
 
-// The shared channel in software: every state of a step is one transmission at a seeded
-// offset within the step. Beacons as long as the step itself (1000 bytes at 80 kbit/s: 0.1 s)
-// always overlap: under ALOHA nobody hears anybody; under CSMA a sender that senses one on
-// the air waits, and its beacon goes after it; none (the default) delivers all.
-Scenario ChannelScenario(const std::string& mac, double rate_mbps) {
+// The shared channel in software: every state of a step is a frame its sender offers the MAC
+// at a seeded offset within the step, and a copy is heard at the step by whose end it has
+// settled. Beacons as long as the step itself (1000 bytes at 80 kbit/s: 0.1 s) always overlap
+// and always end in a later step: under ALOHA nobody hears anybody; under CSMA a sender that
+// senses one on the air waits, and its beacon goes after it; none (the default) delivers all.
+Scenario ChannelScenario(const std::string& mac, double rate_mbps, int uavs = 2) {
   Scenario s;
+  s.team.uavs = uavs;
   s.network.radio.channel.mac = mac;
   s.network.radio.channel.rate_mbps = rate_mbps;
   s.network.radio.channel.beacon_bytes = 1000;
@@ -69,19 +71,39 @@ Scenario ChannelScenario(const std::string& mac, double rate_mbps) {
   return s;
 }
 
-std::pair<size_t, int> HeardBy(RadioMedium& m, int receiver) {
+std::pair<size_t, int> HeardBy(RadioMedium& m, int receiver, int step = 7) {
   std::vector<NeighborPose> heard;
   int dropped = 0;
-  m.Deliver(receiver, 7, Vec3(0, 0, 20), &heard, &dropped);
+  m.Deliver(receiver, step, Vec3(0, 0, 20), &heard, &dropped);
   return {heard.size(), dropped};
+}
+
+// Records `team` at step 7 and nothing at steps 8 .. last (the clock's order: each step
+// recorded, then delivered); what each of receivers 0 .. n - 1 heard over them, summed.
+std::vector<std::pair<size_t, int>> HeardOver(RadioMedium& m, const std::vector<UavState>& team,
+                                              int n, int last) {
+  std::vector<std::pair<size_t, int>> sum(static_cast<size_t>(n), {0, 0});
+  for (int k = 7; k <= last; ++k) {
+    m.Record(k, k == 7 ? team : std::vector<UavState>{});
+    for (int r = 0; r < n; ++r) {
+      const auto [h, d] = HeardBy(m, r, k);
+      sum[static_cast<size_t>(r)].first += h;
+      sum[static_cast<size_t>(r)].second += d;
+    }
+  }
+  return sum;
 }
 
 TEST(RadioMediumTest, TheChannelLosesOverlappingBeaconsUnderAlohaAndDefersThemUnderCsma) {
   const std::vector<UavState> pair = {At(0, 7, 0), At(1, 7, 40)};
   for (const char* mac : {"none", "aloha", "csma"}) {
     RadioMedium m(ChannelScenario(mac, 0.08));
-    m.Record(7, pair);
-    const auto [heard, dropped] = HeardBy(m, 0);
+    if (std::string(mac) != "none") {
+      RadioMedium first(ChannelScenario(mac, 0.08));
+      EXPECT_EQ(HeardOver(first, pair, 1, 7)[0], std::make_pair(size_t{0}, 0))
+          << mac << ": a 0.1 s beacon offered within step 7 has not ended by its end";
+    }
+    const auto [heard, dropped] = HeardOver(m, pair, 1, 10)[0];
     if (std::string(mac) == "aloha") {
       EXPECT_EQ(heard, 0u) << "two 0.1 s transmissions in one 0.1 s step always overlap";
       EXPECT_EQ(dropped, 1);
@@ -102,21 +124,55 @@ TEST(RadioMediumTest, TheChannelDeliversAtTheTextbookRateAndTheSameSeedGivesTheS
   const double g = 40 * (1000 * 8 / 6e6) / 0.1;
   long heard = 0, due = 0;
   for (int seed = 1; seed <= 50; ++seed) {
-    Scenario s = ChannelScenario("aloha", 6);
+    Scenario s = ChannelScenario("aloha", 6, 40);
     s.seed = seed;
-    RadioMedium m(s);
-    m.Record(7, team);
-    RadioMedium again(s);
-    again.Record(7, team);
-    for (int r = 0; r < 40; ++r) {
-      const auto a = HeardBy(m, r);
-      EXPECT_EQ(a, HeardBy(again, r));
-      heard += static_cast<long>(a.first);
-      due += static_cast<long>(a.first) + a.second;
+    RadioMedium m(s), again(s);
+    const auto a = HeardOver(m, team, 40, 8);
+    EXPECT_EQ(a, HeardOver(again, team, 40, 8));
+    for (const auto& [h, d] : a) {
+      heard += static_cast<long>(h);
+      due += static_cast<long>(h) + d;
     }
   }
   EXPECT_EQ(due, 50L * 40 * 39);
   EXPECT_NEAR(static_cast<double>(heard) / due, std::exp(-2 * g), 0.03);
+}
+
+TEST(RadioMediumTest, PastSaturationTheQueuesFillAndTheStatesHeardAreOlder) {
+  // Two senders in one clique, 0.05 s beacons (1000 bytes at 160 kbit/s) every 0.1 s step:
+  // CSMA carries them one after the other, 0.1 s of air a step, so the channel is exactly
+  // full; three senders offer 0.15 s a step, and a 2-frame queue must drop. A state heard
+  // late is that of an earlier step.
+  const int steps = 40;
+  std::vector<UavState> team;
+  for (int i = 0; i < 3; ++i) team.push_back(At(i, 0, 10 * i));
+  auto sent_at = [](const NeighborPose& n) {  // x = 10 id + step / 1000
+    return static_cast<int>(std::lround((n.p.x() - 10 * n.id) * 1000));
+  };
+  Scenario s = ChannelScenario("csma", 0.16, 3);
+  s.network.radio.channel.queue_packets = 2;
+  s.network.radio.channel.backoff_us = 1000;
+  RadioMedium m(s);
+  long heard = 0, dropped = 0, late = 0;
+  for (int k = 0; k < steps; ++k) {
+    for (auto& u : team) {
+      u.step = k;
+      u.p.x() = 10 * u.id + k / 1000.0;
+    }
+    m.Record(k, team);
+    std::vector<NeighborPose> got;
+    int d = 0;
+    m.Deliver(0, k, Vec3(0, 0, 20), &got, &d);
+    heard += static_cast<long>(got.size());
+    dropped += d;
+    for (const auto& n : got) late += sent_at(n) < k;
+  }
+  const long due = 2L * steps;
+  EXPECT_LE(heard + dropped, due);
+  EXPECT_GT(dropped, due / 10) << "a full queue drops; collided counts it: " << m.collided();
+  EXPECT_LT(heard, due * 3 / 4) << "0.1 s of air a step carries two of the three beacons";
+  EXPECT_GT(heard, due / 3);
+  EXPECT_GT(late, heard / 2) << "a state waits in its sender's queue: heard at a later step";
 }
 
 }  // namespace
