@@ -1,5 +1,6 @@
 #include "dds/convert.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/battery.h"
@@ -300,7 +301,9 @@ bool FromMsg(const msg::Radio& m, int team_size, const GridSpec& grid, RadioMsg*
     }
     r.heard.push_back({static_cast<int>(p.uav_id()), V(p.p()), p.phase()});
   }
-  r.dropped = static_cast<int>(std::min<uint32_t>(m.dropped(), static_cast<uint32_t>(team_size)));
+  // With the shared channel a step can settle every sender's queue at once (RadioMedium).
+  const uint64_t most = static_cast<uint64_t>(team_size) * (kMaxQueuePackets + 1ULL);
+  r.dropped = static_cast<int>(std::min<uint64_t>({m.dropped(), most, 0x7fffffffULL}));
   *out = std::move(r);
   return true;
 }

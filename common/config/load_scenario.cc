@@ -215,7 +215,7 @@ void VisitScenario(Scenario& s, V& v) {
   v.Choice("network.radio.channel.mac", ch.mac, {"none", "aloha", "csma"});
   v.Double("network.radio.channel.rate_mbps", ch.rate_mbps, Open(0, 1e5));
   v.Double("network.radio.channel.sense_range_m", ch.sense_range_m, NonNegative());
-  v.Int("network.radio.channel.queue_packets", ch.queue_packets, Closed(1, 100000));
+  v.Int("network.radio.channel.queue_packets", ch.queue_packets, Closed(1, kMaxQueuePackets));
   v.Int("network.radio.channel.beacon_bytes", ch.beacon_bytes, Closed(1, 65507));
   v.Double("network.radio.channel.preamble_us", ch.preamble_us, Closed(0, 1e6));
   v.Double("network.radio.channel.backoff_us", ch.backoff_us, Open(0, 1e6));

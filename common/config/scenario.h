@@ -180,7 +180,7 @@ struct NetworkConfig {
       std::string mac = "none";
       double rate_mbps = 6.0;
       double sense_range_m = 0;  // csma: senses within this; 0: the radio's range
-      int queue_packets = 50;    // a sender's queue (the lab's medium; in software one a step)
+      int queue_packets = 50;    // a sender's queue (the lab's medium and the software channel)
       int beacon_bytes = 128;    // one state on the air: CDR, RTPS, UDP and IP headers
       double preamble_us = 20;   // added to every airtime
       double backoff_us = 100;   // csma: mean of the exponential wait before sensing again
@@ -191,6 +191,10 @@ struct NetworkConfig {
     } channel;
   } radio;
 };
+
+// The largest network.radio.channel.queue_packets: a receiver loses at most (team - 1) x
+// (this + 1) copies in one step (every sender's queue and its new beacon settling at once).
+constexpr int kMaxQueuePackets = 100000;
 
 // The shared channel is on (network.radio.channel.mac is not none).
 inline bool ChannelOn(const NetworkConfig& n) { return n.radio.channel.mac != "none"; }

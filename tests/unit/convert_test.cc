@@ -289,6 +289,14 @@ TEST(ConvertTest, RadioRoundTripAndRejections) {
   EXPECT_EQ(out.heard[1].p, Vec3(4, 5, 6));
   EXPECT_EQ(out.heard[1].phase, 3);
   EXPECT_EQ(out.dropped, 3);
+  RadioMsg queued = in;
+  queued.dropped = 7 * kTeam;  // the channel settled several steps of queued beacons at once
+  ASSERT_TRUE(FromMsg(ToMsg(queued), kTeam, Grid(), &out, &why)) << why;
+  EXPECT_EQ(out.dropped, 7 * kTeam);
+  msg::Radio hostile = ToMsg(in);
+  hostile.dropped(0xffffffffu);
+  ASSERT_TRUE(FromMsg(hostile, kTeam, Grid(), &out, &why)) << why;
+  EXPECT_EQ(out.dropped, kTeam * (kMaxQueuePackets + 1)) << "no more than every queue holds";
 
   RadioMsg bad = in;
   bad.heard[0].p.x() = kNaN;
