@@ -1,8 +1,25 @@
 #include "protocol/lockstep/agent.h"
 
+#include <map>
+
 #include "control/controller.h"
 
 namespace wildfire {
+namespace {
+
+// Each sender's last entry, in the order of those entries (the list itself when no sender
+// repeats, as without the shared channel).
+std::vector<NeighborPose> NewestOfEach(const std::vector<NeighborPose>& heard) {
+  std::map<int, size_t> last;
+  for (size_t i = 0; i < heard.size(); ++i) last[heard[i].id] = i;
+  if (last.size() == heard.size()) return heard;
+  std::vector<NeighborPose> out;
+  for (size_t i = 0; i < heard.size(); ++i)
+    if (last[heard[i].id] == i) out.push_back(heard[i]);
+  return out;
+}
+
+}  // namespace
 
 LockstepAgent::LockstepAgent(const Scenario& s, int id, uint64_t self_writer,
                              const ProtocolTimeouts& t, ViewAssembler* view, AgentOutbox* out)
@@ -57,7 +74,9 @@ void LockstepAgent::OnRadio(const RadioMsg& m, double now_s) {
 }
 
 void LockstepAgent::StepOn(const RadioMsg& m) {
-  UavState next = StepUav(s_, cam_, self_, m.heard, view_->view());
+  // Every state the radio heard is delivered; the controller flies on each sender's newest
+  // (the shared channel can hear a sender twice in a step, its older state first).
+  UavState next = StepUav(s_, cam_, self_, NewestOfEach(m.heard), view_->view());
   next.msgs_delivered = static_cast<int>(m.heard.size());
   next.msgs_dropped = m.dropped;
   self_ = next;

@@ -99,22 +99,18 @@ void RadioMedium::Deliver(int receiver, int step, const Vec3& self_now,
     if (!channel_) {
       got = link_.Receive(receiver, self_then, states, &delivered, dropped);
     } else {
-      // The channel first: what it settled for us by this step's end, the newest state of
-      // each sender (its queue is a FIFO: the last); a copy it did not carry is lost.
-      std::map<int, const UavState*> newest;
+      // The channel first: what it settled for us by this step's end, in the order it
+      // settled (a sender's queue is a FIFO: its newest state last); a copy it did not carry
+      // is lost.
+      std::vector<UavState> carried;
       for (const Settled& c : sent.settled[static_cast<size_t>(receiver)]) {
-        if (!c.heard) {
-          ++*dropped;
-          ++collided_;
+        if (c.heard) {
+          carried.push_back(c.state);
           continue;
         }
-        const UavState*& at = newest[c.state.id];
-        if (at) ++superseded_;
-        at = &c.state;
+        ++*dropped;
+        ++collided_;
       }
-      std::vector<UavState> carried;
-      carried.reserve(newest.size());
-      for (const auto& [id, state] : newest) carried.push_back(*state);
       got = link_.Receive(receiver, self_then, carried, &delivered, dropped);
     }
     heard->insert(heard->end(), got.begin(), got.end());

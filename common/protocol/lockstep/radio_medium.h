@@ -42,17 +42,16 @@ class RadioMedium {
   // What `receiver` hears at `step`: the recorded states of step - delay from
   // the other members, in range of the receiver's own position then (its
   // `self_now` if it had no state then) and not lost. Appends to *heard and
-  // counts losses in *dropped.
+  // counts losses in *dropped. With the channel, what settled during the step: a sender
+  // whose queue drained may be heard twice (older state first), as a radio would hear it.
   void Deliver(int receiver, int step, const Vec3& self_now, std::vector<NeighborPose>* heard,
                int* dropped) const;
 
   int delay_steps() const { return link_.delay_steps(); }
   // The channel's count so far: beacons sent, and receptions in range lost to it (to an
-  // overlap, a full queue or the MAC giving up), and states heard after a newer one of
-  // their sender in the same step (superseded: neither delivered nor lost).
+  // overlap, a full queue or the MAC giving up).
   long beacons() const { return beacons_; }
   long collided() const { return collided_; }
-  long superseded() const { return superseded_; }
 
  private:
   // What the channel settled for a receiver during one step: a copy heard (the state) or lost.
@@ -86,7 +85,7 @@ class RadioMedium {
   int beacon_bytes_ = 0;
   std::deque<Sent> history_;  // last delay + 1 steps
   long beacons_ = 0;
-  mutable long collided_ = 0, superseded_ = 0;
+  mutable long collided_ = 0;
 };
 
 }  // namespace wildfire

@@ -139,10 +139,11 @@ TEST(RadioMediumTest, TheChannelDeliversAtTheTextbookRateAndTheSameSeedGivesTheS
 }
 
 TEST(RadioMediumTest, PastSaturationTheQueuesFillAndTheStatesHeardAreOlder) {
-  // Two senders in one clique, 0.05 s beacons (1000 bytes at 160 kbit/s) every 0.1 s step:
-  // CSMA carries them one after the other, 0.1 s of air a step, so the channel is exactly
-  // full; three senders offer 0.15 s a step, and a 2-frame queue must drop. A state heard
-  // late is that of an earlier step.
+  // Three senders in one clique, 0.05 s beacons (1000 bytes at 160 kbit/s) every 0.1 s step:
+  // they offer 0.15 s of air a step, and CSMA carries them one after the other, so at most
+  // two frames a step go, each heard by the two others: a 2-frame queue must drop. A state
+  // heard late is that of an earlier step. (Each step on an air of its own, all three would
+  // go, deferred past the step's end, and every due state would be heard at once.)
   const int steps = 40;
   std::vector<UavState> team;
   for (int i = 0; i < 3; ++i) team.push_back(At(i, 0, 10 * i));
@@ -160,18 +161,20 @@ TEST(RadioMediumTest, PastSaturationTheQueuesFillAndTheStatesHeardAreOlder) {
       u.p.x() = 10 * u.id + k / 1000.0;
     }
     m.Record(k, team);
-    std::vector<NeighborPose> got;
-    int d = 0;
-    m.Deliver(0, k, Vec3(0, 0, 20), &got, &d);
-    heard += static_cast<long>(got.size());
-    dropped += d;
-    for (const auto& n : got) late += sent_at(n) < k;
+    for (int r = 0; r < 3; ++r) {
+      std::vector<NeighborPose> got;
+      int d = 0;
+      m.Deliver(r, k, Vec3(0, 0, 20), &got, &d);
+      heard += static_cast<long>(got.size());
+      dropped += d;
+      for (const auto& n : got) late += sent_at(n) < k;
+    }
   }
-  const long due = 2L * steps;
+  const long due = 3L * 2 * steps;
   EXPECT_LE(heard + dropped, due);
+  EXPECT_LE(heard, 2 * (2L * steps + 1)) << "two 0.05 s frames a step, each heard twice";
+  EXPECT_GT(heard, due / 2) << "the channel is full, not idle";
   EXPECT_GT(dropped, due / 10) << "a full queue drops; collided counts it: " << m.collided();
-  EXPECT_LT(heard, due * 3 / 4) << "0.1 s of air a step carries two of the three beacons";
-  EXPECT_GT(heard, due / 3);
   EXPECT_GT(late, heard / 2) << "a state waits in its sender's queue: heard at a later step";
 }
 
