@@ -1,11 +1,12 @@
 # Coverage and separation against the load on a shared radio channel (network.radio.channel,
 # docs/model.md 6.1), in software: every state of a step is one 1024-byte transmission at a
-# seeded offset within the step; a receiver loses it when another transmission it hears
-# overlaps it (ALOHA), or the sender first waits while it senses one (non-persistent CSMA;
-# hidden terminals still collide). The offered load G = N x airtime / dt runs from 0.04
+# seeded offset within the step, through its sender's queue (queue_packets, 50; the lab's MAC,
+# run on across the steps); a receiver loses it when another transmission it hears overlaps it
+# (ALOHA), or the sender first waits while it senses one (non-persistent CSMA; hidden terminals
+# still collide), and a full queue drops it. The offered load G = N x airtime / dt runs from 0.04
 # (10 UAVs at 24 Mbit/s) to 8.2 (100 UAVs at 1 Mbit/s). mac: none is the independent pipes of
 # before (the rate does nothing there). Exact and replayable: lockstep gives the same bytes.
-#   scripts/sweep.py scripts/experiments/channel.yaml --out runs/sweep-channel   (about 4 min)
+#   scripts/sweep.py scripts/experiments/channel.yaml --out runs/sweep-channel   (about 5 min)
 title: shared channel
 base: default
 set:
