@@ -139,7 +139,11 @@ ok "hidden terminals collide under csma: $hidden_share of the frames collided at
 # the yardstick, its beacon_bytes the mean datagram the lab's medium put on the air for a peer
 # state (a state carries its links: its size is the team's). With carries: all the lab's
 # channel also carries Fast DDS's discovery and liveliness traffic, which the software channel
-# does not model; with user_data the peer states alone, as in software.
+# does not model; with user_data the peer states alone, as in software. ALOHA's delivered share
+# is a random draw on either side (the lab's agents step at phases of their own, the software
+# channel's offsets are the seed's): over 300 steps its spread is 0.018 in the lab (seven runs,
+# 0.601-0.652) and 0.013 in software (20 seeds), too wide to hold two single draws to 0.03. So
+# the user_data run is 900 steps, and the software's yardstick for it the mean of four seeds.
 nl down $LAB > /dev/null || fail "netlab down"
 delivered_share() {
   /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1] + "/summary.json"))
@@ -148,19 +152,21 @@ print("%.3f" % (s["msgs_delivered"] / max(1, s["msgs_delivered"] + s["msgs_dropp
 channel=(--set network.radio.channel.rate_mbps=0.5 --set network.radio.channel.beacon_bytes=252)
 for run in aloha aloha_ud csma; do
   mac=${run%_ud}
-  carries=all; [ $run = aloha_ud ] && carries=user_data
-  "$ROOT/scripts/run_swarm.sh" --netns --realtime --speed 2 --uavs 6 --steps 300 --domain $DOMAIN \
+  carries=all steps=300
+  [ $run = aloha_ud ] && carries=user_data steps=900
+  "$ROOT/scripts/run_swarm.sh" --netns --realtime --speed 2 --uavs 6 --steps $steps --domain $DOMAIN \
     --out "$WORK/run_$run" --no-plots --quiet --set network.radio.channel.mac=$mac "${channel[@]}" \
     --set network.radio.channel.carries=$carries > "$WORK/run_$run.log" 2>&1 ||
     { cat "$WORK/run_$run.log"; fail "the team over the lab's $mac channel ($carries) failed"; }
   books="$(tail -1 "$WORK/run_$run/logs/lab/channel_medium.log")"
   read -r frames data bytes copies delivered collided released off moves <<< "$(sed -n 's/^channel_medium: \([0-9]*\) frames (\([0-9]*\) of RTPS data, \([0-9]*\) bytes on average), \([0-9]*\) copies (\([0-9]*\) delivered, \([0-9]*\) collided,.* \([0-9]*\) released at stop;[^)]*), [0-9]* passed (\([0-9]*\) off the channel).*, \([0-9]*\) moves.*/\1 \2 \3 \4 \5 \6 \7 \8 \9/p' <<< "$books")"
   [ -n "$moves" ] || fail "$run: the medium wrote no books: $books"
-  # Each of the 1800 peer states to its 5 peers is one frame (with carries: all the medium also
-  # carries Fast DDS's heartbeats and acknacks, one per reader; with user_data they pass).
-  awk -v c="$copies" -v d="$data" 'BEGIN { exit !(d >= 1700 && d <= 2000 && c >= 5 * 1700) }' ||
+  # Each of the 6 x steps peer states to its 5 peers is one frame (with carries: all the medium
+  # also carries Fast DDS's heartbeats and acknacks, one per reader; with user_data they pass).
+  awk -v c="$copies" -v d="$data" -v n=$((6 * steps)) \
+    'BEGIN { exit !(18 * d >= 17 * n && 9 * d <= 10 * n && 18 * c >= 5 * 17 * n) }' ||
     fail "$run: the copies of a peer state were not one frame: $books"
-  [ "$moves" -ge 150 ] || fail "$run: the medium heard $moves positions of 300 steps: $books"
+  [ "$moves" -ge $((steps / 2)) ] || fail "$run: the medium heard $moves positions of $steps steps: $books"
   if [ $carries = user_data ]; then
     [ "$frames" -eq "$data" ] && [ "$off" -gt 0 ] || fail "$run: more than the peer states on the channel: $books"
     beacon=$bytes
@@ -189,15 +195,25 @@ PYEOF
   eval "lab_$run=$(delivered_share "$WORK/run_$run") books_$run='$books'"
 done
 for mac in aloha csma; do
-  "$ROOT/scripts/run_swarm.sh" --uavs 6 --steps 300 --domain $DOMAIN --out "$WORK/soft_$mac" --no-plots --quiet \
+  steps=300; [ $mac = aloha ] && steps=900
+  "$ROOT/scripts/run_swarm.sh" --uavs 6 --steps $steps --domain $DOMAIN --out "$WORK/soft_$mac" --no-plots --quiet \
     --set network.radio.channel.mac=$mac "${channel[@]}" --set network.radio.channel.beacon_bytes="$beacon" \
     > "$WORK/soft_$mac.log" 2>&1 || { cat "$WORK/soft_$mac.log"; fail "lockstep with the $mac channel failed"; }
   eval "soft_$mac=$(delivered_share "$WORK/soft_$mac")"
 done
+# ALOHA's yardstick: lockstep's seed 1 and wildfire_sim's (the same bytes) seeds 2-4, averaged.
+soft_aloha_seeds=$soft_aloha
+for seed in 2 3 4; do
+  "$BIN/wildfire_sim" --uavs 6 --steps 900 --seed $seed --out "$WORK/soft_aloha_$seed" --no-plots --quiet \
+    --set network.radio.channel.mac=aloha "${channel[@]}" --set network.radio.channel.beacon_bytes="$beacon" ||
+    fail "wildfire_sim with the aloha channel failed (seed $seed)"
+  soft_aloha_seeds="$soft_aloha_seeds $(delivered_share "$WORK/soft_aloha_$seed")"
+done
+soft_aloha=$(awk -v x="$soft_aloha_seeds" 'BEGIN { n = split(x, a, " "); for (i = 1; i <= n; i++) s += a[i]; printf "%.3f", s / n }')
 awk -v l="$lab_csma" -v s="$soft_csma" -v la="$lab_aloha" -v lu="$lab_aloha_ud" -v sa="$soft_aloha" \
   'function near(x, y) { return x - y <= 0.03 && y - x <= 0.03 }
    BEGIN { exit !(near(l, s) && near(lu, sa) && la < lu && lu < l - 0.2) }' ||
-  fail "delivered in the lab: aloha $lab_aloha (the peer states alone: $lab_aloha_ud), csma $lab_csma; in software ($beacon-byte beacons): aloha $soft_aloha, csma $soft_csma"
+  fail "delivered in the lab: aloha $lab_aloha (the peer states alone: $lab_aloha_ud), csma $lab_csma; in software ($beacon-byte beacons): aloha $soft_aloha (seeds 1-4: $soft_aloha_seeds), csma $soft_csma"
 pgrep -f "channel_medium.*$WORK" > /dev/null && fail "a medium outlived its run"
 [ -z "$(ip netns list | grep "^wf$DOMAIN-")" ] || fail "the runs left their lab behind"
 ok "a team over the lab's channel, delivered (software with $beacon-byte beacons): csma $lab_csma ($soft_csma), aloha with the peer states alone $lab_aloha_ud ($soft_aloha), with Fast DDS's traffic too $lab_aloha

@@ -92,6 +92,40 @@ TEST_F(LockstepAgentTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersE
   EXPECT_EQ(out_.sent.size(), 3u);
 }
 
+TEST_F(LockstepAgentTest, CountsEveryStateHeardAndFliesOnEachSendersNewest) {
+  // The shared channel can hear a sender twice in one step (its queue drained): an older state
+  // of uav 0 first, then its newer one. Both are delivered; the controller sees uav 0 once, at
+  // its newer position, as an agent that heard only that one does.
+  auto step_with = [&](const std::vector<NeighborPose>& heard) {
+    ViewAssembler view(GridSpec::FromConfig(s_.field));
+    FakeAgentOutbox out;
+    LockstepAgent agent(s_, 1, kSelf, TestTimeouts(), &view, &out);
+    agent.Poll(0);
+    RadioMsg r = Radio(0, RadioStatus::kMember);
+    r.admit = InitialTeam(s_)[1];
+    agent.OnRadio(r, 0.1);
+    agent.Poll(0.1);
+    RadioMsg next = Radio(1, RadioStatus::kMember);
+    next.heard = heard;
+    agent.OnRadio(next, 0.2);
+    agent.Poll(0.2);
+    EXPECT_FALSE(out.sent.empty());
+    return out.sent.empty() ? UavState() : out.sent.back().state;
+  };
+  const Vec3 own = InitialTeam(s_)[1].p;
+  const NeighborPose older{0, own + Vec3(30, 0, 0)}, newer{0, own + Vec3(4, 0, 0)},
+      other{2, own + Vec3(0, 6, 0)};
+  const UavState twice = step_with({older, other, newer}), once = step_with({other, newer});
+  const UavState stale = step_with({other, older});
+  EXPECT_EQ(twice.step, 2);
+  EXPECT_EQ(twice.msgs_delivered, 3);
+  EXPECT_EQ(once.msgs_delivered, 2);
+  EXPECT_EQ(twice.neighbors, once.neighbors);
+  EXPECT_EQ(twice.p, once.p) << "the older state of uav 0 is not flown on";
+  EXPECT_EQ(twice.v, once.v);
+  EXPECT_NE(stale.v, once.v) << "the test's two states of uav 0 do move the controller apart";
+}
+
 TEST_F(LockstepAgentTest, WaitsForTheFramesTilesBeforeStepping) {
   frame_.revision = 0;
   frame_.tiles_in_revision = frame_.tiles_in_epoch = 1;
