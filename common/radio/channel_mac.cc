@@ -49,12 +49,32 @@ ChannelMac::ChannelMac(const MacOptions& options, std::vector<Vec3> nodes, Verdi
       node_books_(nodes.size()) {}
 
 NodeSecond& ChannelMac::SecondOf(int node, double t) {
-  return node_books_[static_cast<size_t>(node)][static_cast<long>(std::floor(t))];
+  Node& n = nodes_[static_cast<size_t>(node)];
+  const long second = static_cast<long>(std::floor(t));
+  if (second != n.book_second) {  // a map's elements stay put: the pointer holds
+    n.book = &node_books_[static_cast<size_t>(node)][second];
+    n.book_second = second;
+  }
+  return *n.book;
 }
 
 void ChannelMac::Arrive(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
                         unsigned carried) {
   Advance(t);
+  Place(t, src, dst, packet, key, bytes, carried);
+}
+
+void ChannelMac::ArriveAll(double t, int src, const std::vector<std::pair<int, uint32_t>>& copies,
+                           uint64_t key, int bytes, unsigned carried) {
+  // Between two copies of one datagram at one instant, Advance(t) could only run the first
+  // sensing of the frame the first copy made; a later copy joins that frame queued or on the
+  // air alike, so one Advance gives the same verdicts.
+  Advance(t);
+  for (const auto& [dst, packet] : copies) Place(t, src, dst, packet, key, bytes, carried);
+}
+
+void ChannelMac::Place(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
+                       unsigned carried) {
   Node& n = nodes_[static_cast<size_t>(src)];
   const bool user = carried & kUserData;
   Tally(src, dst, t, user, &PairBooks::copies);

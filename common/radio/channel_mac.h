@@ -24,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "radio/channel.h"
@@ -97,6 +98,10 @@ class ChannelMac {
   // of user data are booked in user_pair_books() too.
   void Arrive(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
               unsigned carried = kData | kUserData);
+  // The copies (receiver, packet) of one datagram, all arriving at t: as many Arrive calls
+  // (the same verdicts), with one Advance.
+  void ArriveAll(double t, int src, const std::vector<std::pair<int, uint32_t>>& copies,
+                 uint64_t key, int bytes, unsigned carried = kData | kUserData);
   // Runs every MAC event and verdict due by t, in time order.
   void Advance(double t);
   // When the next event is due (+inf when nothing is queued or on the air).
@@ -150,9 +155,14 @@ class ChannelMac {
     std::deque<std::unique_ptr<Frame>> recent;  // settled within fold_s of their first copy
     double own_end = -std::numeric_limits<double>::infinity();
     double busy_end = -std::numeric_limits<double>::infinity();  // as it senses the air
+    long book_second = std::numeric_limits<long>::min();         // SecondOf's last answer
+    NodeSecond* book = nullptr;
   };
 
   NodeSecond& SecondOf(int node, double t);
+  // Arrive after its Advance.
+  void Place(double t, int src, int dst, uint32_t packet, uint64_t key, int bytes,
+             unsigned carried);
   void Step(int node, double t);  // the node's head frame's event, due at t
   void Settle(int node);          // its oldest frame on the air is settled: the verdicts
   // One copy's verdict by what its receiver heard of the frame's transmission.

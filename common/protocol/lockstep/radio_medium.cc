@@ -56,18 +56,19 @@ void RadioMedium::RunChannel(int step, const std::vector<UavState>& states,
   std::sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
     return a.first != b.first ? a.first < b.first : states[a.second].id < states[b.second].id;
   });
+  std::vector<std::pair<int, uint32_t>> copies;  // (receiver, packet) of one beacon
   for (const auto& [t, i] : order) {
     const UavState& u = states[i];
     auto state = std::make_shared<const UavState>(u);
     const uint64_t key = HashWords(seed_, static_cast<uint64_t>(Stream::kChannel), step, u.id);
-    bool offered = false;
+    copies.clear();
     for (const UavState& r : states) {
       if (r.id == u.id || !link_.InRange(u.p, r.p)) continue;
       copies_[next_packet_] = {r.id, state};
-      mac_->Arrive(t, u.id, r.id, next_packet_++, key, beacon_bytes_);
-      offered = true;
+      copies.push_back({r.id, next_packet_++});
     }
-    if (!offered) mac_->Arrive(t, u.id, u.id, next_packet_++, key, beacon_bytes_);
+    if (copies.empty()) copies.push_back({u.id, next_packet_++});
+    mac_->ArriveAll(t, u.id, copies, key, beacon_bytes_);
     ++beacons_;
   }
   mac_->Advance((step + 1) * dt_s_);
