@@ -6,7 +6,7 @@
 # still collide), and a full queue drops it. The offered load G = N x airtime / dt runs from 0.04
 # (10 UAVs at 24 Mbit/s) to 8.2 (100 UAVs at 1 Mbit/s). mac: none is the independent pipes of
 # before (the rate does nothing there). Exact and replayable: lockstep gives the same bytes.
-#   scripts/sweep.py scripts/experiments/channel.yaml --out runs/sweep-channel   (about 5 min)
+#   scripts/sweep.py scripts/experiments/channel.yaml --out runs/sweep-channel   (about 4 min)
 title: shared channel
 base: default
 set:
