@@ -76,8 +76,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "radio/channel_mac.h"
 #include "netlab/tool.h"
+#include "radio/channel_mac.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
-// The shared channel's online MAC (common/radio/channel_mac.h) on a fake clock: folding, order, queues,
-// collisions and deferral, decided as the shared Air decides them.
+// The shared channel's online MAC (common/radio/channel_mac.h) on a fake clock: folding, order,
+// queues, collisions and deferral, decided as the shared Air decides them.
 #include "radio/channel_mac.h"
 
 #include <gtest/gtest.h>
