@@ -85,17 +85,23 @@ double PadSpanM(const Scenario& s) {
   return std::hypot(cols - 1, rows - 1) * s.team.start_min_spacing_m;
 }
 
-std::vector<NeighborPose> InTheAir(const std::vector<NeighborPose>& neighbors) {
+std::vector<NeighborPose> GivesWayTo(const Scenario& s, int self_id, const Vec3& p, const Vec3& pad,
+                                     const std::vector<NeighborPose>& neighbors) {
+  const double mine = Horizontal(pad - p).norm();
   std::vector<NeighborPose> out;
   out.reserve(neighbors.size());
-  for (const auto& n : neighbors)
-    if (n.phase == static_cast<int>(Phase::kFlying) ||
-        n.phase == static_cast<int>(Phase::kReturning))
+  for (const auto& n : neighbors) {
+    if (n.phase == static_cast<int>(Phase::kFlying)) {
       out.push_back(n);
+    } else if (n.phase == static_cast<int>(Phase::kReturning)) {
+      const double theirs = Horizontal(PadOf(s, n.id) - n.p).norm();
+      if (theirs < mine || (theirs == mine && n.id < self_id)) out.push_back(n);
+    }
+  }
   return out;
 }
 
-void ReturnHome(const Scenario& s, const Vec3& pad, const std::vector<NeighborPose>& in_the_air,
+void ReturnHome(const Scenario& s, const Vec3& pad, const std::vector<NeighborPose>& give_way_to,
                 UavState* next) {
   const double reach = s.control.max_speed_mps * s.dt_s;
   const Vec3 from = next->p;
@@ -103,9 +109,9 @@ void ReturnHome(const Scenario& s, const Vec3& pad, const std::vector<NeighborPo
   const Vec3 level = Horizontal(pad - from);
   const double d = level.norm();
   if (d > reach) {
-    // Level, home at full speed, and clear of the UAVs in the air (eq. 22 in the plane).
+    // Level, home at full speed, and clear of the UAVs it gives way to (eq. 22 in the plane).
     const Vec3 rep =
-        Horizontal(Repulsion(from, in_the_air, s.control.safe_distance_m, s.control.nu, next->id));
+        Horizontal(Repulsion(from, give_way_to, s.control.safe_distance_m, s.control.nu, next->id));
     Vec3 u = level * (s.control.max_speed_mps / d) + rep;
     const double n = u.norm();
     if (n > s.control.max_speed_mps) u *= s.control.max_speed_mps / n;

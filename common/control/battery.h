@@ -6,9 +6,13 @@
 //              P = hover_w + speed_w_per_mps2 |v_xy|^2 + climb_w_per_mps max(v_z, 0);
 //              once energy_wh <= EnergyHomeWh(p) + reserve_wh it turns home;
 //   returning  to its pad (its start position) at max_speed_mps, level until over the pad,
-//              clear of the UAVs in the air by the repulsion of eq. 22, then straight down; on
-//              the pad it lands (the controller's memory, p_d and the airborne flag, is
-//              cleared: the next flight starts afresh);
+//              clear of the UAVs it gives way to by the repulsion of eq. 22, then straight
+//              down; on the pad it lands (the controller's memory, p_d and the airborne flag,
+//              is cleared: the next flight starts afresh). It gives way to every flying UAV
+//              and to the returning ones with the right of way: nearer their pads
+//              (horizontally) than it is to its own, the lower id on a tie. Pads are closer
+//              than the safe distance, so two returning UAVs that gave way to each other
+//              would hover apart until both ran dry;
 //   charging   on the pad at charge_w until full;
 //   ready      parked, full; it takes off when the UAVs it hears down or coming down
 //              (returning, charging or ready, itself included) outnumber battery.spares and
@@ -16,7 +20,8 @@
 //              first, one per UAV down. A UAV flying home is heard once within range of the
 //              pads, so its relief takes off before it lands.
 // The controller hears every neighbour (its repulsion keeps a UAV taking off clear of the
-// parked ones, as at the paper's start); a returning UAV gives way only to those in the air.
+// parked ones, as at the paper's start); a returning UAV gives way only to those in the air,
+// and among the returning ones only to those with the right of way.
 #pragma once
 
 #include <algorithm>
@@ -54,8 +59,12 @@ UavState StepWithBattery(const Scenario& s, const UavState& self, const Vec3& pa
                          const std::vector<NeighborPose>& neighbors, FlyFn fly);
 
 // The parts StepWithBattery is made of (exposed for the tests).
-std::vector<NeighborPose> InTheAir(const std::vector<NeighborPose>& neighbors);
-void ReturnHome(const Scenario& s, const Vec3& pad, const std::vector<NeighborPose>& in_the_air,
+// The neighbours a returning UAV at `p` (pad `pad`) gives way to: the flying ones, and the
+// returning ones nearer their pads than it is to its own (the lower id on a tie), so that of
+// any two returning UAVs exactly one gives way to the other.
+std::vector<NeighborPose> GivesWayTo(const Scenario& s, int self_id, const Vec3& p, const Vec3& pad,
+                                     const std::vector<NeighborPose>& neighbors);
+void ReturnHome(const Scenario& s, const Vec3& pad, const std::vector<NeighborPose>& give_way_to,
                 UavState* next);
 bool ShouldLaunch(const Scenario& s, const UavState& self,
                   const std::vector<NeighborPose>& neighbors);
@@ -73,7 +82,7 @@ UavState StepWithBattery(const Scenario& s, const UavState& self, const Vec3& pa
       DrawAndDecide(s, pad, &next);
       break;
     case Phase::kReturning:
-      ReturnHome(s, pad, InTheAir(neighbors), &next);
+      ReturnHome(s, pad, GivesWayTo(s, self.id, self.p, pad, neighbors), &next);
       next.neighbors = static_cast<int>(neighbors.size());
       break;
     case Phase::kCharging:

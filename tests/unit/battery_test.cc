@@ -112,6 +112,54 @@ TEST(BatteryTest, AReadyUavTakesOffWhenThePadsHoldMoreThanTheSparesLowestIdFirst
       s, self, {on_pad(7, kReady), on_pad(8, kReady), on_pad(2, kFlying), on_pad(3, kReturning)}));
 }
 
+// Two UAVs flying home to neighbouring pads (12 m apart, closer than the 30 m safe distance),
+// side by side at one altitude, each hearing the other's state of the step before. Had each
+// given way to the other, their repulsion would hold them about 23 m apart, hovering, until
+// both ran dry (seen free running: min_energy_wh 0.013 Wh; wildfire_sim with 4 UAVs,
+// capacity_wh 5.8: two UAVs hovered from step 740 to the run's end). The one nearer its pad
+// has the right of way (the lower id on a tie): it flies straight home and lands; the other
+// gives way, then follows, and both keep their reserve.
+TEST(BatteryTest, TwoUavsFlyingHomeToNeighbouringPadsBothLandTheNearerFirst) {
+  const Scenario s = BatteryScenario();
+  for (const double lead_m : {0.0, 5.0}) {
+    SCOPED_TRACE(lead_m);
+    std::vector<UavState> u(2);
+    for (int i = 0; i < 2; ++i) {
+      u[i].id = i;
+      u[i].phase = kReturning;
+      u[i].airborne = true;
+      u[i].energy_wh = 3.0;
+      // 80 m north of its pad at 60 m; UAV 1 lead_m nearer home.
+      u[i].p = PadOf(s, i) + Vec3(0, 80 - i * lead_m, 60);
+    }
+    ASSERT_LT((u[0].p - u[1].p).norm(), s.control.safe_distance_m);
+    std::vector<int> landed(2, -1);
+    for (int step = 0; step < 2000 && (landed[0] < 0 || landed[1] < 0); ++step) {
+      std::vector<UavState> next(2);
+      for (int i = 0; i < 2; ++i) {
+        const UavState& other = u[1 - i];
+        next[i] =
+            StepWithBattery(s, u[i], PadOf(s, i), {NeighborPose{other.id, other.p, other.phase}},
+                            [](const std::vector<NeighborPose>&) -> UavState {
+                              ADD_FAILURE() << "a returning UAV does not fly the controller";
+                              return UavState();
+                            });
+        if (next[i].phase == kCharging && landed[i] < 0) landed[i] = step;
+      }
+      u = next;
+    }
+    ASSERT_GE(landed[0], 0) << "UAV 0 never landed: at " << u[0].p.transpose();
+    ASSERT_GE(landed[1], 0) << "UAV 1 never landed: at " << u[1].p.transpose();
+    // The one with the right of way lands in the 80 + 60 steps of a straight flight home.
+    const int first = lead_m > 0 ? 1 : 0;
+    EXPECT_LE(landed[first], 80 + 60 + 1);
+    EXPECT_LT(landed[first], landed[1 - first]);
+    // The other waits for it at most the descent and a straight flight home (a give-way).
+    EXPECT_LE(landed[1 - first], landed[first] + 80 + 60 + 60);
+    for (const auto& v : u) EXPECT_GT(v.energy_wh, 3.0 - 1.0) << v.id;
+  }
+}
+
 // The whole team, every UAV hearing every other at once, over a fire it never sees (it
 // gathers at p_r): every UAV turns home before it runs dry; a UAV turning home sends one ready
 // UAV up the next step (never two: the air never holds more than 7 flying). The team is short
