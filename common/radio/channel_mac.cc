@@ -109,38 +109,55 @@ void ChannelMac::Place(double t, int src, int dst, uint32_t packet, uint64_t key
   if (carried & kData) ++data_frames_, data_bytes_ += bytes;
   n.queue.push_back(std::move(f));
   sec.queue_max = std::max(sec.queue_max, static_cast<int>(n.queue.size()));
+  if (n.queue.size() == 1) Reschedule(src);
+}
+
+void ChannelMac::Reschedule(int node) {
+  Node& n = nodes_[static_cast<size_t>(node)];
+  auto relist = [&](int kind, const auto& frames) {
+    const bool due = !frames.empty();
+    const double when = due ? frames.front()->next_s : 0.0;
+    if (n.listed[kind] == due && (!due || n.at[kind] == when)) return;
+    ++n.generation[kind];  // the entry listed before, if any, is stale
+    n.listed[kind] = due;
+    n.at[kind] = when;
+    if (!due) return;
+    events_.push_back({when, kind, node, n.generation[kind]});
+    std::push_heap(events_.begin(), events_.end());
+  };
+  relist(kSettle, n.air);
+  relist(kStep, n.queue);
+}
+
+void ChannelMac::SkipStale() const {
+  while (!events_.empty()) {
+    const Event& e = events_.front();
+    const Node& n = nodes_[static_cast<size_t>(e.node)];
+    if (n.listed[e.kind] && n.generation[e.kind] == e.generation) return;
+    std::pop_heap(events_.begin(), events_.end());
+    events_.pop_back();
+  }
 }
 
 double ChannelMac::NextEvent() const {
-  double next = std::numeric_limits<double>::infinity();
-  for (const Node& n : nodes_) {
-    if (!n.queue.empty()) next = std::min(next, n.queue.front()->next_s);
-    if (!n.air.empty()) next = std::min(next, n.air.front()->next_s);
-  }
-  return next;
+  SkipStale();
+  return events_.empty() ? std::numeric_limits<double>::infinity() : events_.front().when;
 }
 
 void ChannelMac::Advance(double t) {
   for (;;) {
-    // The earliest event of all (a settling before a start at the same time: its verdicts do
-    // not depend on what starts after it ended).
-    int who = -1;
-    bool settle = false;
-    double when = std::numeric_limits<double>::infinity();
-    auto consider = [&](double at, bool is_settle, int i) {
-      if (at < when || (at == when && is_settle && !settle)) when = at, settle = is_settle, who = i;
-    };
-    for (size_t i = 0; i < nodes_.size(); ++i) {
-      const Node& n = nodes_[i];
-      if (!n.air.empty()) consider(n.air.front()->next_s, true, static_cast<int>(i));
-      if (!n.queue.empty()) consider(n.queue.front()->next_s, false, static_cast<int>(i));
-    }
-    if (when > t) break;
-    now_ = std::max(now_, when);
-    if (settle)
-      Settle(who);
+    SkipStale();
+    if (events_.empty() || events_.front().when > t) break;
+    const Event e = events_.front();
+    std::pop_heap(events_.begin(), events_.end());
+    events_.pop_back();
+    nodes_[static_cast<size_t>(e.node)].listed[e.kind] = false;
+    now_ = std::max(now_, e.when);
+    if (e.kind == kSettle)
+      Settle(e.node);
     else
-      Step(who, when);
+      Step(e.node, e.when);
+    Reschedule(e.node);
   }
   now_ = std::max(now_, t);
   // What the air must still remember: the frames on it, and those a late copy may still join.
@@ -270,6 +287,7 @@ void ChannelMac::Flush() {
           verdict_(static_cast<int>(i), c.packet, true), --held_, ++flushed_;
       q->clear();
     }
+    Reschedule(static_cast<int>(i));
   }
 }
 

@@ -157,7 +157,31 @@ class ChannelMac {
     double busy_end = -std::numeric_limits<double>::infinity();  // as it senses the air
     long book_second = std::numeric_limits<long>::min();         // SecondOf's last answer
     NodeSecond* book = nullptr;
+    // Its two events in events_ (kSettle: its oldest frame on the air settles; kStep: its head
+    // frame's next MAC event): listed, at what time, and the generation of the listed entry
+    // (an entry of an older generation is stale, skipped when it comes up).
+    bool listed[2] = {false, false};
+    double at[2] = {0, 0};
+    uint32_t generation[2] = {0, 0};
   };
+  // The MAC's next events, a binary heap, earliest first by (when, kind, node): a settling goes
+  // before a start at the same time (its verdicts do not depend on what starts after it ended),
+  // and of two events at one time of one kind the lower node's first.
+  enum EventKind : int { kSettle = 0, kStep = 1 };
+  struct Event {
+    double when;
+    int kind;
+    int node;
+    uint32_t generation;
+    // std::push_heap keeps the greatest on top: the latest event is the "least".
+    bool operator<(const Event& o) const {
+      return std::tie(when, kind, node) > std::tie(o.when, o.kind, o.node);
+    }
+  };
+  // Lists node's two events as its frames now say (after anything that changed them).
+  void Reschedule(int node);
+  // Drops the stale entries on top of events_: then its top (if any) is the next event.
+  void SkipStale() const;
 
   NodeSecond& SecondOf(int node, double t);
   // Arrive after its Advance.
@@ -180,6 +204,7 @@ class ChannelMac {
   Verdict verdict_;
   Rng rng_;
   std::vector<Node> nodes_;
+  mutable std::vector<Event> events_;  // a heap (SkipStale pops stale entries, also when const)
   std::vector<std::map<long, NodeSecond>> node_books_;
   std::map<std::pair<int, int>, PairBooks> pair_books_, user_pair_books_;
   std::map<std::tuple<int, int, long>, PairBooks> pair_seconds_;
