@@ -44,7 +44,6 @@ int RunProcessMain(int argc, char** argv, FlagSet& flags, Options& o,
       return 0;
     }
     o.dds.Check(flags);
-    o.mode.Check(s);
     if (check) check(s);
     if (check_only) return o.scenario.CheckPassed();
     sigset_t signals;

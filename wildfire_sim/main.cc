@@ -91,7 +91,6 @@ int main(int argc, char** argv) {
       std::fputs(o.scenario.Dump(s).c_str(), stdout);
       return 0;
     }
-    CheckLockstepScenario(s, Mode::kLockstep);
     if (check_only) return o.scenario.CheckPassed();
     return static_cast<int>(Run(s, o));
   } catch (const std::exception& e) {  // a ConfigError exits 2, any other 1 (--check --json: JSON)

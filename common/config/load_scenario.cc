@@ -606,16 +606,6 @@ void Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
 
 Scenario DefaultScenario() { return Scenario{}; }
 
-void CheckLockstepScenario(const Scenario& s, Mode mode) {
-  if (mode == Mode::kLockstep && s.comm.beacon_period_s > 0) {
-    const std::string v = FormatDouble(s.comm.beacon_period_s);
-    const std::string rule =
-        "free-running only (run_swarm.sh --realtime): lockstep and wildfire_sim send every "
-        "state every step, as the paper";
-    throw ConfigError("comm.beacon_period_s = " + v + ": " + rule, "comm.beacon_period_s", v, rule);
-  }
-}
-
 namespace {
 
 // The field's grid, the camera and the altitude band.

@@ -11,7 +11,6 @@
 #include <utility>
 #include <vector>
 
-#include "config/mode.h"
 #include "config/scenario.h"
 
 namespace wildfire {
@@ -55,10 +54,6 @@ KeyValue ParseKeyValue(const std::string& text);
 
 // Checks every range and cross-field rule; throws ConfigError naming `source`.
 void ValidateScenario(const Scenario& s, const std::string& source);
-
-// The keys only free-running runs may set (comm.beacon_period_s): a ConfigError
-// for a run that sends every state every step (lockstep, wildfire_sim).
-void CheckLockstepScenario(const Scenario& s, Mode mode);
 
 // The resolved scenario as YAML that loads back to the same values.
 std::string DumpScenario(const Scenario& s);

@@ -17,8 +17,6 @@ struct ModeFlags {
     flags->Double("speed", &speed, 0.01, 1000, "X",
                   "free-running mode: simulated seconds per wall second (default 10)");
   }
-  // What only free-running runs may set.
-  void Check(const Scenario& s) const { CheckLockstepScenario(s, kind); }
 };
 
 }  // namespace wildfire

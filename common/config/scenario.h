@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "types/geometry.h"
+#include "util/rng.h"
 
 namespace wildfire {
 
@@ -245,8 +246,21 @@ inline int BeaconEverySteps(const Scenario& s) {
   return s.comm.beacon_period_s > 0 ? static_cast<int>(std::lround(s.comm.beacon_period_s / s.dt_s))
                                     : 1;
 }
-// Step k's state goes to the peers too (the agents send by it, the station counts by it).
-inline bool IsBeaconStep(const Scenario& s, int step) { return step % BeaconEverySteps(s) == 0; }
+// UAV id's phase in the beacon period, 0 .. BeaconEverySteps - 1: a seeded hash of (seed, id),
+// so the team's beacons spread over the period as independent radios' would (not all in one
+// step). 0 without a beacon period.
+inline int BeaconPhase(const Scenario& s, int id) {
+  const int every = BeaconEverySteps(s);
+  if (every == 1) return 0;
+  return static_cast<int>(
+      HashWords(s.seed, static_cast<uint64_t>(Stream::kBeacon), static_cast<uint64_t>(id)) %
+      static_cast<uint64_t>(every));
+}
+// UAV id's state of step k goes to the peers too: k + its phase a multiple of BeaconEverySteps
+// (the agents send by it, the station counts by it, the software radio carries by it).
+inline bool IsBeaconStep(const Scenario& s, int step, int id) {
+  return (step + BeaconPhase(s, id)) % BeaconEverySteps(s) == 0;
+}
 
 // The range beyond which the network drops every packet between two agents
 // (network.radio.range_m, 0: comm.range_m); the agents' own range without the distance radio.

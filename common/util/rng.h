@@ -32,7 +32,14 @@ inline uint64_t HashWords(uint64_t a, uint64_t b, uint64_t c = 0, uint64_t d = 0
 inline double ToUnit(uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
 
 // Stable stream offsets: one per consumer of randomness.
-enum class Stream : uint64_t { kFire = 1, kTeamStart = 2, kLink = 3, kIgnition = 4, kChannel = 5 };
+enum class Stream : uint64_t {
+  kFire = 1,
+  kTeamStart = 2,
+  kLink = 3,
+  kIgnition = 4,
+  kChannel = 5,
+  kBeacon = 6
+};
 
 // xoshiro256** generator with Box-Muller normals.
 class Rng {

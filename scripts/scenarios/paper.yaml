@@ -74,8 +74,8 @@ comm:
   range_m: 100.0            # [paper] r = 100
   loss: 0.0                 # lossless link by default
   delay_steps: 0            # states heard the step they are sent
-  max_age_s: 1.0            # free-running mode: a neighbour's state counts while younger than 1 s
-  beacon_period_s: 0.0      # free-running mode: a UAV's state to its peers every this (s); 0 = every step
+  max_age_s: 1.0            # a neighbour's state counts while younger than 1 s (free running; with a beacon period, every mode)
+  beacon_period_s: 0.0      # a UAV's state to its peers every this (s); 0 = every step
 
 network:                    # the network lab (run_swarm.sh --netns) only: real packets impaired
   loss: 0.0                 # per packet, nftables

@@ -78,7 +78,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     scenario.CheckJsonUse(check);
     // --config names a file: the YAML of the input stands for it (nothing is read from disk).
     s = scenario.Override(LoadScenarioFromString(yaml, "fuzz.yaml"), "fuzz.yaml + command line");
-    mode.Check(s);
     (void)timing.Resolve();
   } catch (const ConfigError& e) {
     if (std::string(e.what()).empty()) Bug("a ConfigError without a message");

@@ -89,6 +89,19 @@ for mac in aloha csma; do
   [ "$lost" -gt 0 ] || fail "the channel ($mac) lost no state"
   eval "lost_$mac=$lost"
 done
+# A beacon every 0.5 s (comm.beacon_period_s): only every 5th step's states go out, each agent
+# flies on its neighbours' newest states heard within comm.max_age_s; lossy, then on the CSMA
+# channel. The same bytes, a fifth of the deliveries of every step, and another flight.
+both beacon 250 "uavs.csv metrics.csv" --loss 0.2 --set comm.beacon_period_s=0.5
+both beacon_csma 250 "uavs.csv metrics.csv" --set network.radio.channel.mac=csma \
+  --set network.radio.channel.rate_mbps=0.5 --set network.radio.channel.beacon_bytes=1000 \
+  --set comm.beacon_period_s=0.5
+sum15() { awk -F, 'NR>1{s+=$15} END{print s}' "$1/metrics.csv"; }
+every=$(sum15 "$WORK/sim_0.2") beacon=$(sum15 "$WORK/sim_beacon")
+[ $((5 * beacon)) -ge $((every * 8 / 10)) ] && [ $((5 * beacon)) -le $((every * 12 / 10)) ] ||
+  fail "a 0.5 s beacon delivered $beacon states, every step $every: not a fifth"
+cmp -s "$WORK/sim_0.2/uavs.csv" "$WORK/sim_beacon/uavs.csv" && fail "the beacon period changed no flight"
+ok "comm.beacon_period_s 0.5 (lossy; csma): identical uavs.csv and metrics.csv, $beacon states delivered against $every every step"
 msg="$("$ROOT/scripts/run_swarm.sh" --realtime --uavs 2 --steps 10 --set network.radio.channel.mac=csma --domain $DOMAIN --out "$WORK/ch_fr" 2>&1)"; rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <<< "$msg")" -eq 1 ] && grep -q "network.radio.channel.mac = csma" <<< "$msg" && [ ! -e "$WORK/ch_fr" ] ||
   fail "free running with the channel: rc $rc: $msg"

@@ -73,9 +73,7 @@ assert ages and 0.4 <= max(ages) <= 1.0, ("neighbours' age with a 0.5 s beacon",
 print("ok: beacon 0.5 s: at most %d states a pair in 300 steps, heard %d of %d due, max neighbour age %.2f s"
       % (sent, heard, due, max(ages)))
 PY
-msg="$("$ROOT/scripts/run_swarm.sh" --config "$WORK/beacon.yaml" --uavs 2 --steps 10 --domain $DOMAIN --out "$WORK/beacon_ls" 2>&1)"; rc=$?
-[ $rc -eq 2 ] && grep -q "comm.beacon_period_s = 0.5: free-running only" <<< "$msg" || fail "lockstep with a beacon period: rc $rc: $msg"
-ok "comm.beacon_period_s: peers every 5th step, telemetry every step, lockstep refuses"
+ok "comm.beacon_period_s: peers every 5th step, telemetry every step (lockstep: distributed_equals_inprocess)"
 
 # --peer-multicast: the peer-state readers share a multicast group, so each state is one
 # datagram to the group (Fast DDS sends to a locator two readers share, not to their unicast

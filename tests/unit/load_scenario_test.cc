@@ -147,16 +147,19 @@ TEST(LoadScenarioTest, BeaconPeriod) {
   const Scenario s = LoadScenarioFromString("comm:\n  beacon_period_s: 0.5\n", "test.yaml");
   EXPECT_EQ(BeaconEverySteps(s), 5);
   EXPECT_EQ(BeaconEverySteps(DefaultScenario()), 1);
-  CheckLockstepScenario(s, Mode::kFreeRunning);
-  CheckLockstepScenario(DefaultScenario(), Mode::kLockstep);
-  try {
-    CheckLockstepScenario(s, Mode::kLockstep);
-    FAIL() << "lockstep with a beacon period";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("comm.beacon_period_s = 0.5: free-running only"),
-              std::string::npos)
-        << e.what();
+  // Each UAV beacons once a period, at its seeded phase: 100 UAVs spread over the 5 steps.
+  std::vector<int> per_phase(5, 0);
+  for (int id = 0; id < 100; ++id) {
+    const int phase = BeaconPhase(s, id);
+    ASSERT_GE(phase, 0);
+    ASSERT_LT(phase, 5);
+    ++per_phase[static_cast<size_t>(phase)];
+    int beacons = 0;
+    for (int k = 0; k < 50; ++k) beacons += IsBeaconStep(s, k, id);
+    EXPECT_EQ(beacons, 10) << id;
   }
+  for (int n : per_phase) EXPECT_GT(n, 8) << "the phases spread the team over the period";
+  for (int k = 0; k < 7; ++k) EXPECT_TRUE(IsBeaconStep(DefaultScenario(), k, 3));
 }
 
 // Limited flight time (control/battery.h): the team's spares, the pads, the sortie.

@@ -147,13 +147,13 @@ def test_bad_spec_refused_before_anything_ran(work, spec, expected):
     refuse(work, spec, expected)
 
 
-def test_free_running_rules_are_the_agent_s(work):
-    """A beacon period is free running's (the agent checks realtime points); lockstep refuses it."""
+def test_a_beacon_period_runs_in_every_mode(work):
+    """comm.beacon_period_s was free running's alone; lockstep and in process run it too."""
     spec = "axes:\n  comm.beacon_period_s: [0, 0.5]\nmodes: [%s]\n"
-    refuse(work, spec % "inprocess", "comm.beacon_period_s = 0.5")
-    rc, so, se = sweep(write(os.path.join(work, "beacon.yaml"), spec % "realtime"), "--out",
-                       os.path.join(work, "beacon_out"), "--dry-run")
-    assert rc == 0 and "2 points, 2 to run" in so + se, so + se
+    for mode in ("inprocess", "lockstep", "realtime"):
+        rc, so, se = sweep(write(os.path.join(work, mode + ".yaml"), spec % mode), "--out",
+                           os.path.join(work, mode + "_out"), "--dry-run")
+        assert rc == 0 and "2 points, 2 to run" in so + se, (mode, so + se)
 
 
 def test_mode_the_checkout_lacks_refused(work):

@@ -77,7 +77,7 @@ void FreeRunningAgent::Step(double now_s) {
   out.view_revision = view_->view().revision();
   for (const auto& [sender, l] : links_) out.links.push_back(l);
   out.overruns = static_cast<int>(overruns_);
-  out.beacon = IsBeaconStep(s_, self_.step);
+  out.beacon = IsBeaconStep(s_, self_.step, id_);
   SetFootprint(cam_, &out);
   if (beacon_offsets_) {
     SendPending();  // an overrun's late state first

@@ -61,7 +61,7 @@ void FreeRunningStation::OnState(const StateMsg& m, const Sender& from, double n
     return;
   }
   // What the sender sent its peers (its beacon steps) while each other agent was in range.
-  const bool beacon = IsBeaconStep(s_, m.state.step);
+  const bool beacon = IsBeaconStep(s_, m.state.step, id);
   for (const auto& [other, a] : agents_)
     if (beacon && other != id && now_s - a.heard_s <= alive_s_ &&
         (a.last.state.p - m.state.p).norm() <= HearingRangeM(s_))

@@ -73,10 +73,26 @@ void LockstepAgent::OnRadio(const RadioMsg& m, double now_s) {
   }
 }
 
+std::vector<NeighborPose> LockstepAgent::Neighbours(const RadioMsg& m) {
+  // The shared channel can hear a sender twice in a step, its older state first.
+  std::vector<NeighborPose> newest = NewestOfEach(m.heard);
+  if (BeaconEverySteps(s_) == 1) return newest;
+  for (const NeighborPose& n : newest) latest_[n.id] = {n, m.step};
+  std::vector<NeighborPose> out;  // by id
+  for (auto it = latest_.begin(); it != latest_.end();) {
+    if ((m.step - it->second.step) * s_.dt_s > s_.comm.max_age_s * (1 + 1e-9)) {
+      it = latest_.erase(it);
+      continue;
+    }
+    out.push_back(it->second.pose);
+    ++it;
+  }
+  return out;
+}
+
 void LockstepAgent::StepOn(const RadioMsg& m) {
-  // Every state the radio heard is delivered; the controller flies on each sender's newest
-  // (the shared channel can hear a sender twice in a step, its older state first).
-  UavState next = StepUav(s_, cam_, self_, NewestOfEach(m.heard), view_->view());
+  // Every state the radio heard is delivered; the controller flies on each sender's newest.
+  UavState next = StepUav(s_, cam_, self_, Neighbours(m), view_->view());
   next.msgs_delivered = static_cast<int>(m.heard.size());
   next.msgs_dropped = m.dropped;
   self_ = next;
@@ -106,6 +122,7 @@ void LockstepAgent::TakeInbox(double now_s) {
     const RadioMsg& m = inbox_.front();
     if (m.admit) {  // admitted (or readmitted after a drop): fly on from the clock's state
       self_ = *m.admit;
+      latest_.clear();
       if (state_ == RunState::kStarting && m.step > 0)
         Log("joined at step " + std::to_string(m.step));
       state_ = RunState::kRunning;

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,15 @@ class LockstepAgent : public AgentRole {
   int wait_notice_step_ = -1;  // the step of the radio we last said we wait on
   double wait_notice_s_ = -1;  // when we said it
   std::vector<std::string> log_;
+  // With a beacon period (comm.beacon_period_s > 0): each neighbour's newest state heard and
+  // the step it arrived at; the controller flies on those heard within comm.max_age_s, as a
+  // free-running agent does. Without one (the paper) a step flies on that step's arrivals.
+  struct Heard {
+    NeighborPose pose;
+    int step = 0;
+  };
+  std::map<int, Heard> latest_;
+  std::vector<NeighborPose> Neighbours(const RadioMsg& m);
 };
 
 }  // namespace wildfire

@@ -11,7 +11,14 @@ namespace wildfire {
 RadioMedium::RadioMedium(uint64_t seed, const CommConfig& comm) : link_(seed, comm) {}
 
 RadioMedium::RadioMedium(const Scenario& s)
-    : link_(s), channel_(ChannelOn(s.network)), nodes_(s.team.uavs), seed_(s.seed), dt_s_(s.dt_s) {
+    : link_(s),
+      channel_(ChannelOn(s.network)),
+      nodes_(s.team.uavs),
+      seed_(s.seed),
+      dt_s_(s.dt_s),
+      beacon_every_(BeaconEverySteps(s)) {
+  if (beacon_every_ > 1)
+    for (int id = 0; id < s.team.uavs; ++id) beacon_phase_.push_back(BeaconPhase(s, id));
   if (!channel_) return;
   const auto& c = s.network.radio.channel;
   ChannelParams& p = mac_options_.params;
@@ -49,6 +56,7 @@ void RadioMedium::RunChannel(int step, const std::vector<UavState>& states,
   std::vector<std::pair<double, size_t>> order;
   order.reserve(states.size());
   for (size_t i = 0; i < states.size(); ++i) {
+    if (!Beacons(step, states[i].id)) continue;  // not its beacon step
     const double offset =
         ToUnit(HashWords(seed_, static_cast<uint64_t>(Stream::kChannel), step, states[i].id));
     order.push_back({(step + offset) * dt_s_, i});
@@ -97,8 +105,13 @@ void RadioMedium::Deliver(int receiver, int step, const Vec3& self_now,
       if (states[i].id == receiver) self_then = states[i].p;
     int delivered = 0;
     std::vector<NeighborPose> got;
-    if (!channel_) {
+    if (!channel_ && beacon_phase_.empty()) {
       got = link_.Receive(receiver, self_then, states, &delivered, dropped);
+    } else if (!channel_) {
+      std::vector<UavState> sent_out;  // the states of their senders' beacon steps
+      for (const UavState& u : states)
+        if (Beacons(sent_at, u.id)) sent_out.push_back(u);
+      got = link_.Receive(receiver, self_then, sent_out, &delivered, dropped);
     } else {
       // The channel first: what it settled for us by this step's end, in the order it
       // settled (a sender's queue is a FIFO: its newest state last); a copy it did not carry

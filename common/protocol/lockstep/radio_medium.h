@@ -36,7 +36,10 @@ class RadioMedium {
   RadioMedium(const RadioMedium&) = delete;  // the MAC's verdicts come back to this one
   RadioMedium& operator=(const RadioMedium&) = delete;
 
-  // The roster's states of `step` (every member's state of that step).
+  // The roster's states of `step` (every member's state of that step). With a beacon period
+  // (comm.beacon_period_s) only the states of their senders' beacon steps go on the radio
+  // (IsBeaconStep: each UAV at its seeded phase in the period), at their seeded offsets in the
+  // step as every step's do without one.
   void Record(int step, std::vector<UavState> states);
 
   // What `receiver` hears at `step`: the recorded states of step - delay from
@@ -83,6 +86,12 @@ class RadioMedium {
   uint64_t seed_ = 0;
   double dt_s_ = 0.1;
   int beacon_bytes_ = 0;
+  int beacon_every_ = 1;           // steps (comm.beacon_period_s)
+  std::vector<int> beacon_phase_;  // by id (BeaconPhase); empty: every state goes out
+  bool Beacons(int step, int id) const {
+    return beacon_phase_.empty() || id < 0 || id >= static_cast<int>(beacon_phase_.size()) ||
+           (step + beacon_phase_[static_cast<size_t>(id)]) % beacon_every_ == 0;
+  }
   std::deque<Sent> history_;  // last delay + 1 steps
   long beacons_ = 0;
   mutable long collided_ = 0;

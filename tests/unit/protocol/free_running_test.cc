@@ -259,8 +259,15 @@ TEST_F(FreeRunningAgentTest, SendsItsStateToItsPeersOnlyOnBeaconSteps) {
   const double period = s_.dt_s / kSpeed;
   for (int k = 1; k <= 6; ++k) agent_->Poll(k * period);
   ASSERT_EQ(out_.sent.size(), 7u) << "telemetry every step";
-  for (const StateMsg& m : out_.sent)
-    EXPECT_EQ(m.beacon, m.state.step % 3 == 0) << "step " << m.state.step;
+  // Its beacon steps: every third, at its seeded phase in the period.
+  const int phase = BeaconPhase(s_, 1);
+  int beacons = 0;
+  for (const StateMsg& m : out_.sent) {
+    EXPECT_EQ(m.beacon, (m.state.step + phase) % 3 == 0) << "step " << m.state.step;
+    beacons += m.beacon;
+  }
+  EXPECT_GE(beacons, 2);
+  EXPECT_LE(beacons, 3);
 }
 
 TEST_F(FreeRunningAgentTest, OnASharedChannelSendsEachStateAtItsSeededOffsetInThePeriod) {
@@ -433,7 +440,8 @@ TEST_F(FreeRunningStationTest, CountsAsDueOnlyTheStatesSentOnBeaconSteps) {
   station_->OnTick(Tick(0), 0);
   station_->Poll(0);
   station_->OnState(State(0, Vec3(100, 100, 60)), AgentSender(0), 0);
-  // uav 1's telemetry of steps 1 to 6: its beacons are steps 2, 4 and 6.
+  // uav 1's telemetry of steps 1 to 6: three of them are its beacons (every second step, at
+  // its phase).
   for (int step = 1; step <= 6; ++step) {
     StateMsg m = State(1, Vec3(150, 100, 60));
     m.state.step = step;
@@ -447,8 +455,10 @@ TEST_F(FreeRunningStationTest, CountsAsDueOnlyTheStatesSentOnBeaconSteps) {
   station_->Poll(s_.dt_s / kSpeed + 1e-9);
   const int row = rows_.steps.back();
   EXPECT_EQ(rows_.delivered_at[row], 2);
-  // 3 beacons due, 2 heard: 1 lost; and uav 0's second state (step 0, a beacon) uav 1 did not hear.
-  EXPECT_EQ(rows_.dropped_at[row], 1 + 1) << "telemetry of steps 1, 3 and 5 was not due";
+  // 3 beacons due, 2 heard: 1 lost; and uav 0's second state (of step 0), if a beacon, uav 1
+  // did not hear.
+  EXPECT_EQ(rows_.dropped_at[row], 1 + (IsBeaconStep(s_, 0, 0) ? 1 : 0))
+      << "the other three steps' telemetry was not due";
 }
 
 TEST_F(FreeRunningStationTest, AnAgentUnheardForTooLongIsLost) {

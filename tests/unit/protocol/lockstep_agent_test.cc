@@ -126,6 +126,42 @@ TEST_F(LockstepAgentTest, CountsEveryStateHeardAndFliesOnEachSendersNewest) {
   EXPECT_NE(stale.v, once.v) << "the test's two states of uav 0 do move the controller apart";
 }
 
+// With a beacon period (comm.beacon_period_s) the agent flies on each neighbour's newest state
+// while it is at most comm.max_age_s old, as a free-running agent does: heard at step 1 and
+// never again, uav 0 is a neighbour through step 11 (1.0 s) and gone at step 12. Without one (the
+// paper) a step flies on that step's arrivals alone.
+TEST_F(LockstepAgentTest, WithABeaconPeriodFliesOnNeighboursHeardWithinMaxAge) {
+  auto neighbours_by_step = [&](double beacon_period_s) {
+    Scenario s = s_;
+    s.comm.beacon_period_s = beacon_period_s;
+    s.comm.max_age_s = 1.0;
+    ViewAssembler view(GridSpec::FromConfig(s.field));
+    FakeAgentOutbox out;
+    LockstepAgent agent(s, 1, kSelf, TestTimeouts(), &view, &out);
+    agent.Poll(0);
+    RadioMsg r = Radio(0, RadioStatus::kMember);
+    r.admit = InitialTeam(s)[1];
+    agent.OnRadio(r, 0.1);
+    agent.Poll(0.1);
+    std::vector<int> used;  // the controller's neighbours after the radio of each step 1, 2, ...
+    for (int step = 1; step <= 14; ++step) {
+      RadioMsg m = Radio(step, RadioStatus::kMember);
+      if (step == 1) m.heard = {NeighborPose{0, InitialTeam(s)[1].p + Vec3(5, 0, 0)}};
+      agent.OnRadio(m, 0.1 * (step + 1));
+      agent.Poll(0.1 * (step + 1));
+      EXPECT_EQ(out.sent.back().state.step, step + 1);
+      used.push_back(out.sent.back().state.neighbors);
+    }
+    return used;
+  };
+  const std::vector<int> beacon = neighbours_by_step(0.5);
+  for (int step = 1; step <= 14; ++step)
+    EXPECT_EQ(beacon[static_cast<size_t>(step - 1)], step <= 11 ? 1 : 0) << "step " << step;
+  const std::vector<int> paper = neighbours_by_step(0);
+  EXPECT_EQ(paper[0], 1);
+  for (int step = 2; step <= 14; ++step) EXPECT_EQ(paper[static_cast<size_t>(step - 1)], 0);
+}
+
 TEST_F(LockstepAgentTest, WaitsForTheFramesTilesBeforeStepping) {
   frame_.revision = 0;
   frame_.tiles_in_revision = frame_.tiles_in_epoch = 1;

@@ -178,5 +178,38 @@ TEST(RadioMediumTest, PastSaturationTheQueuesFillAndTheStatesHeardAreOlder) {
   EXPECT_GT(late, heard / 2) << "a state waits in its sender's queue: heard at a later step";
 }
 
+// With a beacon period (comm.beacon_period_s 0.5: every 5th step) only the states of their
+// senders' beacon steps go on the radio (each UAV at its seeded phase), with the link model
+// alone and on the shared channel: over steps 0 .. 11 a receiver hears each peer exactly at
+// that peer's beacon steps, and nothing is counted lost in between; the channel carries one
+// beacon per UAV and beacon step.
+TEST(RadioMediumTest, WithABeaconPeriodOnlyTheBeaconStepsStatesGoOut) {
+  for (const std::string mac : {"none", "csma"}) {
+    SCOPED_TRACE(mac);
+    Scenario s = ChannelScenario(mac, 6, 3);
+    s.comm.beacon_period_s = 0.5;
+    RadioMedium m(s);
+    long due = 0, beacons = 0;
+    for (int k = 0; k <= 11; ++k) {
+      m.Record(k, {At(0, k, 0), At(1, k, 10), At(2, k, 20)});
+      std::vector<NeighborPose> heard;
+      int dropped = 0;
+      m.Deliver(0, k, Vec3(0, 0, 20), &heard, &dropped);
+      std::vector<int> expected, got;
+      for (int j : {1, 2})
+        if (IsBeaconStep(s, k, j)) expected.push_back(j);
+      for (const auto& n : heard) got.push_back(n.id);
+      EXPECT_EQ(got, expected) << "step " << k;
+      EXPECT_EQ(dropped, 0) << "step " << k;
+      due += static_cast<long>(expected.size());
+      for (int j : {0, 1, 2}) beacons += IsBeaconStep(s, k, j);
+    }
+    EXPECT_GE(due, 4) << "each peer beacons at least twice in 12 steps";
+    if (mac == "csma") {
+      EXPECT_EQ(m.beacons(), beacons);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace wildfire
