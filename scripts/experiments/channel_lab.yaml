@@ -1,7 +1,7 @@
 # The shared channel over the network lab (docs/model.md 6.2): free-running agents, real packets
 # between namespaces, the lab's medium deciding each beacon's one transmission, its collisions
-# (ALOHA) or deferral (non-persistent CSMA). The software channel (lockstep, wildfire_sim) sends
-# every state every step, so it has no beacon axis. The channel carries everything the agents
+# (ALOHA) or deferral (non-persistent CSMA). Each agent beacons at its seeded phase in the beacon
+# period, as the software channel's (lockstep, wildfire_sim) do. The channel carries everything the agents
 # send each other (all: Fast DDS's discovery and liveliness traffic too) or the peer states
 # alone (user_data, as the software channel). Beacons every step or every 0.5 s; beacon_bytes
 # (252) only sets the medium's speed check: on the air a peer state is the datagram Fast DDS

@@ -12,8 +12,8 @@ RTPS-data frame: a state carries its links, so its size grows with the team), th
 offered load G = N x airtime / beacon period, the load the medium carried (all its frames'
 airtime per second, Fast DDS's heartbeats and acknacks included with carries: all), the share
 of the due states delivered, the mean neighbour age (simulated s, over the states heard),
-border coverage, the minimum separation, and for the every-step points the delivered share of
-the software channel on the same scenario with beacon_bytes that datagram (BIN_DIR/wildfire_sim,
+border coverage, the minimum separation, and the delivered share of the software channel on
+the same scenario (its beacon period too) with beacon_bytes that datagram (BIN_DIR/wildfire_sim,
 default build/bin: lockstep's channel, exact). The airtime's preamble and the step are the
 run's (its config.yaml).
 """
@@ -52,14 +52,15 @@ def mean_age(run):
     return age / heard if heard else float("nan")
 
 
-def software_share(bin_dir, r, beacon, steps):
+def software_share(bin_dir, r, beacon, steps, period_s):
     with tempfile.TemporaryDirectory() as out:
         argv = [os.path.join(bin_dir, "wildfire_sim"), "--out", out, "--quiet", "--no-plots",
                 "--seed", r["seed"]]
         for k, v in (("steps", steps), ("output.fire_every", 0), ("team.uavs", r["team.uavs"]),
                      ("network.radio.channel.mac", r["network.radio.channel.mac"]),
                      ("network.radio.channel.rate_mbps", r["network.radio.channel.rate_mbps"]),
-                     ("network.radio.channel.beacon_bytes", beacon)):
+                     ("network.radio.channel.beacon_bytes", beacon),
+                     ("comm.beacon_period_s", period_s)):
             argv += ["--set", "%s=%s" % (k, v)]
         subprocess.run(argv, check=True)
         s = json.load(open(os.path.join(out, "summary.json")))
@@ -93,7 +94,7 @@ def main(argv):
         if not size:
             sys.exit("channel_lab_table.py: %s: the medium's log has no frame size" % run)
         beacon = int(size.group(1))
-        soft = ("%.3f" % software_share(bin_dir, r, beacon, cfg["steps"])) if period == dt else ""
+        soft = "%.3f" % software_share(bin_dir, r, beacon, cfg["steps"], r["comm.beacon_period_s"])
         print("| %d | %g | %s | %s | %s | %d | %.2f | %.2f | %.3f | %s | %.3f | %.3f | %.1f | %s us |" % (
             n, rate, r["network.radio.channel.mac"], channel["carries"],
             "every step" if period == dt else "0.5 s", beacon,
