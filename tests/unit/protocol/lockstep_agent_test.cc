@@ -92,25 +92,38 @@ TEST_F(LockstepAgentTest, RepeatsItsJoinThenFliesFromTheAdmittedStateAndAnswersE
   EXPECT_EQ(out_.sent.size(), 3u);
 }
 
+// A fresh agent of scenario s, admitted at step 0 by radio r (the fixture's Radio(0, kMember)),
+// given the radios of steps 1, 2, ... with these states heard: the state it sent after each.
+std::vector<UavState> StatesAfter(const Scenario& s, RadioMsg r,
+                                  const std::vector<std::vector<NeighborPose>>& heard_by_step) {
+  ViewAssembler view(GridSpec::FromConfig(s.field));
+  FakeAgentOutbox out;
+  LockstepAgent agent(s, 1, kSelf, TestTimeouts(), &view, &out);
+  agent.Poll(0);
+  r.admit = InitialTeam(s)[1];
+  agent.OnRadio(r, 0.1);
+  agent.Poll(0.1);
+  std::vector<UavState> sent;
+  for (size_t k = 0; k < heard_by_step.size(); ++k) {
+    RadioMsg m = r;
+    m.admit.reset();
+    m.step = static_cast<int>(k) + 1;
+    m.heard = heard_by_step[k];
+    agent.OnRadio(m, 0.1 * (m.step + 1));
+    agent.Poll(0.1 * (m.step + 1));
+    EXPECT_FALSE(out.sent.empty());
+    sent.push_back(out.sent.empty() ? UavState() : out.sent.back().state);
+    EXPECT_EQ(sent.back().step, m.step + 1);
+  }
+  return sent;
+}
+
 TEST_F(LockstepAgentTest, CountsEveryStateHeardAndFliesOnEachSendersNewest) {
   // The shared channel can hear a sender twice in one step (its queue drained): an older state
   // of uav 0 first, then its newer one. Both are delivered; the controller sees uav 0 once, at
   // its newer position, as an agent that heard only that one does.
   auto step_with = [&](const std::vector<NeighborPose>& heard) {
-    ViewAssembler view(GridSpec::FromConfig(s_.field));
-    FakeAgentOutbox out;
-    LockstepAgent agent(s_, 1, kSelf, TestTimeouts(), &view, &out);
-    agent.Poll(0);
-    RadioMsg r = Radio(0, RadioStatus::kMember);
-    r.admit = InitialTeam(s_)[1];
-    agent.OnRadio(r, 0.1);
-    agent.Poll(0.1);
-    RadioMsg next = Radio(1, RadioStatus::kMember);
-    next.heard = heard;
-    agent.OnRadio(next, 0.2);
-    agent.Poll(0.2);
-    EXPECT_FALSE(out.sent.empty());
-    return out.sent.empty() ? UavState() : out.sent.back().state;
+    return StatesAfter(s_, Radio(0, RadioStatus::kMember), {heard}).back();
   };
   const Vec3 own = InitialTeam(s_)[1].p;
   const NeighborPose older{0, own + Vec3(30, 0, 0)}, newer{0, own + Vec3(4, 0, 0)},
@@ -135,23 +148,11 @@ TEST_F(LockstepAgentTest, WithABeaconPeriodFliesOnNeighboursHeardWithinMaxAge) {
     Scenario s = s_;
     s.comm.beacon_period_s = beacon_period_s;
     s.comm.max_age_s = 1.0;
-    ViewAssembler view(GridSpec::FromConfig(s.field));
-    FakeAgentOutbox out;
-    LockstepAgent agent(s, 1, kSelf, TestTimeouts(), &view, &out);
-    agent.Poll(0);
-    RadioMsg r = Radio(0, RadioStatus::kMember);
-    r.admit = InitialTeam(s)[1];
-    agent.OnRadio(r, 0.1);
-    agent.Poll(0.1);
+    std::vector<std::vector<NeighborPose>> heard(14);
+    heard[0] = {NeighborPose{0, InitialTeam(s)[1].p + Vec3(5, 0, 0)}};
     std::vector<int> used;  // the controller's neighbours after the radio of each step 1, 2, ...
-    for (int step = 1; step <= 14; ++step) {
-      RadioMsg m = Radio(step, RadioStatus::kMember);
-      if (step == 1) m.heard = {NeighborPose{0, InitialTeam(s)[1].p + Vec3(5, 0, 0)}};
-      agent.OnRadio(m, 0.1 * (step + 1));
-      agent.Poll(0.1 * (step + 1));
-      EXPECT_EQ(out.sent.back().state.step, step + 1);
-      used.push_back(out.sent.back().state.neighbors);
-    }
+    for (const UavState& u : StatesAfter(s, Radio(0, RadioStatus::kMember), heard))
+      used.push_back(u.neighbors);
     return used;
   };
   const std::vector<int> beacon = neighbours_by_step(0.5);
